@@ -1,0 +1,72 @@
+//! `doodle-import`: untrusted sketch files in, a validated [`Sketch`] out.
+//!
+//! Reads the three input formats of `docs/formats.md` — SVG (through usvg, with the `data-*`
+//! timing attributes), the `motion-doodles.strokes` JSON log, and Quick, Draw! raw drawings —
+//! choosing by content, not by file name. Every limit on untrusted input is in [`Options`];
+//! nothing here panics on bad bytes, and no file other than the input is ever read.
+//!
+//! Conventions: canvas px with y down, times in ms, as in the input.
+
+mod budget;
+mod error;
+mod jpath;
+mod json;
+mod layers;
+mod options;
+mod sketch;
+mod svg;
+mod timing;
+
+pub use budget::Budget;
+pub use error::{FileError, ImportError};
+pub use layers::SKELETON_STROKES;
+pub use options::Options;
+pub use sketch::{
+    Color, Format, InvalidSketch, InvalidStroke, Layer, Point, Sketch, Source, Stroke, StrokeStyle, Timing,
+};
+
+use std::io::Read;
+use std::path::Path;
+
+/// Reads a sketch from bytes, choosing the format by content.
+pub fn from_bytes(bytes: &[u8], opts: &Options) -> Result<Sketch, ImportError> {
+    if bytes.len() as u64 > opts.max_file_bytes {
+        return Err(ImportError::TooLarge { size: bytes.len() as u64, limit: opts.max_file_bytes });
+    }
+    let body = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    let start = body.iter().position(|b| !b.is_ascii_whitespace());
+    match start.map(|i| body[i]) {
+        Some(b'<') => svg::parse(body, opts),
+        Some(b'{') => json::parse(body, opts),
+        Some(_) if body.starts_with(&[0x1f, 0x8b]) => {
+            Err(ImportError::UnknownFormat("a gzip file (compressed SVG is not read)".into()))
+        }
+        Some(_) => Err(ImportError::UnknownFormat("the content is neither XML nor a JSON object".into())),
+        None => Err(ImportError::UnknownFormat("the file is empty".into())),
+    }
+}
+
+/// Reads a sketch file, refusing files over the size limit before reading them.
+pub fn from_file(path: &Path, opts: &Options) -> Result<Sketch, FileError> {
+    let wrap = |error| FileError { path: path.to_path_buf(), error };
+    let bytes = read_limited(path, opts.max_file_bytes).map_err(wrap)?;
+    from_bytes(&bytes, opts).map_err(wrap)
+}
+
+fn read_limited(path: &Path, limit: u64) -> Result<Vec<u8>, ImportError> {
+    let file = std::fs::File::open(path)?;
+    let meta = file.metadata()?;
+    if meta.is_dir() {
+        return Err(ImportError::Io(std::io::Error::other("it is a directory")));
+    }
+    if meta.len() > limit {
+        return Err(ImportError::TooLarge { size: meta.len(), limit });
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    // `take` guards against a file that grows while it is read.
+    file.take(limit + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        return Err(ImportError::TooLarge { size: bytes.len() as u64, limit });
+    }
+    Ok(bytes)
+}

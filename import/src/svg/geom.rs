@@ -1,0 +1,414 @@
+//! Shape geometry as subpaths of segments, and its flattening to points within a tolerance.
+//!
+//! A *segment* is what `data-t` times: one path command, one polyline edge. An arc segment is
+//! several cubic pieces but still one segment, so the vertices match what the author wrote.
+
+use crate::error::ImportError;
+use glam::{DAffine2, DVec2};
+use svgtypes::{PathParser, PathSegment, PointsParser};
+
+/// One drawable piece of a segment, from the previous end point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Piece {
+    /// A straight line to the point.
+    Line(DVec2),
+    /// A quadratic Bézier: control, end.
+    Quad(DVec2, DVec2),
+    /// A cubic Bézier: two controls, end.
+    Cubic(DVec2, DVec2, DVec2),
+}
+
+impl Piece {
+    fn end(&self) -> DVec2 {
+        match *self {
+            Piece::Line(p) | Piece::Quad(_, p) | Piece::Cubic(_, _, p) => p,
+        }
+    }
+
+    fn map(&self, m: &DAffine2) -> Piece {
+        let f = |p: DVec2| m.transform_point2(p);
+        match *self {
+            Piece::Line(p) => Piece::Line(f(p)),
+            Piece::Quad(c, p) => Piece::Quad(f(c), f(p)),
+            Piece::Cubic(a, b, p) => Piece::Cubic(f(a), f(b), f(p)),
+        }
+    }
+}
+
+/// A run of segments from a start point.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Subpath {
+    /// Start point.
+    pub start: DVec2,
+    /// Segments, each one or more pieces.
+    pub segments: Vec<Vec<Piece>>,
+    /// Ends with a close command.
+    pub closed: bool,
+}
+
+/// A shape's geometry.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Outline {
+    /// Subpaths with at least one segment.
+    pub subpaths: Vec<Subpath>,
+}
+
+impl Outline {
+    /// Number of vertices: every subpath's start and the end of each of its segments.
+    #[must_use]
+    pub fn vertex_count(&self) -> usize {
+        self.subpaths.iter().map(|s| 1 + s.segments.len()).sum()
+    }
+
+    /// The outline under an affine map (Béziers map exactly by their control points).
+    #[must_use]
+    pub fn transformed(&self, m: &DAffine2) -> Outline {
+        let subpaths = self
+            .subpaths
+            .iter()
+            .map(|s| Subpath {
+                start: m.transform_point2(s.start),
+                segments: s.segments.iter().map(|seg| seg.iter().map(|p| p.map(m)).collect()).collect(),
+                closed: s.closed,
+            })
+            .collect();
+        Outline { subpaths }
+    }
+
+    /// Whether the last subpath is closed.
+    #[must_use]
+    pub fn is_closed(&self) -> bool {
+        self.subpaths.last().is_some_and(|s| s.closed)
+    }
+}
+
+/// Builds subpaths command by command.
+#[derive(Default)]
+struct Builder {
+    out: Outline,
+    cur: Option<Subpath>,
+    pos: DVec2,
+}
+
+impl Builder {
+    fn move_to(&mut self, p: DVec2) {
+        self.finish();
+        self.cur = Some(Subpath { start: p, ..Subpath::default() });
+        self.pos = p;
+    }
+
+    fn segment(&mut self, pieces: Vec<Piece>) {
+        let start = self.pos;
+        let sub = self.cur.get_or_insert_with(|| Subpath { start, ..Subpath::default() });
+        if sub.closed {
+            // A drawing command after a close starts a new subpath at the same point.
+            let start = sub.start;
+            self.finish();
+            self.cur = Some(Subpath { start, ..Subpath::default() });
+        }
+        if let Some(last) = pieces.last() {
+            self.pos = last.end();
+        }
+        if let Some(sub) = self.cur.as_mut() {
+            sub.segments.push(pieces);
+        }
+    }
+
+    fn close(&mut self) {
+        if let Some(sub) = self.cur.as_mut() {
+            if !sub.closed {
+                let start = sub.start;
+                sub.segments.push(vec![Piece::Line(start)]);
+                sub.closed = true;
+                self.pos = start;
+            }
+        }
+    }
+
+    fn finish(&mut self) {
+        if let Some(sub) = self.cur.take() {
+            if !sub.segments.is_empty() {
+                self.out.subpaths.push(sub);
+            }
+        }
+    }
+
+    fn build(mut self) -> Outline {
+        self.finish();
+        self.out
+    }
+}
+
+/// Geometry of a path's `d`, in the element's own coordinates. Parsing stops at the first
+/// error, as SVG renderers do.
+#[must_use]
+pub fn from_path_data(d: &str) -> Outline {
+    let mut b = Builder::default();
+    let mut last_cubic_ctrl: Option<DVec2> = None;
+    let mut last_quad_ctrl: Option<DVec2> = None;
+    for seg in PathParser::from(d) {
+        let Ok(seg) = seg else { break };
+        let cur = b.pos;
+        let abs = |is_abs: bool, x: f64, y: f64| {
+            if is_abs {
+                DVec2::new(x, y)
+            } else {
+                cur + DVec2::new(x, y)
+            }
+        };
+        let (mut cubic_ctrl, mut quad_ctrl) = (None, None);
+        match seg {
+            PathSegment::MoveTo { abs: a, x, y } => b.move_to(abs(a, x, y)),
+            PathSegment::LineTo { abs: a, x, y } => b.segment(vec![Piece::Line(abs(a, x, y))]),
+            PathSegment::HorizontalLineTo { abs: a, x } => {
+                let x = if a { x } else { cur.x + x };
+                b.segment(vec![Piece::Line(DVec2::new(x, cur.y))]);
+            }
+            PathSegment::VerticalLineTo { abs: a, y } => {
+                let y = if a { y } else { cur.y + y };
+                b.segment(vec![Piece::Line(DVec2::new(cur.x, y))]);
+            }
+            PathSegment::CurveTo { abs: a, x1, y1, x2, y2, x, y } => {
+                let c2 = abs(a, x2, y2);
+                b.segment(vec![Piece::Cubic(abs(a, x1, y1), c2, abs(a, x, y))]);
+                cubic_ctrl = Some(c2);
+            }
+            PathSegment::SmoothCurveTo { abs: a, x2, y2, x, y } => {
+                let c1 = last_cubic_ctrl.map_or(cur, |c| 2.0 * cur - c);
+                let c2 = abs(a, x2, y2);
+                b.segment(vec![Piece::Cubic(c1, c2, abs(a, x, y))]);
+                cubic_ctrl = Some(c2);
+            }
+            PathSegment::Quadratic { abs: a, x1, y1, x, y } => {
+                let c = abs(a, x1, y1);
+                b.segment(vec![Piece::Quad(c, abs(a, x, y))]);
+                quad_ctrl = Some(c);
+            }
+            PathSegment::SmoothQuadratic { abs: a, x, y } => {
+                let c = last_quad_ctrl.map_or(cur, |q| 2.0 * cur - q);
+                b.segment(vec![Piece::Quad(c, abs(a, x, y))]);
+                quad_ctrl = Some(c);
+            }
+            PathSegment::EllipticalArc { abs: a, rx, ry, x_axis_rotation, large_arc, sweep, x, y } => {
+                let to = abs(a, x, y);
+                b.segment(arc_pieces(cur, to, rx, ry, x_axis_rotation, large_arc, sweep));
+            }
+            PathSegment::ClosePath { .. } => b.close(),
+        }
+        last_cubic_ctrl = cubic_ctrl;
+        last_quad_ctrl = quad_ctrl;
+    }
+    b.build()
+}
+
+#[allow(clippy::too_many_arguments)]
+fn arc_pieces(
+    from: DVec2,
+    to: DVec2,
+    rx: f64,
+    ry: f64,
+    rot_deg: f64,
+    large: bool,
+    sweep: bool,
+) -> Vec<Piece> {
+    let arc = kurbo::SvgArc {
+        from: kurbo::Point::new(from.x, from.y),
+        to: kurbo::Point::new(to.x, to.y),
+        radii: kurbo::Vec2::new(rx, ry),
+        x_rotation: rot_deg.to_radians(),
+        large_arc: large,
+        sweep,
+    };
+    let Some(arc) = kurbo::Arc::from_svg_arc(&arc) else {
+        // Degenerate radii: SVG draws a straight line.
+        return vec![Piece::Line(to)];
+    };
+    let v = |p: kurbo::Point| DVec2::new(p.x, p.y);
+    let mut pieces = Vec::new();
+    arc.to_cubic_beziers(0.01, |a, b, p| pieces.push(Piece::Cubic(v(a), v(b), v(p))));
+    match pieces.last_mut() {
+        // End exactly where the author said.
+        Some(Piece::Cubic(_, _, p)) => *p = to,
+        _ => pieces.push(Piece::Line(to)),
+    }
+    pieces
+}
+
+/// Geometry of a `polyline`/`polygon` `points` list.
+#[must_use]
+pub fn from_points(points: &str, close: bool) -> Outline {
+    let mut b = Builder::default();
+    for (i, (x, y)) in PointsParser::from(points).enumerate() {
+        let p = DVec2::new(x, y);
+        if i == 0 {
+            b.move_to(p);
+        } else {
+            b.segment(vec![Piece::Line(p)]);
+        }
+    }
+    if close {
+        b.close();
+    }
+    b.build()
+}
+
+/// Geometry of a path as usvg built it (used for `line`, `rect`, `circle`, `ellipse`).
+#[must_use]
+pub fn from_usvg(path: &usvg::tiny_skia_path::Path) -> Outline {
+    use usvg::tiny_skia_path::PathSegment as S;
+    let v = |p: usvg::tiny_skia_path::Point| DVec2::new(f64::from(p.x), f64::from(p.y));
+    let mut b = Builder::default();
+    for seg in path.segments() {
+        match seg {
+            S::MoveTo(p) => b.move_to(v(p)),
+            S::LineTo(p) => b.segment(vec![Piece::Line(v(p))]),
+            S::QuadTo(c, p) => b.segment(vec![Piece::Quad(v(c), v(p))]),
+            S::CubicTo(c1, c2, p) => b.segment(vec![Piece::Cubic(v(c1), v(c2), v(p))]),
+            S::Close => b.close(),
+        }
+    }
+    b.build()
+}
+
+/// The flattened outline.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Flat {
+    /// Points in order.
+    pub points: Vec<DVec2>,
+    /// Index in `points` of each vertex.
+    pub vertices: Vec<usize>,
+    /// Index in `points` where each subpath after the first starts.
+    pub subpath_starts: Vec<usize>,
+}
+
+/// Flattens so that no curve is farther than `tol` from its polyline, with at most
+/// `max_points` points.
+pub fn flatten(outline: &Outline, tol: f64, max_points: usize, place: &str) -> Result<Flat, ImportError> {
+    let too_many = || ImportError::Limit {
+        what: format!("{place}: more points than allowed in one stroke after flattening"),
+        limit: max_points as u64,
+    };
+    let mut flat = Flat::default();
+    let push = |flat: &mut Flat, p: DVec2| -> Result<(), ImportError> {
+        if flat.points.len() >= max_points {
+            return Err(too_many());
+        }
+        flat.points.push(p);
+        Ok(())
+    };
+    for (si, sub) in outline.subpaths.iter().enumerate() {
+        if si > 0 {
+            flat.subpath_starts.push(flat.points.len());
+        }
+        flat.vertices.push(flat.points.len());
+        push(&mut flat, sub.start)?;
+        let mut cur = sub.start;
+        for seg in &sub.segments {
+            for piece in seg {
+                let n = subdivisions(cur, piece, tol);
+                if !(n.is_finite() && n <= max_points as f64) {
+                    return Err(too_many());
+                }
+                let n = n as usize;
+                for k in 1..=n {
+                    let t = k as f64 / n as f64;
+                    push(&mut flat, eval(cur, piece, t))?;
+                }
+                cur = piece.end();
+            }
+            flat.vertices.push(flat.points.len() - 1);
+        }
+    }
+    Ok(flat)
+}
+
+/// Uniform subdivisions that keep a piece within `tol` of its chords: the chord error of a
+/// curve over a parameter step h is at most max|B''| h² / 8.
+fn subdivisions(p0: DVec2, piece: &Piece, tol: f64) -> f64 {
+    match *piece {
+        Piece::Line(_) => 1.0,
+        Piece::Quad(c, p1) => {
+            let dd = (p0 - 2.0 * c + p1).length(); // B'' = 2 dd
+            (dd / (4.0 * tol)).sqrt().ceil().max(1.0)
+        }
+        Piece::Cubic(c1, c2, p1) => {
+            let dd = (p0 - 2.0 * c1 + c2).length().max((c1 - 2.0 * c2 + p1).length()); // |B''| ≤ 6 dd
+            (0.75 * dd / tol).sqrt().ceil().max(1.0)
+        }
+    }
+}
+
+fn eval(p0: DVec2, piece: &Piece, t: f64) -> DVec2 {
+    let u = 1.0 - t;
+    match *piece {
+        Piece::Line(p1) => p0.lerp(p1, t),
+        Piece::Quad(c, p1) => u * u * p0 + 2.0 * u * t * c + t * t * p1,
+        Piece::Cubic(c1, c2, p1) => {
+            u * u * u * p0 + 3.0 * u * u * t * c1 + 3.0 * u * t * t * c2 + t * t * t * p1
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn vertices_follow_commands() {
+        let o = from_path_data("M0 0 L10 0 h5 v5 Z M 20 20 l 1 1");
+        assert_eq!(o.subpaths.len(), 2);
+        assert_eq!(o.vertex_count(), 5 + 2);
+        assert!(o.subpaths[0].closed);
+        let o = from_points("0,0 10,0 10,10", true);
+        assert_eq!(o.vertex_count(), 4);
+    }
+
+    #[test]
+    fn arc_is_one_segment() {
+        let o = from_path_data("M0 0 A 10 10 0 0 1 20 0");
+        assert_eq!(o.subpaths[0].segments.len(), 1);
+        let f = flatten(&o, 0.25, 10_000, "t").unwrap();
+        assert_eq!(f.vertices, vec![0, f.points.len() - 1]);
+        // Every flattened point is on the circle of radius 10 about (10, 0).
+        for p in &f.points {
+            assert!((p.distance(DVec2::new(10.0, 0.0)) - 10.0).abs() < 0.02, "{p}");
+        }
+    }
+
+    #[test]
+    fn flattening_is_within_tolerance() {
+        let tol = 0.25;
+        let o = from_path_data("M0 0 C 0 100 100 100 100 0");
+        let f = flatten(&o, tol, 10_000, "t").unwrap();
+        // The midpoint of every chord is within tol of the curve (sampled densely).
+        let dense: Vec<DVec2> = (0..=4000)
+            .map(|k| {
+                eval(
+                    DVec2::ZERO,
+                    &Piece::Cubic(DVec2::new(0.0, 100.0), DVec2::new(100.0, 100.0), DVec2::new(100.0, 0.0)),
+                    k as f64 / 4000.0,
+                )
+            })
+            .collect();
+        for w in f.points.windows(2) {
+            let mid = (w[0] + w[1]) / 2.0;
+            let d = dense.iter().map(|q| q.distance(mid)).fold(f64::INFINITY, f64::min);
+            assert!(d <= tol + 0.05, "chord midpoint {mid} is {d} px from the curve");
+        }
+    }
+
+    #[test]
+    fn smooth_commands_reflect() {
+        let o = from_path_data("M0 0 Q 5 10 10 0 T 20 0");
+        match o.subpaths[0].segments[1][0] {
+            Piece::Quad(c, _) => assert_eq!(c, DVec2::new(15.0, -10.0)),
+            ref p => panic!("{p:?}"),
+        }
+    }
+
+    #[test]
+    fn huge_curves_hit_the_limit() {
+        let o = from_path_data("M0 0 C 0 1e300 1e300 1e300 1e300 0");
+        assert!(flatten(&o, 0.25, 1000, "t").is_err());
+    }
+}

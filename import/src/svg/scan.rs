@@ -1,0 +1,211 @@
+//! The first pass over the SVG's XML: find the shape elements, their layers and `data-*`
+//! attributes, and give each a unique `id`, so that usvg's paths can be matched back to the
+//! elements they came from. usvg drops `data-*` attributes but keeps ids.
+
+use crate::error::ImportError;
+use crate::options::Options;
+use crate::sketch::Layer;
+use roxmltree::{Document, Node};
+use std::collections::{HashMap, HashSet};
+use std::ops::Range;
+
+/// The SVG namespace.
+pub const SVG_NS: &str = "http://www.w3.org/2000/svg";
+/// The Inkscape namespace, for `inkscape:label`.
+pub const INKSCAPE_NS: &str = "http://www.inkscape.org/namespaces/inkscape";
+
+/// The shape elements that become strokes.
+pub const SHAPE_TAGS: [&str; 7] = ["path", "polyline", "polygon", "line", "rect", "circle", "ellipse"];
+
+/// Containers whose content is never drawn by itself.
+const NON_RENDERING: [&str; 8] =
+    ["defs", "clipPath", "mask", "marker", "pattern", "symbol", "linearGradient", "radialGradient"];
+
+/// One shape element of the document.
+pub struct Shape<'a, 'i> {
+    /// The element.
+    pub node: Node<'a, 'i>,
+    /// Its tag.
+    pub tag: &'static str,
+    /// Index among the shape elements in document order.
+    pub index: usize,
+    /// Drawn as part of the picture (not inside `defs`, `clipPath`, `marker`, …).
+    pub drawable: bool,
+    /// The layer of its nearest layer-named ancestor `g`.
+    pub group_layer: Option<Layer>,
+}
+
+impl Shape<'_, '_> {
+    /// The element's own id.
+    #[must_use]
+    pub fn id(&self) -> Option<&str> {
+        self.node.attribute("id")
+    }
+
+    /// The element as a person would find it: `<path id="arm">` or its index.
+    #[must_use]
+    pub fn describe(&self) -> String {
+        match self.id() {
+            Some(id) => format!("<{} id=\"{id}\">", self.tag),
+            None => format!("<{}> (shape element #{}, no id)", self.tag, self.index),
+        }
+    }
+}
+
+/// What the first pass found.
+pub struct Scan<'a, 'i> {
+    /// Every shape element in document order.
+    pub shapes: Vec<Shape<'a, 'i>>,
+    /// `key` → index in `shapes`.
+    pub by_key: HashMap<String, usize>,
+    /// The document text with the ids added and `use` elements removed, for usvg.
+    pub text: String,
+    /// The `use` elements removed (their instances are not strokes).
+    pub removed_uses: usize,
+    /// The index in `shapes` of the element with `id="ground"`.
+    pub ground: Option<usize>,
+}
+
+/// Walks the document once, without recursion.
+pub fn scan<'a, 'i>(doc: &'a Document<'i>, text: &str, opts: &Options) -> Result<Scan<'a, 'i>, ImportError> {
+    let all_ids: HashSet<&str> = doc.descendants().filter_map(|n| n.attribute("id")).collect();
+    let mut prefix = String::from("md-shape-");
+    while all_ids.iter().any(|id| id.starts_with(prefix.as_str())) {
+        prefix.push('x');
+    }
+
+    let mut shapes = Vec::new();
+    let mut by_key = HashMap::new();
+    let mut edits: Vec<(Range<usize>, String)> = Vec::new();
+    let mut removed_uses = 0;
+    let mut ground = None;
+
+    // (node, depth, inside a non-rendering container, nearest group layer)
+    let mut stack = vec![(doc.root_element(), 1u32, false, None::<Layer>)];
+    while let Some((node, depth, hidden, layer)) = stack.pop() {
+        if depth > opts.max_svg_depth {
+            return Err(ImportError::Limit {
+                what: "SVG elements nested too deep".into(),
+                limit: u64::from(opts.max_svg_depth),
+            });
+        }
+        let is_svg = node.tag_name().namespace() == Some(SVG_NS);
+        let name = node.tag_name().name();
+        let mut hidden = hidden;
+        let mut layer = layer;
+        if is_svg {
+            if name == "use" {
+                edits.push((node.range(), String::new()));
+                removed_uses += 1;
+                continue;
+            }
+            if NON_RENDERING.contains(&name) {
+                hidden = true;
+            }
+            if name == "g" {
+                let label = node.attribute((INKSCAPE_NS, "label")).and_then(Layer::from_group_name);
+                let by_id = node.attribute("id").and_then(Layer::from_group_name);
+                if let Some(l) = label.or(by_id) {
+                    layer = Some(l);
+                }
+            }
+            if let Some(&tag) = SHAPE_TAGS.iter().find(|&&t| t == name) {
+                let index = shapes.len();
+                let key = match node.attribute_node("id") {
+                    Some(attr) if !by_key.contains_key(attr.value()) => attr.value().to_string(),
+                    Some(attr) => {
+                        let key = format!("{prefix}{index}");
+                        edits.push((attr.range_value(), key.clone()));
+                        key
+                    }
+                    None => {
+                        let key = format!("{prefix}{index}");
+                        let at = name_end(text, node.range().start);
+                        edits.push((at..at, format!(" id=\"{key}\"")));
+                        key
+                    }
+                };
+                if node.attribute("id") == Some("ground") && ground.is_none() {
+                    ground = Some(index);
+                }
+                by_key.insert(key, index);
+                shapes.push(Shape { node, tag, index, drawable: !hidden, group_layer: layer });
+            }
+        }
+        // Children pushed in reverse so that they pop in document order.
+        let children: Vec<_> = node.children().filter(Node::is_element).collect();
+        for child in children.into_iter().rev() {
+            stack.push((child, depth + 1, hidden, layer));
+        }
+    }
+    Ok(Scan { shapes, by_key, text: apply_edits(text, edits), removed_uses, ground })
+}
+
+/// The byte offset just after the tag name of the start tag at `lt` (the `<`).
+fn name_end(text: &str, lt: usize) -> usize {
+    let rest = &text.as_bytes()[lt + 1..];
+    let len =
+        rest.iter().position(|b| b.is_ascii_whitespace() || *b == b'/' || *b == b'>').unwrap_or(rest.len());
+    lt + 1 + len
+}
+
+/// Applies non-overlapping edits; an edit that overlaps an earlier one (only possible for
+/// elements produced by DTD entities, which share source text) is skipped.
+fn apply_edits(text: &str, mut edits: Vec<(Range<usize>, String)>) -> String {
+    edits.sort_by_key(|(r, _)| (r.start, r.end));
+    let mut out = String::with_capacity(text.len() + edits.len() * 24);
+    let mut pos = 0;
+    for (range, replacement) in edits {
+        if range.start < pos || range.end > text.len() {
+            continue;
+        }
+        out.push_str(&text[pos..range.start]);
+        out.push_str(&replacement);
+        pos = range.end;
+    }
+    out.push_str(&text[pos..]);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scan_text(text: &str) -> (Vec<(String, bool, Option<Layer>)>, String) {
+        let doc = Document::parse(text).unwrap();
+        let s = scan(&doc, text, &Options::default()).unwrap();
+        let key_of = |i: usize| s.by_key.iter().find(|(_, &v)| v == i).map(|(k, _)| k.clone()).unwrap();
+        let shapes = s.shapes.iter().map(|sh| (key_of(sh.index), sh.drawable, sh.group_layer)).collect();
+        (shapes, s.text)
+    }
+
+    #[test]
+    fn ids_added_and_duplicates_renamed() {
+        let svg = r##"<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0L1 1"/><path id="a" d=""/><path id="a"/><use href="#a"/></svg>"##;
+        let (shapes, text) = scan_text(svg);
+        let keys: Vec<_> = shapes.iter().map(|s| s.0.as_str()).collect();
+        assert_eq!(keys, vec!["md-shape-0", "a", "md-shape-2"]);
+        assert!(text.contains(r#"<path id="md-shape-0" d="M0 0L1 1"/>"#), "{text}");
+        assert!(text.contains(r#"<path id="md-shape-2"/>"#), "{text}");
+        assert!(!text.contains("<use"), "{text}");
+        Document::parse(&text).unwrap();
+    }
+
+    #[test]
+    fn layers_from_groups_and_hidden_containers() {
+        let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape">
+          <g inkscape:label="Annotations" id="layer9"><g id="x"><circle r="1"/></g></g>
+          <g id="MOTION"><line/></g><defs><rect/></defs></svg>"#;
+        let (shapes, _) = scan_text(svg);
+        assert_eq!(shapes[0].2, Some(Layer::Annotation));
+        assert_eq!(shapes[1].2, Some(Layer::Motion));
+        assert!(shapes[0].1 && shapes[1].1 && !shapes[2].1);
+    }
+
+    #[test]
+    fn prefix_avoids_existing_ids() {
+        let svg = r#"<svg xmlns="http://www.w3.org/2000/svg"><g id="md-shape-0"/><path/></svg>"#;
+        let (shapes, _) = scan_text(svg);
+        assert_eq!(shapes[0].0, "md-shape-x0");
+    }
+}

@@ -1,0 +1,10 @@
+//! `motion-doodles`: a sketched character and a motion doodle in, an animated skinned glTF out.
+//!
+//! The pipeline runs one way (`docs/formats.md` states the conventions):
+//! `doodle-import` turns files into a validated [`Sketch`](doodle_import::Sketch); this crate
+//! infers the rig, reads the doodle and synthesizes the motion; `doodle-export` writes glTF and
+//! previews. The `doodle` binary is thin glue over these.
+
+pub mod report;
+
+pub use doodle_import as import;

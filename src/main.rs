@@ -1,0 +1,95 @@
+//! `doodle`: the command-line glue over the motion-doodles libraries.
+
+use clap::{Parser, Subcommand};
+use motion_doodles::import::{self, FileError};
+use motion_doodles::report::{FileReport, InspectReport};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Exit status when the input cannot be used or a check fails.
+const EXIT_FAILURE: u8 = 1;
+/// Exit status for bad usage.
+const EXIT_USAGE: u8 = 2;
+
+#[derive(Parser)]
+#[command(name = "doodle", version, about = "Sketch a character and a motion doodle; get an animated glTF.")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Report what sketch files hold: format, strokes per layer, timing, ground, warnings.
+    Inspect {
+        /// Sketch files (.svg, .json, .ndjson).
+        #[arg(required = true)]
+        inputs: Vec<PathBuf>,
+        /// Print one JSON document on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// A failure with the code for `--json` output.
+struct Failure {
+    code: &'static str,
+    message: String,
+}
+
+impl From<FileError> for Failure {
+    fn from(e: FileError) -> Self {
+        Failure { code: e.error.code(), message: e.to_string() }
+    }
+}
+
+fn main() -> ExitCode {
+    let wants_json = std::env::args().any(|a| a == "--json");
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let usage = e.use_stderr();
+            if usage && wants_json {
+                print_json_error("usage", &e.kind().to_string());
+            }
+            let _ = e.print();
+            return ExitCode::from(if usage { EXIT_USAGE } else { 0 });
+        }
+    };
+    let (json, result) = match cli.command {
+        Command::Inspect { inputs, json } => (json, inspect(&inputs, json)),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            if json {
+                print_json_error(f.code, &f.message);
+            }
+            eprintln!("error: {}", f.message);
+            ExitCode::from(EXIT_FAILURE)
+        }
+    }
+}
+
+fn print_json_error(code: &str, message: &str) {
+    let doc = serde_json::json!({ "error": { "code": code, "message": message } });
+    println!("{doc}");
+}
+
+fn inspect(inputs: &[PathBuf], json: bool) -> Result<(), Failure> {
+    let opts = import::Options::default();
+    let mut files = Vec::with_capacity(inputs.len());
+    for path in inputs {
+        let sketch = import::from_file(path, &opts)?;
+        files.push(FileReport::new(&path.display().to_string(), &sketch));
+    }
+    if json {
+        let report = InspectReport { files };
+        println!("{}", serde_json::to_string_pretty(&report).expect("reports serialize"));
+    } else {
+        for f in &files {
+            print!("{}", f.to_text());
+        }
+    }
+    Ok(())
+}

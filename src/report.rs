@@ -1,0 +1,126 @@
+//! Reports the CLI prints: plain data with a stable JSON shape (`docs/formats.md` §5).
+
+use doodle_import::{Layer, Sketch};
+use serde::Serialize;
+
+/// Rounds for output: sub-micrometre noise in canvas px or ms helps nobody and makes output
+/// harder to diff.
+#[must_use]
+pub fn round3(x: f64) -> f64 {
+    (x * 1000.0).round() / 1000.0
+}
+
+/// `doodle inspect --json`.
+#[derive(Debug, Serialize)]
+pub struct InspectReport {
+    /// One entry per input file, in argument order.
+    pub files: Vec<FileReport>,
+}
+
+/// What one file holds.
+#[derive(Debug, Serialize)]
+pub struct FileReport {
+    /// The path as given.
+    pub path: String,
+    /// `svg`, `json` or `quickdraw`.
+    pub format: &'static str,
+    /// `[width, height]` in px, if known.
+    pub canvas: Option<[f64; 2]>,
+    /// The explicit ground line, if any.
+    pub ground_y: Option<f64>,
+    /// Every stroke in input order.
+    pub strokes: Vec<StrokeReport>,
+    /// Warnings from the import.
+    pub warnings: Vec<String>,
+}
+
+/// One stroke's summary.
+#[derive(Debug, Serialize)]
+pub struct StrokeReport {
+    /// Index in input order.
+    pub index: usize,
+    /// Layer name.
+    pub layer: &'static str,
+    /// Number of points.
+    pub points: usize,
+    /// Last time minus first time, ms.
+    pub duration_ms: f64,
+    /// `recorded`, `data-t`, `start-duration` or `synthetic`.
+    pub timing: &'static str,
+    /// `[min_x, min_y, max_x, max_y]`.
+    pub bbox: [f64; 4],
+}
+
+impl FileReport {
+    /// Summarizes an imported sketch.
+    #[must_use]
+    pub fn new(path: &str, sketch: &Sketch) -> Self {
+        let strokes = sketch
+            .strokes()
+            .iter()
+            .enumerate()
+            .map(|(index, s)| {
+                let (lo, hi) = s.bbox();
+                StrokeReport {
+                    index,
+                    layer: s.layer.as_str(),
+                    points: s.points().len(),
+                    duration_ms: round3(s.duration_ms()),
+                    timing: s.timing.as_str(),
+                    bbox: [lo.x, lo.y, hi.x, hi.y].map(round3),
+                }
+            })
+            .collect();
+        Self {
+            path: path.to_string(),
+            format: sketch.format().as_str(),
+            canvas: sketch.canvas().map(|c| [round3(c.x), round3(c.y)]),
+            ground_y: sketch.ground_y().map(round3),
+            strokes,
+            warnings: sketch.warnings().to_vec(),
+        }
+    }
+
+    /// The human-readable form.
+    #[must_use]
+    pub fn to_text(&self) -> String {
+        use std::fmt::Write;
+        let mut out = String::new();
+        let canvas =
+            self.canvas.map_or("no canvas size".to_string(), |c| format!("canvas {} x {}", c[0], c[1]));
+        let ground = self.ground_y.map_or("no ground line".to_string(), |g| format!("ground y {g}"));
+        let _ = writeln!(out, "{}: {}, {canvas}, {ground}", self.path, self.format);
+        let counts: Vec<String> = Layer::ALL
+            .iter()
+            .filter_map(|l| {
+                let n = self.strokes.iter().filter(|s| s.layer == l.as_str()).count();
+                (n > 0).then(|| format!("{l} {n}"))
+            })
+            .collect();
+        let _ = writeln!(out, "  {} strokes: {}", self.strokes.len(), counts.join(", "));
+        let _ = writeln!(
+            out,
+            "  {:>5}  {:<10} {:>7} {:>11}  {:<14} bbox",
+            "index", "layer", "points", "duration", "timing"
+        );
+        for s in &self.strokes {
+            let _ = writeln!(
+                out,
+                "  {:>5}  {:<10} {:>7} {:>8.1} ms  {:<14} [{:.1}, {:.1}, {:.1}, {:.1}]",
+                s.index,
+                s.layer,
+                s.points,
+                s.duration_ms,
+                s.timing,
+                s.bbox[0],
+                s.bbox[1],
+                s.bbox[2],
+                s.bbox[3]
+            );
+        }
+        for w in &self.warnings {
+            let _ = writeln!(out, "  warning: {w}");
+        }
+        out
+    }
+}
