@@ -93,7 +93,10 @@ fn collect_paths<'t>(group: &'t usvg::Group, scan: &Scan, found: &mut [Option<&'
         match node {
             usvg::Node::Group(g) => collect_paths(g, scan, found),
             usvg::Node::Path(p) => {
-                if let Some(&i) = scan.by_key.get(p.id()) {
+                let drawn = p.is_visible() && (p.fill().is_some() || p.stroke().is_some());
+                // The ground line counts even when it is invisible: it is a guide, not ink.
+                let wanted = |&&i: &&usize| drawn || scan.ground == Some(i);
+                if let Some(&i) = scan.by_key.get(p.id()).filter(wanted) {
                     if scan.shapes[i].drawable && found[i].is_none() {
                         found[i] = Some(p);
                     }

@@ -111,6 +111,7 @@ pub fn scan<'a, 'i>(doc: &'a Document<'i>, text: &str, opts: &Options) -> Result
             }
             if let Some(&tag) = SHAPE_TAGS.iter().find(|&&t| t == name) {
                 let index = shapes.len();
+                check_geometry_size(node, tag, index, opts)?;
                 let key = match node.attribute_node("id") {
                     Some(attr) if !by_key.contains_key(attr.value()) => attr.value().to_string(),
                     Some(attr) => {
@@ -139,6 +140,43 @@ pub fn scan<'a, 'i>(doc: &'a Document<'i>, text: &str, opts: &Options) -> Result
         }
     }
     Ok(Scan { shapes, by_key, text: apply_edits(text, edits), removed_uses, ground })
+}
+
+/// Refuses geometry that must flatten to more points than a stroke may have, before usvg
+/// spends time on it: every path segment takes at most 7 numbers and gives at least one point.
+fn check_geometry_size(node: Node, tag: &str, index: usize, opts: &Options) -> Result<(), ImportError> {
+    let (attr, numbers_per_point) = match tag {
+        "path" => ("d", 7),
+        "polyline" | "polygon" => ("points", 2),
+        _ => return Ok(()),
+    };
+    let Some(value) = node.attribute(attr) else { return Ok(()) };
+    let min_points = count_numbers(value) / numbers_per_point;
+    if min_points > opts.max_points_per_stroke {
+        let element = match node.attribute("id") {
+            Some(id) => format!("<{tag} id=\"{id}\">"),
+            None => format!("<{tag}> (shape element #{index}, no id)"),
+        };
+        return Err(ImportError::Limit {
+            what: format!("{element}: {attr} has at least {min_points} points"),
+            limit: opts.max_points_per_stroke as u64,
+        });
+    }
+    Ok(())
+}
+
+/// Counts runs of digits: a lower bound on the numbers in an SVG number list.
+fn count_numbers(text: &str) -> usize {
+    let mut count = 0;
+    let mut in_number = false;
+    for b in text.bytes() {
+        let digit = b.is_ascii_digit() || b == b'.';
+        if digit && !in_number {
+            count += 1;
+        }
+        in_number = digit;
+    }
+    count
 }
 
 /// The byte offset just after the tag name of the start tag at `lt` (the `<`).
