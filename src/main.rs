@@ -50,7 +50,9 @@ fn main() -> ExitCode {
         Err(e) => {
             let usage = e.use_stderr();
             if usage && wants_json {
-                print_json_error("usage", &e.kind().to_string());
+                let text = e.to_string();
+                let first = text.lines().next().unwrap_or_default();
+                print_json_error("usage", first.trim_start_matches("error: "));
             }
             let _ = e.print();
             return ExitCode::from(if usage { EXIT_USAGE } else { 0 });

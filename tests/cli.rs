@@ -1,0 +1,113 @@
+//! Black-box tests of the `doodle` binary on real files: exit codes, the one `error:` line,
+//! and the JSON shapes of `docs/formats.md` §5.
+
+use serde_json::Value;
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn samples() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/samples")
+}
+
+fn doodle(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_doodle")).args(args).output().expect("the binary runs")
+}
+
+fn stdout_json(out: &Output) -> Value {
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!("stdout is not one JSON document ({e}): {}", String::from_utf8_lossy(&out.stdout))
+    })
+}
+
+fn temp_file(name: &str, content: &[u8]) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("doodle-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, content).unwrap();
+    path
+}
+
+#[test]
+fn inspect_json_has_the_contract_shape() {
+    let svg = samples().join("walk-jump-flip.svg");
+    let json = samples().join("walk-jump-flip.json");
+    let out = doodle(&["inspect", svg.to_str().unwrap(), json.to_str().unwrap(), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc = stdout_json(&out);
+    let files = doc["files"].as_array().unwrap();
+    assert_eq!(files.len(), 2);
+    let f = &files[0];
+    let mut keys: Vec<&str> = f.as_object().unwrap().keys().map(String::as_str).collect();
+    keys.sort_unstable();
+    assert_eq!(keys, ["canvas", "format", "ground_y", "path", "strokes", "warnings"]);
+    assert_eq!(f["format"], "svg");
+    assert_eq!(f["canvas"], serde_json::json!([861.0, 800.0]));
+    assert_eq!(f["ground_y"], 439.02);
+    assert_eq!(files[1]["format"], "json");
+    let s0 = &f["strokes"][0];
+    let mut skeys: Vec<&str> = s0.as_object().unwrap().keys().map(String::as_str).collect();
+    skeys.sort_unstable();
+    assert_eq!(skeys, ["bbox", "duration_ms", "index", "layer", "points", "timing"]);
+    assert_eq!(s0["index"], 0);
+    assert_eq!(s0["layer"], "skeleton");
+    assert_eq!(s0["timing"], "data-t");
+    assert_eq!(s0["points"], 31);
+    assert_eq!(s0["bbox"].as_array().unwrap().len(), 4);
+    assert_eq!(f["strokes"][13]["layer"], "motion");
+    assert_eq!(files[1]["strokes"][13]["timing"], "recorded");
+}
+
+#[test]
+fn inspect_text_lists_layers_and_warnings() {
+    let svg = samples().join("inkscape-untimed.svg");
+    let out = doodle(&["inspect", svg.to_str().unwrap()]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("15 strokes: skeleton 7, annotation 6, background 1, motion 1"), "{text}");
+    assert!(text.contains("warning: 15 stroke(s) carry no timing"), "{text}");
+}
+
+#[test]
+fn bad_input_is_one_error_line_naming_the_file() {
+    let bad = temp_file("bad.json", br#"{"format": "motion-doodles.strokes", "version": 1, "strokes": [{"points": [[0, 0, "t"]]}]}"#);
+    let out = doodle(&["inspect", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert_eq!(
+        err.trim_end(),
+        format!("error: {}: strokes[0].points[0][2]: expected a number, found a string", bad.display())
+    );
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn missing_file_fails_the_whole_command() {
+    let good = samples().join("walk-jump-flip.json");
+    let out = doodle(&["inspect", good.to_str().unwrap(), "/nonexistent/x.svg", "--json"]);
+    assert_eq!(out.status.code(), Some(1));
+    let doc = stdout_json(&out);
+    assert_eq!(doc["error"]["code"], "io");
+    assert!(doc["error"]["message"].as_str().unwrap().starts_with("/nonexistent/x.svg: cannot read the file"));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.starts_with("error: /nonexistent/x.svg: "), "{err}");
+}
+
+#[test]
+fn unknown_format_says_what_is_accepted() {
+    let bad = temp_file("notes.txt", b"just some text");
+    let out = doodle(&["inspect", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains("accepted are SVG, a motion-doodles.strokes JSON log"), "{err}");
+}
+
+#[test]
+fn bad_usage_exits_2() {
+    assert_eq!(doodle(&["inspect"]).status.code(), Some(2));
+    assert_eq!(doodle(&["frobnicate"]).status.code(), Some(2));
+    let out = doodle(&["inspect", "--bogus", "--json"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(stdout_json(&out)["error"]["code"], "usage");
+    assert!(doodle(&["--help"]).status.success());
+}
