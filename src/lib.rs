@@ -5,6 +5,8 @@
 //! infers the rig, reads the doodle and synthesizes the motion; `doodle-export` writes glTF and
 //! previews. The `doodle` binary is thin glue over these.
 
+pub mod gen;
 pub mod report;
+pub mod rig;
 
 pub use doodle_import as import;

@@ -69,7 +69,10 @@ fn inspect_text_lists_layers_and_warnings() {
 
 #[test]
 fn bad_input_is_one_error_line_naming_the_file() {
-    let bad = temp_file("bad.json", br#"{"format": "motion-doodles.strokes", "version": 1, "strokes": [{"points": [[0, 0, "t"]]}]}"#);
+    let bad = temp_file(
+        "bad.json",
+        br#"{"format": "motion-doodles.strokes", "version": 1, "strokes": [{"points": [[0, 0, "t"]]}]}"#,
+    );
     let out = doodle(&["inspect", bad.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8(out.stderr).unwrap();
@@ -88,7 +91,10 @@ fn missing_file_fails_the_whole_command() {
     assert_eq!(out.status.code(), Some(1));
     let doc = stdout_json(&out);
     assert_eq!(doc["error"]["code"], "io");
-    assert!(doc["error"]["message"].as_str().unwrap().starts_with("/nonexistent/x.svg: cannot read the file"));
+    assert!(doc["error"]["message"]
+        .as_str()
+        .unwrap()
+        .starts_with("/nonexistent/x.svg: cannot read the file"));
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(err.starts_with("error: /nonexistent/x.svg: "), "{err}");
 }

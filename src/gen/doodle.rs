@@ -1,0 +1,322 @@
+//! Motion doodles drawn from action scripts, with the segments a reader should find.
+
+use super::hand::{Hand, Sample};
+use super::Rng;
+use glam::DVec2;
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+/// Where the peak of a step sits along its travel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StepStyle {
+    /// Peak in the middle.
+    Normal,
+    /// Peak early (below 0.35 of the way).
+    Tiptoe,
+    /// Peak late (beyond 0.65 of the way).
+    Stomp,
+}
+
+impl StepStyle {
+    /// The contract's name.
+    #[must_use]
+    pub fn as_str(self) -> &'static str {
+        match self {
+            StepStyle::Normal => "normal",
+            StepStyle::Tiptoe => "tiptoe",
+            StepStyle::Stomp => "stomp",
+        }
+    }
+}
+
+/// Which way a motion travels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Travel {
+    /// Canvas +x.
+    Forward,
+    /// Canvas −x.
+    Backward,
+    /// Up and down without travel.
+    InPlace,
+}
+
+impl Travel {
+    /// The contract's name.
+    #[must_use]
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Travel::Forward => "forward",
+            Travel::Backward => "backward",
+            Travel::InPlace => "in_place",
+        }
+    }
+
+    fn sign(self) -> f64 {
+        match self {
+            Travel::Forward => 1.0,
+            Travel::Backward => -1.0,
+            Travel::InPlace => 0.0,
+        }
+    }
+}
+
+/// One scripted action.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Action {
+    /// A low arc shorter than the longest step.
+    Step(StepStyle, Travel),
+    /// A high arc from both feet to both feet.
+    Jump(Travel),
+    /// A high arc from a walk.
+    Leap(Travel),
+    /// A jump with `rotations` loops; `front` means clockwise on screen.
+    Flip {
+        /// Front (clockwise on screen) or back flip.
+        front: bool,
+        /// Full loops.
+        rotations: u32,
+        /// Travel.
+        travel: Travel,
+    },
+    /// A low up-and-down without travel.
+    StompInPlace,
+    /// The pen still for a while.
+    Stand,
+}
+
+/// A segment the doodle reader should report.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expected {
+    /// `step`, `jump`, `leap`, `front_flip`, `back_flip`, `stomp_in_place` or `stand`.
+    pub kind: &'static str,
+    /// `normal`, `tiptoe` or `stomp`.
+    pub style: &'static str,
+    /// `forward`, `backward` or `in_place`.
+    pub direction: &'static str,
+    /// Loops of a flip.
+    pub rotations: u32,
+    /// Where it leaves the ground (none for a stand).
+    pub takeoff: Option<DVec2>,
+    /// Its highest point.
+    pub peak: Option<DVec2>,
+    /// Where it lands.
+    pub landing: Option<DVec2>,
+    /// Start and end time, ms.
+    pub span: (f64, f64),
+}
+
+/// The scale of a doodle.
+#[derive(Clone, Debug)]
+pub struct DoodleSpec {
+    /// Canvas x of the first point.
+    pub start_x: f64,
+    /// The ground's canvas y.
+    pub ground_y: f64,
+    /// The character's leg length, px: steps and jumps are sized from it.
+    pub leg: f64,
+    /// Multiplies every duration (2 = drawn twice as slowly).
+    pub slowness: f64,
+    /// Make landings overshoot and hook back, as hurried hands do.
+    pub overshoot: bool,
+}
+
+/// A generated doodle.
+#[derive(Clone, Debug)]
+pub struct Doodle {
+    /// Pen samples, one stroke.
+    pub samples: Vec<Sample>,
+    /// The segments in order.
+    pub expected: Vec<Expected>,
+}
+
+/// `0 → 1 → 0` with the peak at `f`.
+fn bump(u: f64, f: f64) -> f64 {
+    if u < f {
+        (FRAC_PI_2 * u / f).sin()
+    } else {
+        (FRAC_PI_2 * (u - f) / (1.0 - f)).cos()
+    }
+}
+
+/// Draws the script.
+pub fn doodle(actions: &[Action], spec: &DoodleSpec, hand: &Hand, rng: &mut Rng) -> Doodle {
+    let g = spec.ground_y;
+    let leg = spec.leg;
+    let mut x = spec.start_x;
+    let mut t = 0.0;
+    let mut samples: Vec<Sample> = Vec::new();
+    let mut expected = Vec::new();
+    let push = |samples: &mut Vec<Sample>, mut part: Vec<Sample>| {
+        if !samples.is_empty() && !part.is_empty() {
+            part.remove(0);
+        }
+        samples.extend(part);
+    };
+    for &action in actions {
+        let from = DVec2::new(x, g);
+        let t0 = t;
+        let (kind, style, dir, rotations): (&str, StepStyle, Travel, u32) = match action {
+            Action::Step(s, d) => ("step", s, d, 0),
+            Action::Jump(d) => ("jump", StepStyle::Normal, d, 0),
+            Action::Leap(d) => ("leap", StepStyle::Normal, d, 0),
+            Action::Flip { front, rotations, travel } => {
+                (if front { "front_flip" } else { "back_flip" }, StepStyle::Normal, travel, rotations)
+            }
+            Action::StompInPlace => ("stomp_in_place", StepStyle::Normal, Travel::InPlace, 0),
+            Action::Stand => ("stand", StepStyle::Normal, Travel::InPlace, 0),
+        };
+        if let Action::Stand = action {
+            let dur = rng.range(700.0, 1100.0) * spec.slowness;
+            push(&mut samples, hand.hold(from, t, dur, rng));
+            t += dur;
+            expected.push(Expected {
+                kind,
+                style: "normal",
+                direction: "in_place",
+                rotations: 0,
+                takeoff: None,
+                peak: None,
+                landing: None,
+                span: (t0, t),
+            });
+            continue;
+        }
+        let (len, height, peak_f, dur) = match action {
+            Action::Step(s, _) => {
+                let f = match s {
+                    StepStyle::Normal => rng.range(0.42, 0.58),
+                    StepStyle::Tiptoe => rng.range(0.12, 0.25),
+                    StepStyle::Stomp => rng.range(0.75, 0.88),
+                };
+                (leg * rng.range(0.45, 0.8), leg * rng.range(0.15, 0.32), f, rng.range(380.0, 560.0))
+            }
+            Action::Jump(Travel::InPlace) => {
+                (leg * 0.04, leg * rng.range(0.8, 1.3), 0.5, rng.range(600.0, 800.0))
+            }
+            Action::Jump(_) | Action::Leap(_) => (
+                leg * rng.range(1.3, 2.0),
+                leg * rng.range(0.8, 1.3),
+                rng.range(0.42, 0.58),
+                rng.range(700.0, 950.0),
+            ),
+            Action::StompInPlace => (leg * 0.03, leg * rng.range(0.2, 0.32), 0.5, rng.range(380.0, 500.0)),
+            Action::Flip { travel, rotations, .. } => {
+                let len = if travel == Travel::InPlace { leg * 0.05 } else { leg * rng.range(1.4, 2.0) };
+                (len, leg * rng.range(1.1, 1.5), 0.5, rng.range(900.0, 1200.0) + 500.0 * f64::from(rotations))
+            }
+            Action::Stand => unreachable!("handled above"),
+        };
+        let sign = if dir == Travel::InPlace { 1.0 } else { dir.sign() };
+        let dur = dur * spec.slowness;
+        let mut path: Vec<DVec2> = match action {
+            Action::Flip { front, rotations, .. } => {
+                // Loops are drawn forward-travelling and mirrored for backward travel, which
+                // turns their sense: draw the opposite sense before mirroring.
+                let clockwise = front == (sign > 0.0);
+                flip_path(
+                    from,
+                    len * sign.abs().max(1.0),
+                    height,
+                    leg * rng.range(0.25, 0.35),
+                    rotations,
+                    clockwise,
+                )
+            }
+            _ if dir == Travel::InPlace => {
+                // Up and back down, a hair apart so the pen visibly returns.
+                let n = 60;
+                (0..=n)
+                    .map(|k| {
+                        let u = k as f64 / n as f64;
+                        DVec2::new(x + len * u, g - height * bump(u, 0.5))
+                    })
+                    .collect()
+            }
+            _ => {
+                let n = 80;
+                (0..=n)
+                    .map(|k| {
+                        let u = k as f64 / n as f64;
+                        DVec2::new(x + len * u, g - height * bump(u, peak_f))
+                    })
+                    .collect()
+            }
+        };
+        if sign < 0.0 {
+            for p in &mut path {
+                p.x = 2.0 * x - p.x;
+            }
+        }
+        let landing = *path.last().expect("paths are not empty");
+        if spec.overshoot && dir != Travel::InPlace && rng.chance(0.5) {
+            // Overshoot past the landing and below the ground, then hook back up.
+            let back = DVec2::new(-sign * leg * 0.04, 0.0);
+            path.push(landing + DVec2::new(sign * leg * 0.03, leg * 0.04));
+            path.push(landing + back * 0.5 + DVec2::new(0.0, leg * 0.02));
+        }
+        let peak = path.iter().copied().fold(from, |a, b| if b.y < a.y { b } else { a });
+        let drawn = hand.draw_for(&path, t, dur, rng);
+        t = drawn.last().map_or(t, |s| s.1);
+        x = drawn.last().map_or(x, |s| s.0.x);
+        push(&mut samples, drawn);
+        expected.push(Expected {
+            kind,
+            style: style.as_str(),
+            direction: dir.as_str(),
+            rotations,
+            takeoff: Some(from),
+            peak: Some(peak),
+            landing: Some(landing),
+            span: (t0, t),
+        });
+        // A tiny pause at footfalls, as people make.
+        if rng.chance(0.3) {
+            let pause = rng.range(30.0, 120.0);
+            let at = samples.last().map_or(from, |s| s.0);
+            push(&mut samples, hand.hold(at, t, pause, rng));
+            t += pause;
+        }
+    }
+    Doodle { samples, expected }
+}
+
+/// A flip drawn travelling +x: rise to the loop, `rotations` full loops that creep forward
+/// like cursive, then descend to land.
+fn flip_path(from: DVec2, len: f64, height: f64, radius: f64, rotations: u32, clockwise: bool) -> Vec<DVec2> {
+    let centre = DVec2::new(from.x + len / 2.0, from.y - height + radius);
+    let landing = DVec2::new(from.x + len, from.y);
+    let creep = radius * 0.3;
+    // Screen angles (y down): increasing angle is clockwise on screen.
+    // Clockwise: enter at the left point moving up, leave at the right point moving down.
+    // Counterclockwise: enter at the right point moving up, leave at the bottom moving right.
+    let (enter, spin, extra) = if clockwise { (PI, 1.0, PI) } else { (0.0, -1.0, 1.5 * PI) };
+    let total = TAU * f64::from(rotations) + extra;
+    let on = |th: f64, turned: f64| {
+        let c = centre + DVec2::new(creep * (turned / TAU - f64::from(rotations) / 2.0), 0.0);
+        c + radius * DVec2::new(th.cos(), th.sin())
+    };
+    let mut path = Vec::new();
+    let entry = on(enter, 0.0);
+    let n = 40;
+    for k in 0..n {
+        let u = k as f64 / n as f64;
+        // Rise along a quarter ellipse from the take-off to the entry point.
+        path.push(DVec2::new(
+            from.x + (entry.x - from.x) * (u * FRAC_PI_2).sin(),
+            from.y + (entry.y - from.y) * (1.0 - (u * FRAC_PI_2).cos()),
+        ));
+    }
+    let steps = (total / 0.08).ceil() as usize;
+    for k in 0..=steps {
+        let turned = total * k as f64 / steps as f64;
+        path.push(on(enter + spin * turned, turned));
+    }
+    let exit = *path.last().expect("loop points");
+    for k in 1..=n {
+        let u = k as f64 / n as f64;
+        path.push(DVec2::new(
+            exit.x + (landing.x - exit.x) * (1.0 - (u * FRAC_PI_2).cos()),
+            exit.y + (landing.y - exit.y) * (u * FRAC_PI_2).sin(),
+        ));
+    }
+    path
+}

@@ -1,0 +1,152 @@
+//! The shipped example sketches, built from fixed seeds: hand-like characters (wobble, tremor,
+//! a bell-shaped pen speed at 120 Hz), decorations, a world layer and a motion doodle.
+//! `cargo run --example generate` writes them to `examples/`; a test checks they are current.
+
+use crate::gen::doodle::{doodle, Action, DoodleSpec, StepStyle, Travel};
+use crate::gen::figure::{figure, GenStroke, Placement, Pose, Proportions, Style};
+use crate::gen::hand::Hand;
+use crate::gen::write::{to_json, to_quickdraw, to_svg, GenSketch, SvgTiming};
+use crate::gen::Rng;
+use doodle_import::Layer;
+use glam::DVec2;
+
+struct Example {
+    seed: u64,
+    props: Proportions,
+    pose: Pose,
+    mirror: bool,
+    script: Vec<Action>,
+    world: Option<Layer>,
+    annotations: bool,
+    explicit_ground: bool,
+}
+
+fn build(ex: &Example) -> GenSketch {
+    let mut rng = Rng::new(ex.seed);
+    let hand = Hand::default();
+    let canvas = DVec2::new(1000.0, 600.0);
+    let leg = ex.props.leg();
+    let ground_y = 480.0;
+    let hip_y = ground_y - leg - ex.props.foot * 0.2;
+    let style = Style { outline_chance: 0.35, bumps: false, shuffle: true, annotations: ex.annotations };
+    let at = Placement { hip: DVec2::new(620.0, hip_y - 60.0), rotation: 0.0, mirror: ex.mirror };
+    let fig = figure(&ex.props, &ex.pose, &at, &style, &hand, &mut rng);
+    let mut strokes = fig.strokes;
+    let mut t = strokes.last().map_or(0.0, |s| s.samples.last().map_or(0.0, |p| p.1)) + 600.0;
+    if let Some(layer) = ex.world {
+        let path: Vec<DVec2> = match layer {
+            Layer::Water => (0..=48)
+                .map(|k| {
+                    let a = k as f64 / 48.0 * std::f64::consts::TAU;
+                    DVec2::new(820.0 + 70.0 * a.cos(), ground_y + 6.0 + 10.0 * a.sin())
+                })
+                .collect(),
+            _ => (0..=60)
+                .map(|k| {
+                    let x = 30.0 + k as f64 * 15.5;
+                    DVec2::new(x, ground_y + 40.0 - 25.0 * (x / 140.0).sin().abs())
+                })
+                .collect(),
+        };
+        let samples = Hand { speed: 600.0, ..Hand::default() }.draw(&path, t, &mut rng);
+        t = samples.last().map_or(t, |p| p.1) + 500.0;
+        let color = if layer == Layer::Water { "#3377cc" } else { "#88aa88" };
+        strokes.push(GenStroke { samples, layer, link: None, color, width: 1.5 });
+    }
+    if !ex.script.is_empty() {
+        let spec = DoodleSpec { start_x: 90.0, ground_y, leg, slowness: 1.0, overshoot: false };
+        let d = doodle(&ex.script, &spec, &hand, &mut rng);
+        let samples = d.samples.into_iter().map(|(p, dt)| (p, dt + t)).collect();
+        strokes.push(GenStroke { samples, layer: Layer::Motion, link: None, color: "#cc0000", width: 1.5 });
+    }
+    GenSketch { canvas, ground_y: ex.explicit_ground.then_some(ground_y), strokes }
+}
+
+/// Every example file: its name in `examples/` and its content.
+#[must_use]
+pub fn files() -> Vec<(&'static str, String)> {
+    use Action::*;
+    use StepStyle::*;
+    use Travel::*;
+    let mut files = Vec::new();
+    let walker = Example {
+        seed: 11,
+        props: Proportions::typical(90.0),
+        pose: Pose::sketchy(),
+        mirror: false,
+        script: vec![
+            Step(Normal, Forward),
+            Step(Normal, Forward),
+            Step(Tiptoe, Forward),
+            Stand,
+            Jump(Forward),
+            Stand,
+            Flip { front: true, rotations: 1, travel: Forward },
+            Step(Stomp, Backward),
+        ],
+        world: Some(Layer::Background),
+        annotations: true,
+        explicit_ground: true,
+    };
+    let sketch = build(&walker);
+    files.push(("walker.json", to_json(&sketch)));
+    files.push(("walker.svg", to_svg(&sketch, SvgTiming::DataT)));
+
+    let long_legs = Proportions { upper_leg: 80.0, lower_leg: 78.0, ..Proportions::typical(75.0) };
+    let leaper = Example {
+        seed: 23,
+        props: long_legs,
+        pose: Pose { upper_arm: 1.2, lower_arm: 2.0, ..Pose::sketchy() },
+        mirror: true,
+        script: vec![
+            Step(Normal, Forward),
+            Step(Normal, Forward),
+            Leap(Forward),
+            Step(Normal, Forward),
+            Stand,
+        ],
+        world: Some(Layer::Water),
+        annotations: true,
+        explicit_ground: false,
+    };
+    let sketch = build(&leaper);
+    files.push(("leaper.json", to_json(&sketch)));
+    files.push(("leaper.svg", to_svg(&sketch, SvgTiming::StartDuration)));
+
+    let big_head = Proportions { head_radius: 42.0, ..Proportions::typical(70.0) };
+    let flipper = Example {
+        seed: 5,
+        props: big_head,
+        pose: Pose::sketchy(),
+        mirror: false,
+        script: vec![
+            StompInPlace,
+            Jump(InPlace),
+            Stand,
+            Flip { front: false, rotations: 2, travel: Forward },
+            Stand,
+            Step(Normal, Backward),
+        ],
+        world: None,
+        annotations: false,
+        explicit_ground: false,
+    };
+    let sketch = build(&flipper);
+    files.push(("flipper.svg", to_svg(&sketch, SvgTiming::Untimed)));
+    // Quick, Draw! has no layers: 7 link strokes, then the doodle last (the order rule).
+    files.push(("flipper.quickdraw.ndjson", to_quickdraw(&sketch, "stick figure")));
+
+    let stick = Example {
+        seed: 99,
+        props: Proportions { upper_leg: 40.0, lower_leg: 38.0, ..Proportions::typical(85.0) },
+        pose: Pose::sketchy(),
+        mirror: false,
+        script: vec![],
+        world: None,
+        annotations: false,
+        explicit_ground: false,
+    };
+    let sketch = build(&stick);
+    files.push(("stick.quickdraw.ndjson", to_quickdraw(&sketch, "stick figure")));
+    files
+}

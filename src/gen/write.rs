@@ -1,0 +1,142 @@
+//! Writes generated sketches in the three input formats.
+
+use super::figure::GenStroke;
+use doodle_import::Layer;
+use glam::DVec2;
+use std::fmt::Write;
+
+/// A generated sketch ready to write.
+#[derive(Clone, Debug)]
+pub struct GenSketch {
+    /// Canvas size, px.
+    pub canvas: DVec2,
+    /// An explicit ground line.
+    pub ground_y: Option<f64>,
+    /// Strokes in order; times must not go back from one to the next.
+    pub strokes: Vec<GenStroke>,
+}
+
+/// How an SVG carries timing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SvgTiming {
+    /// `data-t` per vertex.
+    DataT,
+    /// `data-start` and `data-duration`.
+    StartDuration,
+    /// None: the importer makes up times.
+    Untimed,
+}
+
+fn r2(x: f64) -> f64 {
+    (x * 100.0).round() / 100.0
+}
+
+/// The JSON stroke log, one stroke per line.
+#[must_use]
+pub fn to_json(s: &GenSketch) -> String {
+    let mut out = String::new();
+    let _ = write!(
+        out,
+        "{{\"format\": \"motion-doodles.strokes\", \"version\": 1, \"canvas\": {{\"width\": {}, \"height\": {}}}",
+        s.canvas.x, s.canvas.y
+    );
+    if let Some(g) = s.ground_y {
+        let _ = write!(out, ", \"ground_y\": {}", r2(g));
+    }
+    out.push_str(", \"strokes\": [\n");
+    for (i, st) in s.strokes.iter().enumerate() {
+        let pts: Vec<String> =
+            st.samples.iter().map(|(p, t)| format!("[{}, {}, {}]", r2(p.x), r2(p.y), r2(*t))).collect();
+        let _ = writeln!(
+            out,
+            "  {{\"layer\": \"{}\", \"color\": \"{}\", \"width\": {}, \"points\": [{}]}}{}",
+            st.layer,
+            st.color,
+            st.width,
+            pts.join(", "),
+            if i + 1 < s.strokes.len() { "," } else { "" }
+        );
+    }
+    out.push_str("]}\n");
+    out
+}
+
+/// An SVG with one group per layer, one path per stroke.
+#[must_use]
+pub fn to_svg(s: &GenSketch, timing: SvgTiming) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\">",
+        w = s.canvas.x,
+        h = s.canvas.y
+    );
+    if let Some(g) = s.ground_y {
+        let _ = writeln!(
+            out,
+            "  <line id=\"ground\" x1=\"0\" y1=\"{g}\" x2=\"{w}\" y2=\"{g}\" stroke=\"#999\" stroke-width=\"1\"/>",
+            g = r2(g),
+            w = s.canvas.x
+        );
+    }
+    for layer in Layer::ALL {
+        let strokes: Vec<&GenStroke> = s.strokes.iter().filter(|st| st.layer == layer).collect();
+        if strokes.is_empty() {
+            continue;
+        }
+        let _ = writeln!(
+            out,
+            "  <g id=\"{layer}\" fill=\"none\" stroke-linecap=\"round\" stroke-linejoin=\"round\">"
+        );
+        for st in strokes {
+            let d: Vec<String> = st
+                .samples
+                .iter()
+                .enumerate()
+                .map(|(i, (p, _))| format!("{} {:.2} {:.2}", if i == 0 { "M" } else { "L" }, p.x, p.y))
+                .collect();
+            let time = match timing {
+                SvgTiming::DataT => {
+                    let ts: Vec<String> = st.samples.iter().map(|(_, t)| format!("{}", r2(*t))).collect();
+                    format!(" data-t=\"{}\"", ts.join(" "))
+                }
+                SvgTiming::StartDuration => {
+                    let (a, b) = (st.samples[0].1, st.samples[st.samples.len() - 1].1);
+                    format!(" data-start=\"{}\" data-duration=\"{}\"", r2(a), r2(b - a))
+                }
+                SvgTiming::Untimed => String::new(),
+            };
+            let _ = writeln!(
+                out,
+                "    <path d=\"{}\" stroke=\"{}\" stroke-width=\"{}\"{time}/>",
+                d.join(" "),
+                st.color,
+                st.width
+            );
+        }
+        out.push_str("  </g>\n");
+    }
+    out.push_str("</svg>\n");
+    out
+}
+
+/// One Quick, Draw! raw drawing as an `.ndjson` line. Quick, Draw! has no layers, so the
+/// strokes must already be in the order rule's order.
+#[must_use]
+pub fn to_quickdraw(s: &GenSketch, word: &str) -> String {
+    let t0 = s.strokes.first().and_then(|st| st.samples.first()).map_or(0.0, |p| p.1);
+    let strokes: Vec<String> = s
+        .strokes
+        .iter()
+        .map(|st| {
+            let xs: Vec<String> = st.samples.iter().map(|(p, _)| format!("{}", r2(p.x))).collect();
+            let ys: Vec<String> = st.samples.iter().map(|(p, _)| format!("{}", r2(p.y))).collect();
+            let ts: Vec<String> = st.samples.iter().map(|(_, t)| format!("{}", (t - t0).round())).collect();
+            format!("[[{}], [{}], [{}]]", xs.join(", "), ys.join(", "), ts.join(", "))
+        })
+        .collect();
+    format!(
+        "{{\"word\": \"{word}\", \"countrycode\": \"ZZ\", \"recognized\": true, \"drawing\": [{}]}}\n",
+        strokes.join(", ")
+    )
+}

@@ -1,0 +1,5 @@
+//! The character's rig: which sketched stroke is which link, and where the joints are.
+
+mod link;
+
+pub use link::LinkRole;

@@ -1,0 +1,56 @@
+//! The shipped examples: current with their generator, and importing with the layers and
+//! timing each was made with.
+
+use motion_doodles::import::{from_file, Format, Layer, Options, Timing};
+use std::path::PathBuf;
+
+fn examples_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples")
+}
+
+#[test]
+fn examples_are_current_with_the_generator() {
+    for (name, content) in motion_doodles::gen::examples::files() {
+        let on_disk = std::fs::read_to_string(examples_dir().join(name)).unwrap_or_default();
+        assert!(on_disk == content, "examples/{name} is stale: run `cargo run --example generate`");
+    }
+}
+
+#[test]
+fn examples_import_with_their_layers_and_timing() {
+    let cases: [(&str, Format, usize, Timing, Option<Layer>); 7] = [
+        ("walker.json", Format::Json, 14, Timing::Recorded, Some(Layer::Background)),
+        ("walker.svg", Format::Svg, 14, Timing::DataT, Some(Layer::Background)),
+        ("leaper.json", Format::Json, 14, Timing::Recorded, Some(Layer::Water)),
+        ("leaper.svg", Format::Svg, 14, Timing::StartDuration, Some(Layer::Water)),
+        ("flipper.svg", Format::Svg, 8, Timing::Synthetic, None),
+        ("flipper.quickdraw.ndjson", Format::QuickDraw, 8, Timing::Recorded, None),
+        ("stick.quickdraw.ndjson", Format::QuickDraw, 7, Timing::Recorded, None),
+    ];
+    for (name, format, n, timing, world) in cases {
+        let s = from_file(&examples_dir().join(name), &Options::default()).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(s.format(), format, "{name}");
+        assert_eq!(s.strokes().len(), n, "{name}");
+        assert_eq!(s.layer(Layer::Skeleton).count(), 7, "{name}");
+        assert!(s.strokes().iter().all(|st| st.timing == timing), "{name}");
+        if let Some(w) = world {
+            assert_eq!(s.layer(w).count(), 1, "{name}");
+        }
+        assert_eq!(s.layer(Layer::Motion).count(), usize::from(n > 7), "{name}");
+    }
+}
+
+#[test]
+fn twins_agree() {
+    let opts = Options::default();
+    let a = from_file(&examples_dir().join("walker.json"), &opts).unwrap();
+    let b = from_file(&examples_dir().join("walker.svg"), &opts).unwrap();
+    for (x, y) in a.strokes().iter().zip(b.strokes()) {
+        assert_eq!(x.points().len(), y.points().len());
+        assert!(x
+            .points()
+            .iter()
+            .zip(y.points())
+            .all(|(p, q)| p.pos.distance(q.pos) < 0.01 && (p.t - q.t).abs() < 0.01));
+    }
+}
