@@ -30,9 +30,7 @@ use std::path::Path;
 
 /// Reads a sketch from bytes, choosing the format by content.
 pub fn from_bytes(bytes: &[u8], opts: &Options) -> Result<Sketch, ImportError> {
-    if bytes.len() as u64 > opts.max_file_bytes {
-        return Err(ImportError::TooLarge { size: bytes.len() as u64, limit: opts.max_file_bytes });
-    }
+    check_size(bytes, opts)?;
     let body = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     let start = body.iter().position(|b| !b.is_ascii_whitespace());
     match start.map(|i| body[i]) {
@@ -44,6 +42,25 @@ pub fn from_bytes(bytes: &[u8], opts: &Options) -> Result<Sketch, ImportError> {
         Some(_) => Err(ImportError::UnknownFormat("the content is neither XML nor a JSON object".into())),
         None => Err(ImportError::UnknownFormat("the file is empty".into())),
     }
+}
+
+/// Reads bytes as SVG, whatever they look like (for fuzzing and callers that know the format).
+pub fn svg_from_bytes(bytes: &[u8], opts: &Options) -> Result<Sketch, ImportError> {
+    check_size(bytes, opts)?;
+    svg::parse(bytes, opts)
+}
+
+/// Reads bytes as a JSON stroke log or Quick, Draw! drawing, whatever they look like.
+pub fn json_from_bytes(bytes: &[u8], opts: &Options) -> Result<Sketch, ImportError> {
+    check_size(bytes, opts)?;
+    json::parse(bytes, opts)
+}
+
+fn check_size(bytes: &[u8], opts: &Options) -> Result<(), ImportError> {
+    if bytes.len() as u64 > opts.max_file_bytes {
+        return Err(ImportError::TooLarge { size: bytes.len() as u64, limit: opts.max_file_bytes });
+    }
+    Ok(())
 }
 
 /// Reads a sketch file, refusing files over the size limit before reading them.

@@ -219,7 +219,7 @@ impl Assembler<'_, '_, '_, '_> {
             });
         }
         budget.strokes(pending.len())?;
-        let sources: Vec<Source> = pending.iter().map(|p| self.source(p.shape)).collect();
+        let sources: Vec<Source> = pending.iter().map(|p| self.scan.shapes[p.shape].source()).collect();
         let explicit: Vec<Option<Layer>> = pending.iter().map(|p| p.explicit_layer).collect();
         let layers = layers::resolve(&explicit, &sources)?;
 
@@ -267,11 +267,6 @@ impl Assembler<'_, '_, '_, '_> {
             ));
         }
         Ok(Sketch::new(Format::Svg, Some(canvas), ground_y, strokes, warnings)?)
-    }
-
-    fn source(&self, shape: usize) -> Source {
-        let s = &self.scan.shapes[shape];
-        Source::SvgElement { tag: s.tag.to_string(), index: s.index, id: s.id().map(str::to_string) }
     }
 
     /// The mean y of the `id="ground"` element, weighted by length.

@@ -4,7 +4,7 @@
 
 use crate::error::ImportError;
 use crate::options::Options;
-use crate::sketch::Layer;
+use crate::sketch::{Layer, Source};
 use roxmltree::{Document, Node};
 use std::collections::{HashMap, HashSet};
 use std::ops::Range;
@@ -36,19 +36,16 @@ pub struct Shape<'a, 'i> {
 }
 
 impl Shape<'_, '_> {
-    /// The element's own id.
+    /// Where the element is, as strokes name it.
     #[must_use]
-    pub fn id(&self) -> Option<&str> {
-        self.node.attribute("id")
+    pub fn source(&self) -> Source {
+        source(self.tag, self.index, self.node)
     }
 
     /// The element as a person would find it: `<path id="arm">` or its index.
     #[must_use]
     pub fn describe(&self) -> String {
-        match self.id() {
-            Some(id) => format!("<{} id=\"{id}\">", self.tag),
-            None => format!("<{}> (shape element #{}, no id)", self.tag, self.index),
-        }
+        self.source().to_string()
     }
 }
 
@@ -153,16 +150,16 @@ fn check_geometry_size(node: Node, tag: &str, index: usize, opts: &Options) -> R
     let Some(value) = node.attribute(attr) else { return Ok(()) };
     let min_points = count_numbers(value) / numbers_per_point;
     if min_points > opts.max_points_per_stroke {
-        let element = match node.attribute("id") {
-            Some(id) => format!("<{tag} id=\"{id}\">"),
-            None => format!("<{tag}> (shape element #{index}, no id)"),
-        };
         return Err(ImportError::Limit {
-            what: format!("{element}: {attr} has at least {min_points} points"),
+            what: format!("{}: {attr} has at least {min_points} points", source(tag, index, node)),
             limit: opts.max_points_per_stroke as u64,
         });
     }
     Ok(())
+}
+
+fn source(tag: &str, index: usize, node: Node) -> Source {
+    Source::SvgElement { tag: tag.to_string(), index, id: node.attribute("id").map(str::to_string) }
 }
 
 /// Counts runs of digits: a lower bound on the numbers in an SVG number list.
