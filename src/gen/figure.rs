@@ -100,6 +100,29 @@ impl Pose {
         }
     }
 
+    /// A pose of the kind that breaks closest-link rules: the arm hanging down along the torso,
+    /// the hand at the head, the hand at the knee, or the knee raised to the hand.
+    #[must_use]
+    pub fn hard(rng: &mut Rng) -> Self {
+        let base = Self::random(rng);
+        match rng.below(4) {
+            // Arm hanging straight down beside the torso.
+            0 => Self { upper_arm: rng.range(-0.1, 0.15), lower_arm: rng.range(-0.15, 0.25), ..base },
+            // Hand to the face: upper arm forward and up, forearm folded back toward the head.
+            1 => Self { upper_arm: rng.range(1.9, 2.3), lower_arm: rng.range(3.9, 4.3), ..base },
+            // Hand on the knee.
+            2 => Self {
+                upper_arm: rng.range(0.3, 0.5),
+                lower_arm: rng.range(0.6, 0.9),
+                upper_leg: rng.range(0.9, 1.2),
+                lower_leg: rng.range(0.0, 0.3),
+                ..base
+            },
+            // Knee raised high, foot tucked under.
+            _ => Self { upper_leg: rng.range(1.3, 1.7), lower_leg: rng.range(0.2, 0.6), ..base },
+        }
+    }
+
     /// A random pose in which no two connected links are near parallel and the limbs stay
     /// clear of the head and torso.
     #[must_use]

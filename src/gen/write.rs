@@ -140,3 +140,28 @@ pub fn to_quickdraw(s: &GenSketch, word: &str) -> String {
         strokes.join(", ")
     )
 }
+
+/// The sketch as the importer would give it, without a file in between.
+#[must_use]
+pub fn to_sketch(s: &GenSketch) -> doodle_import::Sketch {
+    use doodle_import::{Color, Format, Point, Sketch, Source, Stroke, StrokeStyle, Timing};
+    let strokes = s
+        .strokes
+        .iter()
+        .enumerate()
+        .map(|(i, st)| {
+            let points = st.samples.iter().map(|&(p, t)| Point::new(p.x, p.y, t)).collect();
+            let style = StrokeStyle {
+                layer: st.layer,
+                color: Color::from_css(st.color).unwrap_or(Color::BLACK),
+                width: st.width,
+                closed: false,
+                filled: false,
+                timing: Timing::Recorded,
+            };
+            Stroke::new(points, vec![], style, Source::JsonStroke(i)).expect("generated strokes are valid")
+        })
+        .collect();
+    Sketch::new(Format::Json, Some(s.canvas), s.ground_y, strokes, vec![])
+        .expect("generated sketches are valid")
+}

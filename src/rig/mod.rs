@@ -1,5 +1,11 @@
 //! The character's rig: which sketched stroke is which link, and where the joints are.
 
+pub mod fit;
+pub mod infer;
+mod joint;
+pub mod label;
 mod link;
 
+pub use infer::{infer, Facing, Link, RigError, RigOptions, SketchRig};
+pub use joint::{Joint, Joints};
 pub use link::LinkRole;

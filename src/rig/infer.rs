@@ -1,0 +1,303 @@
+//! From seven sketched links to a labelled, jointed character (the paper's Figure 4, made
+//! robust by [`super::label`]).
+
+use super::fit::{fit, OrientedBox};
+use super::joint::{Joint, Joints};
+use super::label::{label, Labelling, Placed, Weights};
+use super::LinkRole;
+use doodle_import::{Layer, Sketch, SKELETON_STROKES};
+use glam::DVec2;
+
+/// Settings of rig inference.
+#[derive(Clone, Debug)]
+pub struct RigOptions {
+    /// Costs of the template match.
+    pub weights: Weights,
+    /// A runner-up labelling closer than this (in median link lengths) makes the sketch
+    /// ambiguous. Default: 0.05.
+    pub ambiguity_margin: f64,
+    /// Links whose ends are farther apart than this (in median link lengths) do not meet.
+    /// Default: 0.75.
+    pub max_joint_gap: f64,
+    /// Axes closer than this to parallel (degrees) meet at the midpoint of their nearest ends
+    /// instead of their intersection. Default: 20.
+    pub parallel_degrees: f64,
+    /// Waist position along the torso from the hip. Default: 0.3.
+    pub waist_fraction: f64,
+    /// Upper-back position along the torso from the hip. Default: 0.7.
+    pub upper_back_fraction: f64,
+    /// Ball of the foot along the foot from the ankle. Default: 0.65.
+    pub ball_fraction: f64,
+}
+
+impl Default for RigOptions {
+    fn default() -> Self {
+        Self {
+            weights: Weights::default(),
+            ambiguity_margin: 0.05,
+            max_joint_gap: 0.75,
+            parallel_degrees: 20.0,
+            waist_fraction: 0.3,
+            upper_back_fraction: 0.7,
+            ball_fraction: 0.65,
+        }
+    }
+}
+
+/// Which way the sketched character faces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Facing {
+    /// Toe toward canvas +x once the torso is upright.
+    Right,
+    /// Toe toward canvas −x: mirrored to face forward.
+    Left,
+}
+
+impl Facing {
+    /// The contract's name.
+    #[must_use]
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Facing::Right => "right",
+            Facing::Left => "left",
+        }
+    }
+}
+
+/// One labelled link.
+#[derive(Clone, Debug)]
+pub struct Link {
+    /// Its role.
+    pub role: LinkRole,
+    /// Index of its stroke in the sketch (input order).
+    pub stroke: usize,
+    /// Its fitted box.
+    pub fit: OrientedBox,
+    /// The box end nearer the torso (for the torso, the hip end).
+    pub proximal: DVec2,
+    /// The other end.
+    pub distal: DVec2,
+}
+
+/// The character as the sketch shows it.
+#[derive(Clone, Debug)]
+pub struct SketchRig {
+    /// The seven links in [`LinkRole::ALL`] order.
+    pub links: Vec<Link>,
+    /// Joint positions in input canvas px.
+    pub joints: Joints,
+    /// Which way it faces.
+    pub facing: Facing,
+    /// How the labelling scored.
+    pub labelling: Labelling,
+}
+
+impl SketchRig {
+    /// The link of a role.
+    #[must_use]
+    pub fn link(&self, role: LinkRole) -> &Link {
+        &self.links[role as usize]
+    }
+}
+
+/// Why a skeleton could not be understood.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RigError {
+    /// Not seven skeleton strokes.
+    #[error("the skeleton needs exactly {SKELETON_STROKES} strokes, one per link (head, torso, upper arm, lower arm, upper leg, lower leg, foot); found {0}")]
+    StrokeCount(usize),
+    /// A skeleton stroke is a dot.
+    #[error(
+        "skeleton stroke {stroke} is a dot ({length:.1} px long); draw each link as a line or an outline"
+    )]
+    Degenerate {
+        /// Input index.
+        stroke: usize,
+        /// Its length.
+        length: f64,
+    },
+    /// Two links that must meet do not.
+    #[error(
+        "the {child} (stroke {child_stroke}) and the {parent} (stroke {parent_stroke}) do not meet: \
+         their ends are {gap:.0} px apart; draw the links so that each touches the next"
+    )]
+    Disconnected {
+        /// The child role.
+        child: LinkRole,
+        /// Its stroke.
+        child_stroke: usize,
+        /// The parent role.
+        parent: LinkRole,
+        /// Its stroke.
+        parent_stroke: usize,
+        /// The gap in px.
+        gap: f64,
+    },
+    /// Two labellings explain the sketch almost equally well.
+    #[error(
+        "the skeleton is ambiguous: strokes {strokes} could be {first} or {second}; \
+         redraw so that each link touches only its neighbours (head and arm at the torso's top, \
+         leg at its bottom)"
+    )]
+    Ambiguous {
+        /// The strokes whose labels differ, as a list.
+        strokes: String,
+        /// Their labels in the best reading.
+        first: String,
+        /// Their labels in the runner-up.
+        second: String,
+    },
+}
+
+/// Where two links meet: their axes' intersection, unless the axes are near parallel or the
+/// intersection is far from the ends that meet; then the midpoint of those ends.
+fn meet_point(a: &OrientedBox, pa: DVec2, b: &OrientedBox, pb: DVec2, parallel_degrees: f64) -> DVec2 {
+    let mid = (pa + pb) / 2.0;
+    let cos = a.major.dot(b.major).abs().min(1.0);
+    if cos.acos().to_degrees() < parallel_degrees {
+        return mid;
+    }
+    // a.centre + s a.major = b.centre + u b.major
+    let d = b.centre - a.centre;
+    let den = a.major.perp_dot(b.major);
+    let s = d.perp_dot(b.major) / den;
+    let x = a.centre + a.major * s;
+    let reach = 0.35 * a.length().min(b.length()) + pa.distance(pb);
+    if x.is_finite() && x.distance(mid) <= reach {
+        x
+    } else {
+        mid
+    }
+}
+
+/// Infers the sketched character: fits, labels, joints and facing.
+pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> {
+    let strokes: Vec<(usize, Vec<DVec2>)> =
+        sketch.layer(Layer::Skeleton).map(|(i, s)| (i, s.points().iter().map(|p| p.pos).collect())).collect();
+    if strokes.len() != SKELETON_STROKES {
+        return Err(RigError::StrokeCount(strokes.len()));
+    }
+    let boxes: Vec<OrientedBox> = strokes.iter().map(|(_, pts)| fit(pts)).collect();
+    let median = {
+        let mut l: Vec<f64> = boxes.iter().map(OrientedBox::length).collect();
+        l.sort_by(f64::total_cmp);
+        l[3]
+    };
+    for (b, (i, _)) in boxes.iter().zip(&strokes) {
+        if b.length() < 0.05 * median.max(1e-9) || b.length() < 1.0 {
+            return Err(RigError::Degenerate { stroke: *i, length: b.length() });
+        }
+    }
+    let labelling = label(&boxes, &opts.weights);
+    let input = |k: usize| strokes[k].0;
+    let (gap, child, parent) = labelling.worst_joint;
+    if gap > opts.max_joint_gap {
+        let stroke_of = |r: LinkRole| input(labelling.links[r as usize].stroke);
+        return Err(RigError::Disconnected {
+            child,
+            child_stroke: stroke_of(child),
+            parent,
+            parent_stroke: stroke_of(parent),
+            gap: gap * median,
+        });
+    }
+    if let Some((other, cost)) = &labelling.runner_up {
+        if cost - labelling.cost < opts.ambiguity_margin {
+            let mut strokes_s = Vec::new();
+            let (mut first, mut second) = (Vec::new(), Vec::new());
+            let role_of =
+                |l: &[Placed; 7], k: usize| LinkRole::ALL[l.iter().position(|p| p.stroke == k).unwrap_or(0)];
+            for k in 0..7 {
+                let (a, b) = (role_of(&labelling.links, k), role_of(other, k));
+                if a != b {
+                    strokes_s.push(input(k).to_string());
+                    first.push(a.as_str());
+                    second.push(b.as_str());
+                }
+            }
+            return Err(RigError::Ambiguous {
+                strokes: strokes_s.join(", "),
+                first: first.join(", "),
+                second: second.join(", "),
+            });
+        }
+    }
+
+    let links: Vec<Link> = LinkRole::ALL
+        .iter()
+        .zip(labelling.links)
+        .map(|(&role, placed)| {
+            let fit = boxes[placed.stroke].clone();
+            let ends = fit.ends();
+            Link {
+                role,
+                stroke: input(placed.stroke),
+                proximal: ends[placed.proximal],
+                distal: ends[1 - placed.proximal],
+                fit,
+            }
+        })
+        .collect();
+    let l = |r: LinkRole| &links[r as usize];
+    let deg = opts.parallel_degrees;
+    let mut j = Joints::default();
+    let torso = l(LinkRole::Torso);
+    let torso_bottom = torso.proximal;
+    j[Joint::Neck] = neck(&l(LinkRole::Head).fit, torso, deg);
+    let ua = l(LinkRole::UpperArm);
+    j[Joint::Shoulder] =
+        meet_point(&ua.fit, ua.proximal, &torso.fit, nearest_on_axis(&torso.fit, ua.proximal), deg);
+    let la = l(LinkRole::LowerArm);
+    j[Joint::Elbow] = meet_point(&ua.fit, ua.distal, &la.fit, la.proximal, deg);
+    j[Joint::Wrist] = la.distal;
+    let ul = l(LinkRole::UpperLeg);
+    j[Joint::Hip] = meet_point(&ul.fit, ul.proximal, &torso.fit, torso_bottom, deg);
+    let ll = l(LinkRole::LowerLeg);
+    j[Joint::Knee] = meet_point(&ul.fit, ul.distal, &ll.fit, ll.proximal, deg);
+    let foot = l(LinkRole::Foot);
+    j[Joint::Ankle] = meet_point(&ll.fit, ll.distal, &foot.fit, foot.proximal, deg);
+    j[Joint::Toe] = foot.distal;
+    // The head top is across the head from the neck.
+    let head = &l(LinkRole::Head).fit;
+    let across = head.centre - j[Joint::Neck];
+    j[Joint::HeadTop] = head.centre + across.normalize_or(head.major) * extent_along(head, across);
+    j[Joint::Waist] = j[Joint::Hip].lerp(j[Joint::Neck], opts.waist_fraction);
+    j[Joint::UpperBack] = j[Joint::Hip].lerp(j[Joint::Neck], opts.upper_back_fraction);
+    j[Joint::Ball] = j[Joint::Ankle].lerp(j[Joint::Toe], opts.ball_fraction);
+
+    // Facing: the toe's side of the leg once the torso is turned upright.
+    let up = (j[Joint::Neck] - j[Joint::Hip]).normalize_or(DVec2::NEG_Y);
+    let toe = j[Joint::Toe] - j[Joint::Ankle];
+    let facing = if up.perp_dot(toe) >= 0.0 { Facing::Right } else { Facing::Left };
+    Ok(SketchRig { links, joints: j, facing, labelling })
+}
+
+/// The point of the torso axis nearest `p`, clamped to the torso's box.
+fn nearest_on_axis(b: &OrientedBox, p: DVec2) -> DVec2 {
+    let s = (p - b.centre).dot(b.major).clamp(-b.half_length, b.half_length);
+    b.centre + b.major * s
+}
+
+/// Half the extent of the box's samples along `dir` from its centre (the far side).
+fn extent_along(b: &OrientedBox, dir: DVec2) -> f64 {
+    let d = dir.normalize_or(b.major);
+    b.samples.iter().map(|p| (*p - b.centre).dot(d)).fold(0.0, f64::max)
+}
+
+/// The neck: where head and torso meet. A round head has no reliable axis, so the neck is
+/// between the torso's top and the nearest point of the head.
+fn neck(head: &OrientedBox, torso: &Link, deg: f64) -> DVec2 {
+    let top = torso.distal;
+    let nearest = head
+        .samples
+        .iter()
+        .copied()
+        .min_by(|a, b| a.distance_squared(top).total_cmp(&b.distance_squared(top)))
+        .unwrap_or(head.centre);
+    if head.roundness() > 0.6 {
+        return (top + nearest) / 2.0;
+    }
+    let [e0, e1] = head.ends();
+    let he = if e0.distance(top) < e1.distance(top) { e0 } else { e1 };
+    meet_point(head, he, &torso.fit, top, deg)
+}
