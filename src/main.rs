@@ -2,7 +2,8 @@
 
 use clap::{Parser, Subcommand};
 use motion_doodles::import::{self, FileError};
-use motion_doodles::report::{FileReport, InspectReport};
+use motion_doodles::report::{FileReport, InspectReport, RigReport};
+use motion_doodles::rig::{self, Binding, CharacterOptions, RigOptions};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -29,6 +30,36 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Infer the skeleton: which stroke is which link, the joints, the facing, and which link
+    /// each annotation is bound to.
+    Rig {
+        /// A sketch file.
+        input: PathBuf,
+        /// Print one JSON document on stdout.
+        #[arg(long)]
+        json: bool,
+        /// How annotations follow the skeleton.
+        #[arg(long, value_enum, default_value = "per-vertex")]
+        binding: BindingArg,
+    },
+}
+
+/// `--binding`.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum BindingArg {
+    /// Each annotation moves with its closest link.
+    Rigid,
+    /// Each vertex follows its closest bone, blended across joints.
+    PerVertex,
+}
+
+impl From<BindingArg> for Binding {
+    fn from(b: BindingArg) -> Self {
+        match b {
+            BindingArg::Rigid => Binding::Rigid,
+            BindingArg::PerVertex => Binding::PerVertex,
+        }
+    }
 }
 
 /// A failure with the code for `--json` output.
@@ -60,6 +91,7 @@ fn main() -> ExitCode {
     };
     let (json, result) = match cli.command {
         Command::Inspect { inputs, json } => (json, inspect(&inputs, json)),
+        Command::Rig { input, json, binding } => (json, rig_command(&input, json, binding.into())),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -92,6 +124,20 @@ fn inspect(inputs: &[PathBuf], json: bool) -> Result<(), Failure> {
         for f in &files {
             print!("{}", f.to_text());
         }
+    }
+    Ok(())
+}
+
+fn rig_command(input: &std::path::Path, json: bool, binding: Binding) -> Result<(), Failure> {
+    let sketch = import::from_file(input, &import::Options::default())?;
+    let rig = rig::infer(&sketch, &RigOptions::default())
+        .map_err(|e| Failure { code: "rig", message: format!("{}: {e}", input.display()) })?;
+    let character = rig::build(&sketch, &rig, &CharacterOptions { binding, ..CharacterOptions::default() });
+    let report = RigReport::new(&rig, &character);
+    if json {
+        println!("{}", serde_json::to_string_pretty(&report).expect("reports serialize"));
+    } else {
+        print!("{}", report.to_text(&input.display().to_string()));
     }
     Ok(())
 }

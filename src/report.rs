@@ -124,3 +124,80 @@ impl FileReport {
         out
     }
 }
+
+/// `doodle rig --json` (`docs/formats.md` §5).
+#[derive(Debug, Serialize)]
+pub struct RigReport {
+    /// `right` or `left`.
+    pub facing: &'static str,
+    /// The seven links: stroke index (input order) and label.
+    pub links: Vec<LinkReport>,
+    /// Every joint in input canvas px, in the contract's order.
+    pub joints: serde_json::Map<String, serde_json::Value>,
+    /// Each annotation stroke and the link it is bound to.
+    pub annotations: Vec<AnnotationReport>,
+}
+
+/// One labelled link.
+#[derive(Debug, Serialize)]
+pub struct LinkReport {
+    /// Stroke index in input order.
+    pub stroke: usize,
+    /// Its label.
+    pub label: &'static str,
+}
+
+/// One bound annotation.
+#[derive(Debug, Serialize)]
+pub struct AnnotationReport {
+    /// Stroke index in input order.
+    pub stroke: usize,
+    /// The link it is closest to.
+    pub link: &'static str,
+}
+
+impl RigReport {
+    /// Summarizes a rig and its character.
+    #[must_use]
+    pub fn new(rig: &crate::rig::SketchRig, character: &crate::rig::Character) -> Self {
+        use crate::rig::{Side, StrokeKind};
+        let mut links: Vec<LinkReport> =
+            rig.links.iter().map(|l| LinkReport { stroke: l.stroke, label: l.role.as_str() }).collect();
+        links.sort_by_key(|l| l.stroke);
+        let joints = rig
+            .joints
+            .iter()
+            .map(|(j, p)| (j.as_str().to_string(), serde_json::json!([round3(p.x), round3(p.y)])))
+            .collect();
+        let annotations = character
+            .strokes
+            .iter()
+            .filter(|s| s.side == Side::Near)
+            .filter_map(|s| match s.kind {
+                StrokeKind::Annotation(link) => {
+                    Some(AnnotationReport { stroke: s.stroke, link: link.as_str() })
+                }
+                StrokeKind::Link(_) => None,
+            })
+            .collect();
+        Self { facing: rig.facing.as_str(), links, joints, annotations }
+    }
+
+    /// The human-readable form.
+    #[must_use]
+    pub fn to_text(&self, path: &str) -> String {
+        use std::fmt::Write;
+        let mut out = String::new();
+        let _ = writeln!(out, "{path}: facing {}", self.facing);
+        for l in &self.links {
+            let _ = writeln!(out, "  stroke {:>3}: {}", l.stroke, l.label);
+        }
+        for (name, v) in &self.joints {
+            let _ = writeln!(out, "  {name:<10} {}, {}", v[0], v[1]);
+        }
+        for a in &self.annotations {
+            let _ = writeln!(out, "  annotation stroke {:>3} -> {}", a.stroke, a.link);
+        }
+        out
+    }
+}

@@ -117,3 +117,61 @@ fn bad_usage_exits_2() {
     assert_eq!(stdout_json(&out)["error"]["code"], "usage");
     assert!(doodle(&["--help"]).status.success());
 }
+
+#[test]
+fn rig_json_has_the_contract_shape() {
+    let f = samples().join("walk-jump-flip.svg");
+    let out = doodle(&["rig", f.to_str().unwrap(), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc = stdout_json(&out);
+    let mut keys: Vec<&str> = doc.as_object().unwrap().keys().map(String::as_str).collect();
+    keys.sort_unstable();
+    assert_eq!(keys, ["annotations", "facing", "joints", "links"]);
+    assert_eq!(doc["facing"], "right");
+    let links = doc["links"].as_array().unwrap();
+    assert_eq!(links.len(), 7);
+    let mut labels: Vec<&str> = links.iter().map(|l| l["label"].as_str().unwrap()).collect();
+    labels.sort_unstable();
+    assert_eq!(labels, ["foot", "head", "lower_arm", "lower_leg", "torso", "upper_arm", "upper_leg"]);
+    let joints = doc["joints"].as_object().unwrap();
+    let names: Vec<&str> = joints.keys().map(String::as_str).collect();
+    for want in [
+        "neck",
+        "shoulder",
+        "elbow",
+        "wrist",
+        "hip",
+        "knee",
+        "ankle",
+        "toe",
+        "head_top",
+        "waist",
+        "upper_back",
+        "ball",
+    ] {
+        assert!(names.contains(&want), "missing joint {want}");
+        assert_eq!(joints[want].as_array().unwrap().len(), 2);
+    }
+    let ann = doc["annotations"].as_array().unwrap();
+    assert_eq!(ann.len(), 5);
+    assert_eq!(ann[0]["stroke"], 7);
+    assert_eq!(ann[0]["link"], "head");
+}
+
+#[test]
+fn rig_failure_is_one_error_line() {
+    let six = temp_file(
+        "six.json",
+        br#"{"format": "motion-doodles.strokes", "version": 1, "strokes": [
+        {"points": [[0, 0, 0], [9, 9, 1]]}, {"points": [[0, 0, 2], [9, 9, 3]]}]}"#,
+    );
+    let out = doodle(&["rig", six.to_str().unwrap(), "--json"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(stdout_json(&out)["error"]["code"], "rig");
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.lines().count(), 1);
+    assert!(
+        err.starts_with(&format!("error: {}: the skeleton needs exactly 7 strokes", six.display())),
+        "{err}"
+    );
+}

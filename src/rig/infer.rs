@@ -135,17 +135,12 @@ pub enum RigError {
     },
     /// Two labellings explain the sketch almost equally well.
     #[error(
-        "the skeleton is ambiguous: strokes {strokes} could be {first} or {second}; \
-         redraw so that each link touches only its neighbours (head and arm at the torso's top, \
-         leg at its bottom)"
+        "the skeleton is ambiguous: {choices}; redraw so that each link touches only its \
+         neighbours (head and arm at the torso's top, leg at its bottom)"
     )]
     Ambiguous {
-        /// The strokes whose labels differ, as a list.
-        strokes: String,
-        /// Their labels in the best reading.
-        first: String,
-        /// Their labels in the runner-up.
-        second: String,
+        /// The strokes whose labels differ and the two labels of each, as prose.
+        choices: String,
     },
 }
 
@@ -203,23 +198,15 @@ pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> 
     }
     if let Some((other, cost)) = &labelling.runner_up {
         if cost - labelling.cost < opts.ambiguity_margin {
-            let mut strokes_s = Vec::new();
-            let (mut first, mut second) = (Vec::new(), Vec::new());
             let role_of =
                 |l: &[Placed; 7], k: usize| LinkRole::ALL[l.iter().position(|p| p.stroke == k).unwrap_or(0)];
-            for k in 0..7 {
-                let (a, b) = (role_of(&labelling.links, k), role_of(other, k));
-                if a != b {
-                    strokes_s.push(input(k).to_string());
-                    first.push(a.as_str());
-                    second.push(b.as_str());
-                }
-            }
-            return Err(RigError::Ambiguous {
-                strokes: strokes_s.join(", "),
-                first: first.join(", "),
-                second: second.join(", "),
-            });
+            let choices: Vec<String> = (0..7)
+                .filter_map(|k| {
+                    let (a, b) = (role_of(&labelling.links, k), role_of(other, k));
+                    (a != b).then(|| format!("stroke {} could be the {a} or the {b}", input(k)))
+                })
+                .collect();
+            return Err(RigError::Ambiguous { choices: choices.join(", ") });
         }
     }
 

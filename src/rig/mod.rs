@@ -1,11 +1,15 @@
 //! The character's rig: which sketched stroke is which link, and where the joints are.
 
+pub mod character;
 pub mod fit;
 pub mod infer;
 mod joint;
 pub mod label;
 mod link;
+pub mod skeleton;
 
+pub use character::{build, Binding, Character, CharacterOptions, SkinnedStroke, StrokeKind};
 pub use infer::{infer, Facing, Link, RigError, RigOptions, SketchRig};
 pub use joint::{Joint, Joints};
 pub use link::LinkRole;
+pub use skeleton::{NodeId, Part, Pose, Side, Skeleton};

@@ -1,0 +1,519 @@
+//! The character in its reference pose: all bones vertical (head and torso up, arms and legs
+//! down), feet flat and pointing forward, standing on the ground; every sketched link and
+//! annotation re-expressed in its bone's frame and skinned to the skeleton; and the mass of
+//! each link, so that the centre of mass of any pose is known.
+
+use super::fit::{fit, OrientedBox};
+use super::infer::{Facing, SketchRig};
+use super::joint::Joint;
+use super::skeleton::{Node, NodeId, Part, Pose, Side, Skeleton};
+use super::LinkRole;
+use doodle_import::{Color, Layer, Sketch};
+use glam::{DAffine2, DVec2};
+
+/// How annotations follow the skeleton.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Binding {
+    /// Each annotation moves rigidly with its closest link.
+    Rigid,
+    /// Each vertex follows its closest bone, blended across joints, so a sleeve that crosses
+    /// the elbow bends with it.
+    PerVertex,
+}
+
+/// Settings for building the character.
+#[derive(Clone, Debug)]
+pub struct CharacterOptions {
+    /// Annotation binding. Default: per-vertex.
+    pub binding: Binding,
+    /// Half-width of the blend across a joint, as a fraction of the torso length.
+    /// Default: 0.08.
+    pub blend: f64,
+    /// Thinnest a link drawn as a single line counts for its mass, as a fraction of its
+    /// length. Default: 0.12.
+    pub min_thickness: f64,
+    /// Where the head pivots, as a fraction of the head from the neck. Default: 0.1.
+    pub head_pivot: f64,
+}
+
+impl Default for CharacterOptions {
+    fn default() -> Self {
+        Self { binding: Binding::PerVertex, blend: 0.08, min_thickness: 0.12, head_pivot: 0.1 }
+    }
+}
+
+/// Up to two skinning influences: (node index, weight), weights summing to one.
+pub type Influences = [(usize, f64); 2];
+
+/// What a skinned stroke is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StrokeKind {
+    /// A sketched link.
+    Link(LinkRole),
+    /// An annotation, with the link it is closest to.
+    Annotation(LinkRole),
+}
+
+/// A stroke bound to the skeleton.
+#[derive(Clone, Debug)]
+pub struct SkinnedStroke {
+    /// Input index in the sketch.
+    pub stroke: usize,
+    /// Link or annotation.
+    pub kind: StrokeKind,
+    /// Near (drawn) or far (duplicated) side.
+    pub side: Side,
+    /// Vertex positions in the reference pose, character frame.
+    pub rest: Vec<DVec2>,
+    /// Per vertex skinning influences.
+    pub weights: Vec<Influences>,
+    /// Ink colour.
+    pub color: Color,
+    /// Pen width, px.
+    pub width: f64,
+    /// Closed outline.
+    pub closed: bool,
+    /// Filled shape.
+    pub filled: bool,
+}
+
+/// A piece of mass riding on one node.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MassPiece {
+    /// The link it belongs to.
+    pub role: LinkRole,
+    /// Its side.
+    pub side: Side,
+    /// Node index.
+    pub node: usize,
+    /// Its centre in the reference pose.
+    pub rest: DVec2,
+    /// Its mass (area, px²).
+    pub mass: f64,
+}
+
+/// The rigged character.
+#[derive(Clone, Debug)]
+pub struct Character {
+    /// The skeleton in the reference pose.
+    pub skeleton: Skeleton,
+    /// Links and annotations, near side first, then the far copies of the limbs.
+    pub strokes: Vec<SkinnedStroke>,
+    /// Mass pieces of every link, both sides.
+    pub masses: Vec<MassPiece>,
+    /// How it was sketched.
+    pub facing: Facing,
+    /// Upper plus lower leg, px.
+    pub leg_length: f64,
+    /// Hip to neck, px.
+    pub torso_length: f64,
+    /// Sole to head top in the reference pose, px.
+    pub height: f64,
+}
+
+/// A bone frame: origin, unit axis, unit normal (the axis turned counterclockwise).
+#[derive(Clone, Copy, Debug)]
+struct Frame {
+    origin: DVec2,
+    axis: DVec2,
+}
+
+impl Frame {
+    fn new(from: DVec2, to: DVec2, fallback: DVec2) -> Self {
+        Self { origin: from, axis: (to - from).normalize_or(fallback) }
+    }
+    fn local(&self, p: DVec2) -> DVec2 {
+        let d = p - self.origin;
+        DVec2::new(d.dot(self.axis), d.dot(self.axis.perp()))
+    }
+    fn global(&self, l: DVec2) -> DVec2 {
+        self.origin + self.axis * l.x + self.axis.perp() * l.y
+    }
+}
+
+/// Canvas px (y down) to the sketch's character frame (y up), mirrored for a left-facing
+/// sketch. This is the one place the canvas convention is turned into the character's.
+#[must_use]
+pub fn canvas_to_character(facing: Facing) -> DAffine2 {
+    let mx = if facing == Facing::Left { -1.0 } else { 1.0 };
+    DAffine2::from_cols_array(&[mx, 0.0, 0.0, -1.0, 0.0, 0.0])
+}
+
+/// The link a point is nearest, with the mean distance of `points` to each link's stroke.
+fn closest_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
+    let mut best = (f64::INFINITY, LinkRole::Torso);
+    for link in &rig.links {
+        let d =
+            points.iter().map(|&p| link.fit.distance_to_stroke(p)).sum::<f64>() / points.len().max(1) as f64;
+        if d < best.0 {
+            best = (d, link.role);
+        }
+    }
+    best.1
+}
+
+/// Area and centroid of a drawn outline: the closed polygon's when the stroke closes on
+/// itself, else its box with a minimum thickness.
+fn area_and_centre(b: &OrientedBox, min_thickness: f64) -> (f64, DVec2) {
+    let s = &b.samples;
+    let closes = s.len() > 3 && s[0].distance(s[s.len() - 1]) < 0.3 * b.length();
+    if closes {
+        let (mut a2, mut c) = (0.0, DVec2::ZERO);
+        for i in 0..s.len() {
+            let (p, q) = (s[i], s[(i + 1) % s.len()]);
+            let cross = p.perp_dot(q);
+            a2 += cross;
+            c += (p + q) * cross;
+        }
+        let area = a2.abs() / 2.0;
+        if area > 0.2 * b.area() && area > 0.0 {
+            return (area, c / (3.0 * a2));
+        }
+    }
+    let width = (2.0 * b.half_width).max(min_thickness * b.length());
+    (b.length() * width, b.centre)
+}
+
+/// Builds the character from the inferred rig.
+#[must_use]
+pub fn build(sketch: &Sketch, rig: &SketchRig, opts: &CharacterOptions) -> Character {
+    let to_c = canvas_to_character(rig.facing);
+    let jw = rig.joints.map(|p| to_c.transform_point2(p));
+    let j = |x: Joint| jw[x];
+    let torso_len = j(Joint::Hip).distance(j(Joint::Neck)).max(1e-6);
+    let head_len = j(Joint::Neck).distance(j(Joint::HeadTop));
+    let ua = j(Joint::Shoulder).distance(j(Joint::Elbow));
+    let la = j(Joint::Elbow).distance(j(Joint::Wrist));
+    let ul = j(Joint::Hip).distance(j(Joint::Knee));
+    let ll = j(Joint::Knee).distance(j(Joint::Ankle));
+    let foot = j(Joint::Ankle).distance(j(Joint::Toe));
+    let waist_f = j(Joint::Hip).distance(j(Joint::Waist)) / torso_len;
+    let back_f = j(Joint::Hip).distance(j(Joint::UpperBack)) / torso_len;
+    let ball_f = if foot > 0.0 { j(Joint::Ankle).distance(j(Joint::Ball)) / foot } else { 0.65 };
+
+    // Sketch frames and reference frames per link (hip at the origin for now).
+    let sketch_frame = |role: LinkRole| -> Frame {
+        let (a, b, fallback) = match role {
+            LinkRole::Head => (Joint::Neck, Joint::HeadTop, DVec2::Y),
+            LinkRole::Torso => (Joint::Hip, Joint::Neck, DVec2::Y),
+            LinkRole::UpperArm => (Joint::Shoulder, Joint::Elbow, DVec2::NEG_Y),
+            LinkRole::LowerArm => (Joint::Elbow, Joint::Wrist, DVec2::NEG_Y),
+            LinkRole::UpperLeg => (Joint::Hip, Joint::Knee, DVec2::NEG_Y),
+            LinkRole::LowerLeg => (Joint::Knee, Joint::Ankle, DVec2::NEG_Y),
+            LinkRole::Foot => (Joint::Ankle, Joint::Toe, DVec2::X),
+        };
+        Frame::new(j(a), j(b), fallback)
+    };
+    let torso_frame = sketch_frame(LinkRole::Torso);
+    let shoulder_local = torso_frame.local(j(Joint::Shoulder));
+    let up = DVec2::Y;
+    let down = DVec2::NEG_Y;
+    let ref_torso = Frame { origin: DVec2::ZERO, axis: up };
+    let shoulder = ref_torso.global(shoulder_local);
+    let neck = up * torso_len;
+    let elbow = shoulder + down * ua;
+    let wrist = elbow + down * la;
+    let knee = down * ul;
+    let ankle = knee + down * ll;
+    let toe = ankle + DVec2::X * foot;
+    let ref_frame = |role: LinkRole| -> Frame {
+        match role {
+            LinkRole::Head => Frame { origin: neck, axis: up },
+            LinkRole::Torso => ref_torso,
+            LinkRole::UpperArm => Frame { origin: shoulder, axis: down },
+            LinkRole::LowerArm => Frame { origin: elbow, axis: down },
+            LinkRole::UpperLeg => Frame { origin: DVec2::ZERO, axis: down },
+            LinkRole::LowerLeg => Frame { origin: knee, axis: down },
+            LinkRole::Foot => Frame { origin: ankle, axis: DVec2::X },
+        }
+    };
+    let to_ref = |role: LinkRole, p: DVec2| ref_frame(role).global(sketch_frame(role).local(p));
+
+    // Skeleton nodes, hip at the origin; lifted onto the ground below.
+    let mut nodes: Vec<Node> = Vec::with_capacity(22);
+    let add = |id: NodeId, parent: Option<NodeId>, rest: DVec2, nodes: &mut Vec<Node>| {
+        let parent = parent.map(|p| nodes.iter().position(|n| n.id == p).expect("parents come first"));
+        nodes.push(Node { id, parent, rest });
+    };
+    use Part::*;
+    let t = NodeId::trunk;
+    add(t(Hips), None, DVec2::ZERO, &mut nodes);
+    add(t(Spine), Some(t(Hips)), up * waist_f * torso_len, &mut nodes);
+    add(t(Chest), Some(t(Spine)), up * back_f * torso_len, &mut nodes);
+    add(t(Neck), Some(t(Chest)), neck, &mut nodes);
+    add(t(Head), Some(t(Neck)), neck + up * opts.head_pivot * head_len, &mut nodes);
+    add(t(HeadEnd), Some(t(Head)), neck + up * head_len, &mut nodes);
+    for side in [Side::Near, Side::Far] {
+        let l = |p| NodeId::limb(p, side);
+        add(l(UpperArm), Some(t(Chest)), shoulder, &mut nodes);
+        add(l(LowerArm), Some(l(UpperArm)), elbow, &mut nodes);
+        add(l(Hand), Some(l(LowerArm)), wrist, &mut nodes);
+        add(l(UpperLeg), Some(t(Hips)), DVec2::ZERO, &mut nodes);
+        add(l(LowerLeg), Some(l(UpperLeg)), knee, &mut nodes);
+        add(l(Foot), Some(l(LowerLeg)), ankle, &mut nodes);
+        add(l(Toes), Some(l(Foot)), ankle + DVec2::X * ball_f * foot, &mut nodes);
+        add(l(ToesEnd), Some(l(Toes)), toe, &mut nodes);
+    }
+    let mut skeleton = Skeleton { nodes };
+    let idx = |s: &Skeleton, id: NodeId| s.index(id);
+    let blend = opts.blend * torso_len;
+
+    // Which nodes a link's vertices ride on, by their reference position.
+    let link_weights = |s: &Skeleton, role: LinkRole, side: Side, p: DVec2| -> Influences {
+        let n = |part| idx(s, NodeId::limb(part, side));
+        let between = |lo: usize, hi: usize, split: f64, x: f64| -> Influences {
+            let w = ((x - split) / (2.0 * blend) + 0.5).clamp(0.0, 1.0);
+            [(lo, 1.0 - w), (hi, w)]
+        };
+        match role {
+            LinkRole::Head => [(idx(s, t(Head)), 1.0), (0, 0.0)],
+            LinkRole::Torso => {
+                let (h, sp, c) = (idx(s, t(Hips)), idx(s, t(Spine)), idx(s, t(Chest)));
+                let (yw, yb) = (waist_f * torso_len, back_f * torso_len);
+                if p.y < (yw + yb) / 2.0 {
+                    between(h, sp, yw, p.y)
+                } else {
+                    between(sp, c, yb, p.y)
+                }
+            }
+            LinkRole::UpperArm => [(n(UpperArm), 1.0), (0, 0.0)],
+            LinkRole::LowerArm => [(n(LowerArm), 1.0), (0, 0.0)],
+            LinkRole::UpperLeg => [(n(UpperLeg), 1.0), (0, 0.0)],
+            LinkRole::LowerLeg => [(n(LowerLeg), 1.0), (0, 0.0)],
+            LinkRole::Foot => between(n(Foot), n(Toes), ankle.x + ball_f * foot, p.x),
+        }
+    };
+
+    let mut strokes = Vec::new();
+    let limb = |r: LinkRole| {
+        matches!(
+            r,
+            LinkRole::UpperArm
+                | LinkRole::LowerArm
+                | LinkRole::UpperLeg
+                | LinkRole::LowerLeg
+                | LinkRole::Foot
+        )
+    };
+    for link in &rig.links {
+        let s = &sketch.strokes()[link.stroke];
+        let rest: Vec<DVec2> =
+            s.points().iter().map(|p| to_ref(link.role, to_c.transform_point2(p.pos))).collect();
+        let weights = rest.iter().map(|&p| link_weights(&skeleton, link.role, Side::Near, p)).collect();
+        strokes.push(SkinnedStroke {
+            stroke: link.stroke,
+            kind: StrokeKind::Link(link.role),
+            side: Side::Near,
+            rest,
+            weights,
+            color: s.color,
+            width: s.width,
+            closed: s.closed,
+            filled: s.filled,
+        });
+    }
+    // Annotations: rigid ones ride on their closest link; per-vertex ones follow the link
+    // each vertex is closest to, blended over `blend` px of the stroke where that changes.
+    for (i, s) in sketch.layer(Layer::Annotation) {
+        let pts: Vec<DVec2> = s.points().iter().map(|p| p.pos).collect();
+        let closest = closest_link(&pts, rig);
+        let roles: Vec<(LinkRole, LinkRole, f64)> = match opts.binding {
+            Binding::Rigid => vec![(closest, closest, 0.0); pts.len()],
+            Binding::PerVertex => blend_roles(&pts, rig, blend),
+        };
+        let main_node = |role: LinkRole, r: DVec2| {
+            let w = link_weights(&skeleton, role, Side::Near, r);
+            if w[0].1 >= w[1].1 {
+                w[0].0
+            } else {
+                w[1].0
+            }
+        };
+        let (rest, mut weights): (Vec<DVec2>, Vec<Influences>) = pts
+            .iter()
+            .zip(&roles)
+            .map(|(&p, &(a, b, wb))| {
+                let pc = to_c.transform_point2(p);
+                let (ra, rb) = (to_ref(a, pc), to_ref(b, pc));
+                let r = ra.lerp(rb, wb);
+                let (na, nb) = (main_node(a, r), main_node(b, r));
+                let w = if na == nb { [(na, 1.0), (0, 0.0)] } else { [(na, 1.0 - wb), (nb, wb)] };
+                (r, w)
+            })
+            .unzip();
+        if opts.binding == Binding::Rigid {
+            // One node for the whole stroke: the one most of its vertices ride on.
+            let mut counts = vec![0.0; skeleton.nodes.len()];
+            for w in &weights {
+                for &(n, x) in w {
+                    counts[n] += x;
+                }
+            }
+            let top = (0..counts.len()).max_by(|&a, &b| counts[a].total_cmp(&counts[b])).unwrap_or(0);
+            weights = vec![[(top, 1.0), (0, 0.0)]; rest.len()];
+        }
+        strokes.push(SkinnedStroke {
+            stroke: i,
+            kind: StrokeKind::Annotation(closest),
+            side: Side::Near,
+            rest,
+            weights,
+            color: s.color,
+            width: s.width,
+            closed: s.closed,
+            filled: s.filled,
+        });
+    }
+
+    // Stand on the ground: the lowest rest point at y = 0.
+    let lowest = strokes.iter().flat_map(|s| s.rest.iter().map(|p| p.y)).fold(ankle.y, f64::min).min(toe.y);
+    let lift = DVec2::new(0.0, -lowest);
+    for n in &mut skeleton.nodes {
+        n.rest += lift;
+    }
+    for s in &mut strokes {
+        for p in &mut s.rest {
+            *p += lift;
+        }
+    }
+
+    // The far side: copies of the limbs and of what rides only on them.
+    let far_of = |s: &Skeleton, n: usize| -> usize {
+        let id = s.nodes[n].id;
+        match id.side {
+            Some(Side::Near) => idx(s, NodeId::limb(id.part, Side::Far)),
+            _ => n,
+        }
+    };
+    let far: Vec<SkinnedStroke> = strokes
+        .iter()
+        .filter(|s| {
+            let on_limb = s
+                .weights
+                .iter()
+                .all(|w| w.iter().all(|&(n, x)| x == 0.0 || skeleton.nodes[n].id.side.is_some()));
+            match s.kind {
+                StrokeKind::Link(r) => limb(r),
+                StrokeKind::Annotation(_) => on_limb,
+            }
+        })
+        .map(|s| SkinnedStroke {
+            side: Side::Far,
+            weights: s.weights.iter().map(|w| w.map(|(n, x)| (far_of(&skeleton, n), x))).collect(),
+            ..s.clone()
+        })
+        .collect();
+    strokes.extend(far);
+
+    // Masses: per link from its outline's area, split over the nodes it rides on.
+    let mut masses = Vec::new();
+    for link in &rig.links {
+        let (area, centre) = area_and_centre(&fit_in_character(link, sketch, &to_c), opts.min_thickness);
+        let c = to_ref(link.role, centre) + lift;
+        let sides: &[Side] = if limb(link.role) { &[Side::Near, Side::Far] } else { &[Side::Near] };
+        for &side in sides {
+            let pieces: Vec<(usize, DVec2, f64)> = match link.role {
+                LinkRole::Torso => {
+                    // Along the torso in three pieces by length, keeping the centroid's offset.
+                    let off = c.x;
+                    let cuts = [0.0, waist_f, back_f, 1.0];
+                    let nodes = [t(Hips), t(Spine), t(Chest)];
+                    (0..3)
+                        .map(|k| {
+                            let mid = (cuts[k] + cuts[k + 1]) / 2.0 * torso_len;
+                            (idx(&skeleton, nodes[k]), DVec2::new(off, mid) + lift, cuts[k + 1] - cuts[k])
+                        })
+                        .collect()
+                }
+                _ => {
+                    let w = link_weights(&skeleton, link.role, side, c - lift);
+                    w.iter().filter(|x| x.1 > 0.0).map(|&(n, x)| (n, c, x)).collect()
+                }
+            };
+            for (node, rest, share) in pieces {
+                masses.push(MassPiece { role: link.role, side, node, rest, mass: area * share });
+            }
+        }
+    }
+    let head_top = skeleton.nodes[idx(&skeleton, t(HeadEnd))].rest.y;
+    let highest = strokes.iter().flat_map(|s| s.rest.iter().map(|p| p.y)).fold(head_top, f64::max);
+    Character {
+        skeleton,
+        strokes,
+        masses,
+        facing: rig.facing,
+        leg_length: ul + ll,
+        torso_length: torso_len,
+        height: highest,
+    }
+}
+
+/// A link's box refitted in the character frame (mirroring changes nothing but the sign of
+/// the centroid's x).
+fn fit_in_character(link: &super::infer::Link, sketch: &Sketch, to_c: &DAffine2) -> OrientedBox {
+    let pts: Vec<DVec2> =
+        sketch.strokes()[link.stroke].points().iter().map(|p| to_c.transform_point2(p.pos)).collect();
+    fit(&pts)
+}
+
+/// For each vertex of an annotation: the link before and after the nearest change of closest
+/// link along the stroke, and how far (0..1) it has blended into the second, over `blend` px
+/// of arc length either side of the change.
+fn blend_roles(pts: &[DVec2], rig: &SketchRig, blend: f64) -> Vec<(LinkRole, LinkRole, f64)> {
+    let own: Vec<LinkRole> = pts.iter().map(|&p| closest_link(&[p], rig)).collect();
+    let mut arc = Vec::with_capacity(pts.len());
+    let mut acc = 0.0;
+    for (k, p) in pts.iter().enumerate() {
+        if k > 0 {
+            acc += p.distance(pts[k - 1]);
+        }
+        arc.push(acc);
+    }
+    let changes: Vec<(f64, LinkRole, LinkRole)> = (1..pts.len())
+        .filter(|&k| own[k] != own[k - 1])
+        .map(|k| ((arc[k] + arc[k - 1]) / 2.0, own[k - 1], own[k]))
+        .collect();
+    (0..pts.len())
+        .map(|k| {
+            let near = changes.iter().min_by(|a, b| (a.0 - arc[k]).abs().total_cmp(&(b.0 - arc[k]).abs()));
+            match near {
+                Some(&(at, a, b)) if (arc[k] - at).abs() < blend && blend > 0.0 => {
+                    (a, b, (0.5 + 0.5 * (arc[k] - at) / blend).clamp(0.0, 1.0))
+                }
+                _ => (own[k], own[k], 0.0),
+            }
+        })
+        .collect()
+}
+
+impl Character {
+    /// Total mass.
+    #[must_use]
+    pub fn mass(&self) -> f64 {
+        self.masses.iter().map(|m| m.mass).sum()
+    }
+
+    /// The centre of mass in a pose.
+    #[must_use]
+    pub fn centre_of_mass(&self, pose: &Pose) -> DVec2 {
+        let skin = self.skeleton.skinning(pose);
+        let total = self.mass().max(1e-12);
+        self.masses.iter().map(|m| skin[m.node].transform_point2(m.rest) * m.mass).sum::<DVec2>() / total
+    }
+
+    /// Every stroke's vertices in a pose (linear blend skinning).
+    #[must_use]
+    pub fn posed_strokes(&self, pose: &Pose) -> Vec<Vec<DVec2>> {
+        let skin = self.skeleton.skinning(pose);
+        self.strokes
+            .iter()
+            .map(|s| {
+                s.rest
+                    .iter()
+                    .zip(&s.weights)
+                    .map(|(&p, w)| w.iter().map(|&(n, x)| skin[n].transform_point2(p) * x).sum())
+                    .collect()
+            })
+            .collect()
+    }
+}

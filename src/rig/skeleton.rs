@@ -1,0 +1,235 @@
+//! The articulated skeleton in the reference pose: one node per joint, named as the glTF
+//! contract names them (`docs/formats.md` §6), with a 2D forward kinematics in the sagittal
+//! plane.
+//!
+//! Convention (stated once): the character frame is 2D, x forward, y up, in canvas px, with
+//! the ground at y = 0 and the hips above the origin. Rest frames are all axis-aligned, so a
+//! node's rest transform is a translation.
+
+use glam::{DAffine2, DVec2};
+use std::fmt;
+
+/// The side of a limb.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Side {
+    /// The drawn side, toward the viewer: suffix `.R`.
+    Near,
+    /// The duplicated far side: suffix `.L`.
+    Far,
+}
+
+impl Side {
+    /// `.R` or `.L`.
+    #[must_use]
+    pub fn suffix(self) -> &'static str {
+        match self {
+            Side::Near => ".R",
+            Side::Far => ".L",
+        }
+    }
+}
+
+/// A body part with a node.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Part {
+    /// Root, at the hip joint.
+    Hips,
+    /// At the waist.
+    Spine,
+    /// At the upper back.
+    Chest,
+    /// At the neck joint.
+    Neck,
+    /// The head's pivot, a little above the neck.
+    Head,
+    /// The head top (a leaf).
+    HeadEnd,
+    /// At the shoulder.
+    UpperArm,
+    /// At the elbow.
+    LowerArm,
+    /// At the wrist (a leaf).
+    Hand,
+    /// At the hip joint.
+    UpperLeg,
+    /// At the knee.
+    LowerLeg,
+    /// At the ankle.
+    Foot,
+    /// At the ball of the foot.
+    Toes,
+    /// At the toe tip (a leaf).
+    ToesEnd,
+}
+
+impl Part {
+    /// Whether the part comes in a near and a far copy.
+    #[must_use]
+    pub fn is_limb(self) -> bool {
+        matches!(
+            self,
+            Part::UpperArm
+                | Part::LowerArm
+                | Part::Hand
+                | Part::UpperLeg
+                | Part::LowerLeg
+                | Part::Foot
+                | Part::Toes
+                | Part::ToesEnd
+        )
+    }
+
+    fn base_name(self) -> &'static str {
+        match self {
+            Part::Hips => "hips",
+            Part::Spine => "spine",
+            Part::Chest => "chest",
+            Part::Neck => "neck",
+            Part::Head => "head",
+            Part::HeadEnd => "head_end",
+            Part::UpperArm => "upper_arm",
+            Part::LowerArm => "lower_arm",
+            Part::Hand => "hand",
+            Part::UpperLeg => "upper_leg",
+            Part::LowerLeg => "lower_leg",
+            Part::Foot => "foot",
+            Part::Toes => "toes",
+            Part::ToesEnd => "toes_end",
+        }
+    }
+}
+
+/// A node of the skeleton.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct NodeId {
+    /// Which part.
+    pub part: Part,
+    /// Which side, for limbs.
+    pub side: Option<Side>,
+}
+
+impl NodeId {
+    /// A trunk node.
+    #[must_use]
+    pub const fn trunk(part: Part) -> Self {
+        Self { part, side: None }
+    }
+
+    /// A limb node.
+    #[must_use]
+    pub const fn limb(part: Part, side: Side) -> Self {
+        Self { part, side: Some(side) }
+    }
+}
+
+impl fmt::Display for NodeId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.part.base_name())?;
+        if let Some(s) = self.side {
+            f.write_str(s.suffix())?;
+        }
+        Ok(())
+    }
+}
+
+/// One node: its parent and its rest position.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Node {
+    /// Its id.
+    pub id: NodeId,
+    /// Index of its parent in [`Skeleton::nodes`]; none for the root.
+    pub parent: Option<usize>,
+    /// Rest position in the character frame.
+    pub rest: DVec2,
+}
+
+/// The skeleton: nodes ordered so that every parent comes before its children.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Skeleton {
+    /// All 22 nodes.
+    pub nodes: Vec<Node>,
+}
+
+/// A pose: the root's position and every node's rotation (radians, counterclockwise in the
+/// character frame) relative to its rest orientation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pose {
+    /// Where the root (hips) is.
+    pub root: DVec2,
+    /// Per node, in [`Skeleton::nodes`] order.
+    pub angles: Vec<f64>,
+}
+
+impl Skeleton {
+    /// Index of a node.
+    #[must_use]
+    pub fn index(&self, id: NodeId) -> usize {
+        self.nodes.iter().position(|n| n.id == id).expect("every skeleton has all 22 nodes")
+    }
+
+    /// The rest pose.
+    #[must_use]
+    pub fn rest_pose(&self) -> Pose {
+        Pose { root: self.nodes[0].rest, angles: vec![0.0; self.nodes.len()] }
+    }
+
+    /// World transforms of every node in `pose`, by forward kinematics: rotation about the
+    /// node, offsets fixed, so bone lengths never change.
+    #[must_use]
+    pub fn world(&self, pose: &Pose) -> Vec<DAffine2> {
+        let mut out: Vec<DAffine2> = Vec::with_capacity(self.nodes.len());
+        for (i, n) in self.nodes.iter().enumerate() {
+            let local = DAffine2::from_angle(pose.angles[i]);
+            let m = match n.parent {
+                None => DAffine2::from_translation(pose.root) * local,
+                Some(p) => out[p] * DAffine2::from_translation(n.rest - self.nodes[p].rest) * local,
+            };
+            out.push(m);
+        }
+        out
+    }
+
+    /// Skinning matrices: world transform times the inverse rest transform.
+    #[must_use]
+    pub fn skinning(&self, pose: &Pose) -> Vec<DAffine2> {
+        self.world(pose)
+            .into_iter()
+            .zip(&self.nodes)
+            .map(|(m, n)| m * DAffine2::from_translation(-n.rest))
+            .collect()
+    }
+
+    /// The index of the node a bone segment runs to from `i` (its chain child), if any.
+    #[must_use]
+    pub fn chain_child(&self, i: usize) -> Option<usize> {
+        let id = self.nodes[i].id;
+        let next = match id.part {
+            Part::Hips => Part::Spine,
+            Part::Spine => Part::Chest,
+            Part::Chest => Part::Neck,
+            Part::Neck => Part::Head,
+            Part::Head => Part::HeadEnd,
+            Part::UpperArm => Part::LowerArm,
+            Part::LowerArm => Part::Hand,
+            Part::UpperLeg => Part::LowerLeg,
+            Part::LowerLeg => Part::Foot,
+            Part::Foot => Part::Toes,
+            Part::Toes => Part::ToesEnd,
+            Part::HeadEnd | Part::Hand | Part::ToesEnd => return None,
+        };
+        let child = NodeId { part: next, side: id.side };
+        self.nodes.iter().position(|n| n.id == child)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_follow_the_contract() {
+        assert_eq!(NodeId::limb(Part::UpperArm, Side::Near).to_string(), "upper_arm.R");
+        assert_eq!(NodeId::limb(Part::ToesEnd, Side::Far).to_string(), "toes_end.L");
+        assert_eq!(NodeId::trunk(Part::HeadEnd).to_string(), "head_end");
+    }
+}
