@@ -6,6 +6,7 @@
 //! previews. The `doodle` binary is thin glue over these.
 
 mod approx;
+pub mod doodle;
 pub mod gen;
 pub mod report;
 pub mod rig;

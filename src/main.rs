@@ -1,8 +1,9 @@
 //! `doodle`: the command-line glue over the motion-doodles libraries.
 
 use clap::{Parser, Subcommand};
+use motion_doodles::doodle::{self, Thresholds};
 use motion_doodles::import::{self, FileError};
-use motion_doodles::report::{FileReport, InspectReport, RigReport};
+use motion_doodles::report::{FileReport, InspectReport, MotionReport, RigReport};
 use motion_doodles::rig::{self, Binding, CharacterOptions, RigOptions};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -42,6 +43,57 @@ enum Command {
         #[arg(long, value_enum, default_value = "per-vertex")]
         binding: BindingArg,
     },
+    /// Read the motion doodle: steps, tip-toes, stomps, jumps, leaps, flips and stands, with
+    /// their times and take-off, peak and landing points.
+    Motion {
+        /// A sketch file.
+        input: PathBuf,
+        /// Print one JSON document on stdout.
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        thresholds: ThresholdArgs,
+    },
+}
+
+/// The doodle thresholds of `docs/formats.md` §4, as fractions of the leg length.
+#[derive(clap::Args, Clone)]
+struct ThresholdArgs {
+    /// Walk height: arcs lower than this are steps.
+    #[arg(long, default_value_t = 0.5)]
+    walk_height: f64,
+    /// Longest step: longer low arcs are jumps.
+    #[arg(long, default_value_t = 1.0)]
+    max_step: f64,
+    /// Stand: the pen moving less than this…
+    #[arg(long, default_value_t = 0.05)]
+    stand_radius: f64,
+    /// …for this many ms.
+    #[arg(long, default_value_t = 500.0)]
+    stand_ms: f64,
+    /// Steps peaking before this fraction of their travel are tip-toes.
+    #[arg(long, default_value_t = 0.35)]
+    tiptoe_below: f64,
+    /// Steps peaking after this fraction are stomps.
+    #[arg(long, default_value_t = 0.65)]
+    stomp_above: f64,
+    /// Arcs travelling less than this times their height are in place.
+    #[arg(long, default_value_t = 0.15)]
+    in_place_ratio: f64,
+}
+
+impl From<ThresholdArgs> for Thresholds {
+    fn from(a: ThresholdArgs) -> Self {
+        Thresholds {
+            walk_height: a.walk_height,
+            max_step: a.max_step,
+            stand_radius: a.stand_radius,
+            stand_ms: a.stand_ms,
+            tiptoe_below: a.tiptoe_below,
+            stomp_above: a.stomp_above,
+            in_place_ratio: a.in_place_ratio,
+        }
+    }
 }
 
 /// `--binding`.
@@ -92,6 +144,9 @@ fn main() -> ExitCode {
     let (json, result) = match cli.command {
         Command::Inspect { inputs, json } => (json, inspect(&inputs, json)),
         Command::Rig { input, json, binding } => (json, rig_command(&input, json, binding.into())),
+        Command::Motion { input, json, thresholds } => {
+            (json, motion_command(&input, json, &thresholds.into()))
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -134,6 +189,25 @@ fn rig_command(input: &std::path::Path, json: bool, binding: Binding) -> Result<
         .map_err(|e| Failure { code: "rig", message: format!("{}: {e}", input.display()) })?;
     let character = rig::build(&sketch, &rig, &CharacterOptions { binding, ..CharacterOptions::default() });
     let report = RigReport::new(&rig, &character);
+    if json {
+        println!("{}", serde_json::to_string_pretty(&report).expect("reports serialize"));
+    } else {
+        print!("{}", report.to_text(&input.display().to_string()));
+    }
+    Ok(())
+}
+
+fn motion_command(input: &std::path::Path, json: bool, thresholds: &Thresholds) -> Result<(), Failure> {
+    let sketch = import::from_file(input, &import::Options::default())?;
+    let rig = rig::infer(&sketch, &RigOptions::default())
+        .map_err(|e| Failure { code: "rig", message: format!("{}: {e}", input.display()) })?;
+    let character = rig::build(&sketch, &rig, &CharacterOptions::default());
+    let path = doodle::pen_path(&sketch);
+    let lowest =
+        rig.links.iter().flat_map(|l| l.fit.samples.iter().map(|p| p.y)).fold(f64::NEG_INFINITY, f64::max);
+    let ground = doodle::ground_y(&sketch, &path, lowest);
+    let read = doodle::read(&path, thresholds.params(character.leg_length, ground));
+    let report = MotionReport::new(&read);
     if json {
         println!("{}", serde_json::to_string_pretty(&report).expect("reports serialize"));
     } else {

@@ -201,3 +201,103 @@ impl RigReport {
         out
     }
 }
+
+/// `doodle motion --json` (`docs/formats.md` §5).
+#[derive(Debug, Serialize)]
+pub struct MotionReport {
+    /// The ground's canvas y.
+    pub ground_y: f64,
+    /// Canvas y of the walk-height line.
+    pub walk_height_y: f64,
+    /// Longest step, px.
+    pub max_step: f64,
+    /// The segments in time order.
+    pub segments: Vec<SegmentReport>,
+}
+
+/// One segment.
+#[derive(Debug, Serialize)]
+pub struct SegmentReport {
+    /// Kind.
+    pub kind: &'static str,
+    /// Style.
+    pub style: &'static str,
+    /// Direction.
+    pub direction: &'static str,
+    /// Loops of a flip.
+    pub rotations: u32,
+    /// Start, ms.
+    pub start_ms: f64,
+    /// End, ms.
+    pub end_ms: f64,
+    /// Take-off point (absent for stands).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub takeoff: Option<[f64; 2]>,
+    /// Peak point (absent for stands).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak: Option<[f64; 2]>,
+    /// Landing point (absent for stands).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub landing: Option<[f64; 2]>,
+    /// Present and true when the drawn peak was too low for an airborne motion and was raised.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub raised: bool,
+}
+
+impl MotionReport {
+    /// Summarizes a read doodle.
+    #[must_use]
+    pub fn new(d: &crate::doodle::Doodle) -> Self {
+        let pt = |p: Option<glam::DVec2>| p.map(|p| [round3(p.x), round3(p.y)]);
+        Self {
+            ground_y: round3(d.params.ground_y),
+            walk_height_y: round3(d.params.ground_y - d.params.h_walk),
+            max_step: round3(d.params.max_step),
+            segments: d
+                .segments
+                .iter()
+                .map(|s| SegmentReport {
+                    kind: s.kind.as_str(),
+                    style: s.style.as_str(),
+                    direction: s.direction.as_str(),
+                    rotations: s.rotations,
+                    start_ms: round3(s.start_ms),
+                    end_ms: round3(s.end_ms),
+                    takeoff: pt(s.takeoff),
+                    peak: pt(s.peak),
+                    landing: pt(s.landing),
+                    raised: s.raised,
+                })
+                .collect(),
+        }
+    }
+
+    /// The human-readable form.
+    #[must_use]
+    pub fn to_text(&self, path: &str) -> String {
+        use std::fmt::Write;
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
+            "{path}: ground y {}, walk height y {}, longest step {} px",
+            self.ground_y, self.walk_height_y, self.max_step
+        );
+        for s in &self.segments {
+            let what = match s.kind {
+                "step" => format!("{} {} {}", s.style, s.kind, s.direction),
+                "front_flip" | "back_flip" => format!("{} x{} {}", s.kind, s.rotations, s.direction),
+                "stand" => "stand".to_string(),
+                _ => format!("{} {}", s.kind, s.direction),
+            };
+            let _ = write!(out, "  {:>9.1} – {:>9.1} ms  {what}", s.start_ms, s.end_ms);
+            if let (Some(a), Some(b)) = (s.takeoff, s.landing) {
+                let _ = write!(out, "  ({:.0}, {:.0}) → ({:.0}, {:.0})", a[0], a[1], b[0], b[1]);
+            }
+            if s.raised {
+                out.push_str("  (peak raised to clear the ground)");
+            }
+            out.push('\n');
+        }
+        out
+    }
+}

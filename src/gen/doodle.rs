@@ -184,8 +184,8 @@ pub fn doodle(actions: &[Action], spec: &DoodleSpec, hand: &Hand, rng: &mut Rng)
             Action::Step(s, _) => {
                 let f = match s {
                     StepStyle::Normal => rng.range(0.42, 0.58),
-                    StepStyle::Tiptoe => rng.range(0.12, 0.25),
-                    StepStyle::Stomp => rng.range(0.75, 0.88),
+                    StepStyle::Tiptoe => rng.range(0.1, 0.22),
+                    StepStyle::Stomp => rng.range(0.78, 0.9),
                 };
                 (leg * rng.range(0.45, 0.8), leg * rng.range(0.15, 0.32), f, rng.range(380.0, 560.0))
             }
@@ -279,44 +279,44 @@ pub fn doodle(actions: &[Action], spec: &DoodleSpec, hand: &Hand, rng: &mut Rng)
     Doodle { samples, expected }
 }
 
-/// A flip drawn travelling +x: rise to the loop, `rotations` full loops that creep forward
-/// like cursive, then descend to land.
+/// A flip drawn travelling +x, the way people draw one: rise, curl `rotations` loops that
+/// creep forward like cursive, then come down to land. Clockwise: enter the loop at its left
+/// side going up and leave at its right side going down. Counterclockwise: enter at its right
+/// side going up and leave along its bottom going right.
 fn flip_path(from: DVec2, len: f64, height: f64, radius: f64, rotations: u32, clockwise: bool) -> Vec<DVec2> {
     let centre = DVec2::new(from.x + len / 2.0, from.y - height + radius);
     let landing = DVec2::new(from.x + len, from.y);
-    let creep = radius * 0.3;
+    let creep = radius * 0.35;
+    let n = f64::from(rotations);
     // Screen angles (y down): increasing angle is clockwise on screen.
-    // Clockwise: enter at the left point moving up, leave at the right point moving down.
-    // Counterclockwise: enter at the right point moving up, leave at the bottom moving right.
-    let (enter, spin, extra) = if clockwise { (PI, 1.0, PI) } else { (0.0, -1.0, 1.5 * PI) };
-    let total = TAU * f64::from(rotations) + extra;
-    let on = |th: f64, turned: f64| {
-        let c = centre + DVec2::new(creep * (turned / TAU - f64::from(rotations) / 2.0), 0.0);
-        c + radius * DVec2::new(th.cos(), th.sin())
+    let (enter, spin, total) =
+        if clockwise { (PI, 1.0, TAU * n + PI) } else { (0.0, -1.0, TAU * (n - 1.0) + 1.5 * PI) };
+    let on = |turned: f64| {
+        let c = centre + DVec2::new(creep * (turned / TAU - n / 2.0), 0.0);
+        c + radius * DVec2::from_angle(enter + spin * turned)
+    };
+    let bezier = |p0: DVec2, p1: DVec2, p2: DVec2, p3: DVec2, u: f64| {
+        let v = 1.0 - u;
+        v * v * v * p0 + 3.0 * v * v * u * p1 + 3.0 * v * u * u * p2 + u * u * u * p3
     };
     let mut path = Vec::new();
-    let entry = on(enter, 0.0);
-    let n = 40;
-    for k in 0..n {
-        let u = k as f64 / n as f64;
-        // Rise along a quarter ellipse from the take-off to the entry point.
-        path.push(DVec2::new(
-            from.x + (entry.x - from.x) * (u * FRAC_PI_2).sin(),
-            from.y + (entry.y - from.y) * (1.0 - (u * FRAC_PI_2).cos()),
-        ));
+    let entry = on(0.0);
+    let rise = (entry - from).length();
+    // Leave the ground up and forward, arrive going straight up.
+    let (c1, c2) = (from + DVec2::new(0.35, -0.35) * rise * 0.5, entry + DVec2::new(0.0, 0.4 * rise));
+    for k in 0..40 {
+        path.push(bezier(from, c1, c2, entry, k as f64 / 40.0));
     }
-    let steps = (total / 0.08).ceil() as usize;
+    let steps = (total / 0.06).ceil() as usize;
     for k in 0..=steps {
-        let turned = total * k as f64 / steps as f64;
-        path.push(on(enter + spin * turned, turned));
+        path.push(on(total * k as f64 / steps as f64));
     }
     let exit = *path.last().expect("loop points");
-    for k in 1..=n {
-        let u = k as f64 / n as f64;
-        path.push(DVec2::new(
-            exit.x + (landing.x - exit.x) * (1.0 - (u * FRAC_PI_2).cos()),
-            exit.y + (landing.y - exit.y) * (u * FRAC_PI_2).sin(),
-        ));
+    let fall = (landing - exit).length();
+    let out_dir = if clockwise { DVec2::new(0.0, 1.0) } else { DVec2::new(1.0, 0.0) };
+    let (d1, d2) = (exit + out_dir * 0.4 * fall, landing + DVec2::new(-0.35, -0.35) * fall * 0.5);
+    for k in 1..=40 {
+        path.push(bezier(exit, d1, d2, landing, k as f64 / 40.0));
     }
     path
 }

@@ -1,0 +1,415 @@
+//! The incremental segmenter: pen points go in one at a time, finished segments come out in
+//! order as soon as they are certain — when the pen has risen again after a footfall, or has
+//! rested for a stand. Batch reading is a loop over it. Every step is amortized O(1).
+
+use super::encode::Encoder;
+use super::segment::{Direction, HalfParabola, Kind, Segment, Style};
+use super::Params;
+use glam::DVec2;
+
+/// A resampled point in the doodle frame: x canvas px, h height above the ground px.
+#[derive(Clone, Copy, Debug)]
+struct Sample {
+    pos: DVec2,
+    t: f64,
+}
+
+/// Reads a doodle incrementally.
+#[derive(Clone, Debug)]
+pub struct Segmenter {
+    p: Params,
+    spacing: f64,
+    /// Every resampled point so far (doodle frame).
+    samples: Vec<Sample>,
+    /// Smoothed heights, one per sample whose window is complete.
+    smooth: Vec<f64>,
+    /// Arc-length resampling state: the last raw point and the distance still to go.
+    last_raw: Option<Sample>,
+    to_next: f64,
+    /// Still detection on raw points: the anchor and where the current run started.
+    anchor: Option<Sample>,
+    standing: bool,
+    /// Last raw point seen while standing.
+    last_still: Option<Sample>,
+    /// The current arc: first sample index and its takeoff sample.
+    arc_start: usize,
+    takeoff: Option<Sample>,
+    peak: Option<(usize, f64)>,
+    valley: Option<(usize, f64)>,
+    feet_together: bool,
+    /// End time of the last segment given out, so a stand never overlaps it.
+    last_end: f64,
+    out: Vec<Segment>,
+}
+
+const SMOOTH_HALF: usize = 2;
+
+impl Segmenter {
+    /// A segmenter with thresholds and the ground already known.
+    #[must_use]
+    pub fn new(p: Params) -> Self {
+        let spacing = (0.02 * p.leg).max(0.5);
+        Self {
+            p,
+            spacing,
+            samples: Vec::new(),
+            smooth: Vec::new(),
+            last_raw: None,
+            to_next: 0.0,
+            anchor: None,
+            standing: false,
+            last_still: None,
+            arc_start: 0,
+            takeoff: None,
+            peak: None,
+            valley: None,
+            feet_together: true,
+            last_end: f64::NEG_INFINITY,
+            out: Vec::new(),
+        }
+    }
+
+    fn to_frame(&self, canvas: DVec2) -> DVec2 {
+        DVec2::new(canvas.x, self.p.ground_y - canvas.y)
+    }
+
+    fn to_canvas(&self, f: DVec2) -> DVec2 {
+        DVec2::new(f.x, self.p.ground_y - f.y)
+    }
+
+    /// Feeds one pen point (canvas px, ms); returns the segments it finished.
+    pub fn push(&mut self, canvas: DVec2, t: f64) -> Vec<Segment> {
+        let raw = Sample { pos: self.to_frame(canvas), t };
+        self.still(raw);
+        self.resample(raw);
+        std::mem::take(&mut self.out)
+    }
+
+    /// Ends the doodle; returns the segments still open.
+    pub fn finish(mut self) -> Vec<Segment> {
+        // Complete the smoothing windows with the last sample repeated.
+        let n = self.samples.len();
+        while self.smooth.len() < n {
+            let k = self.smooth.len();
+            let h = self.window_mean(k);
+            self.smooth.push(h);
+            if !self.standing {
+                self.detect(k);
+            }
+        }
+        if self.standing {
+            self.end_stand();
+        } else if let Some(end) = n.checked_sub(1) {
+            let landing = self.valley.map_or(end, |v| v.0);
+            self.close_arc(landing);
+        }
+        self.out
+    }
+
+    fn window_mean(&self, k: usize) -> f64 {
+        let n = self.samples.len();
+        let lo = k.saturating_sub(SMOOTH_HALF).max(self.arc_start.min(k));
+        let hi = (k + SMOOTH_HALF).min(n - 1);
+        let sum: f64 = self.samples[lo..=hi].iter().map(|s| s.pos.y).sum();
+        sum / (hi - lo + 1) as f64
+    }
+
+    fn still(&mut self, raw: Sample) {
+        let Some(anchor) = self.anchor else {
+            self.anchor = Some(raw);
+            return;
+        };
+        if raw.pos.distance(anchor.pos) > self.p.stand_radius {
+            if self.standing {
+                self.end_stand();
+            }
+            self.anchor = Some(raw);
+            return;
+        }
+        if self.standing {
+            self.last_still = Some(raw);
+            return;
+        }
+        let low = anchor.pos.y < 0.25 * self.p.leg;
+        if raw.t - anchor.t >= self.p.stand_ms && low {
+            // The pen rests on the ground: whatever arc was open lands here.
+            self.flush_smoothing();
+            if let Some(end) = self.samples.len().checked_sub(1) {
+                self.close_arc(end);
+            }
+            self.standing = true;
+            self.last_still = Some(raw);
+        }
+    }
+
+    fn end_stand(&mut self) {
+        let (Some(a), Some(last)) = (self.anchor, self.last_still) else { return };
+        let start_ms = a.t.max(self.last_end).min(last.t);
+        self.last_end = last.t;
+        self.out.push(Segment {
+            kind: Kind::Stand,
+            style: Style::Normal,
+            direction: Direction::InPlace,
+            rotations: 0,
+            start_ms,
+            end_ms: last.t,
+            takeoff: None,
+            peak: None,
+            peak_ms: None,
+            landing: None,
+            flight: None,
+            raised: false,
+        });
+        self.standing = false;
+        self.feet_together = true;
+        // The next arc starts where the pen rested.
+        self.arc_start = self.samples.len();
+        self.samples.push(last);
+        self.smooth.push(last.pos.y);
+        self.takeoff = Some(last);
+        self.peak = None;
+        self.valley = None;
+        self.last_raw = Some(last);
+        self.to_next = self.spacing;
+    }
+
+    fn flush_smoothing(&mut self) {
+        while self.smooth.len() < self.samples.len() {
+            let k = self.smooth.len();
+            let h = self.window_mean(k);
+            self.smooth.push(h);
+        }
+    }
+
+    fn resample(&mut self, raw: Sample) {
+        let Some(prev) = self.last_raw else {
+            self.last_raw = Some(raw);
+            self.samples.push(raw);
+            self.takeoff = Some(raw);
+            self.to_next = self.spacing;
+            return;
+        };
+        let d = prev.pos.distance(raw.pos);
+        self.last_raw = Some(raw);
+        if self.standing || d == 0.0 {
+            return;
+        }
+        let mut s = self.to_next;
+        while s <= d {
+            let f = s / d;
+            let sample = Sample { pos: prev.pos.lerp(raw.pos, f), t: prev.t + (raw.t - prev.t) * f };
+            self.samples.push(sample);
+            // The window of sample n − SMOOTH_HALF is now complete.
+            while self.smooth.len() + SMOOTH_HALF < self.samples.len() {
+                let k = self.smooth.len();
+                let h = self.window_mean(k);
+                self.smooth.push(h);
+                self.detect(k);
+            }
+            s += self.spacing;
+        }
+        self.to_next = s - d;
+    }
+
+    /// Valley tracking on the smoothed height at sample `k`.
+    fn detect(&mut self, k: usize) {
+        if k < self.arc_start {
+            return;
+        }
+        let h = self.smooth[k];
+        match self.peak {
+            Some((_, ph)) if h <= ph => {}
+            _ => {
+                self.peak = Some((k, h));
+                self.valley = None;
+                return;
+            }
+        }
+        if self.valley.is_none_or(|(_, vh)| h < vh) {
+            self.valley = Some((k, h));
+            return;
+        }
+        let (Some((_, ph)), Some((vk, vh))) = (self.peak, self.valley) else { return };
+        let leg = self.p.leg;
+        let rise = 0.05 * leg;
+        if h - vh <= rise {
+            return;
+        }
+        let start_h = self.smooth.get(self.arc_start).copied().unwrap_or(0.0);
+        let descended = ph - vh > (0.5 * (ph - start_h)).max(0.04 * leg);
+        if vh < 0.25 * leg && descended {
+            self.close_arc(vk);
+            // The new arc's peak is the highest point since the valley.
+            let (mut pk, mut pmax) = (vk, self.smooth[vk]);
+            for j in vk..=k {
+                if self.smooth[j] > pmax {
+                    (pk, pmax) = (j, self.smooth[j]);
+                }
+            }
+            self.peak = Some((pk, pmax));
+            self.valley = None;
+        } else {
+            // A loop's bottom, not a footfall: look for the next valley.
+            self.valley = None;
+        }
+    }
+
+    /// Closes the arc from `arc_start` to the valley at sample `end`; the next arc starts there.
+    fn close_arc(&mut self, end: usize) {
+        let start = self.arc_start;
+        if end <= start || self.takeoff.is_none() {
+            self.arc_start = end.max(start);
+            return;
+        }
+        let near = 0.02 * self.p.leg;
+        let floor = self.smooth[end];
+        // Landing: where the descent first comes down to the valley.
+        let peak_k =
+            (start..=end).max_by(|&a, &b| self.smooth[a].total_cmp(&self.smooth[b])).unwrap_or(start);
+        let landing_k = (peak_k..=end).find(|&j| self.smooth[j] <= floor + near).unwrap_or(end);
+        let takeoff = self.takeoff.unwrap_or(self.samples[start]);
+        let landing = self.samples[landing_k];
+        let peak = self.samples[peak_k];
+        let height = peak.pos.y - takeoff.pos.y.max(landing.pos.y).max(0.0).min(peak.pos.y);
+        let real = peak.pos.y - takeoff.pos.y.min(landing.pos.y) > 0.03 * self.p.leg;
+        if real {
+            let quarters = self.loop_quarters(start, end, peak.pos.y);
+            let centre = self.peak_centre(start, end, peak.pos.y);
+            let seg = self.classify(takeoff, peak, landing, height, quarters, centre);
+            self.last_end = seg.end_ms;
+            self.out.push(seg);
+        }
+        // The next arc takes off where the rise leaves the valley.
+        let next_takeoff =
+            (end..self.smooth.len()).take_while(|&j| self.smooth[j] <= floor + near).last().unwrap_or(end);
+        self.arc_start = end;
+        self.takeoff = Some(self.samples[next_takeoff.min(self.samples.len() - 1)]);
+        self.peak = None;
+        self.valley = None;
+    }
+
+    /// Net quarter turns of the direction code over the airborne part of the arc (above 30%
+    /// of its height), so hooks and wiggles at the footfalls do not count.
+    fn loop_quarters(&self, start: usize, end: usize, peak_h: f64) -> i32 {
+        let level = 0.3 * peak_h;
+        let first = (start..=end).find(|&j| self.smooth[j] > level);
+        let last = (start..=end).rev().find(|&j| self.smooth[j] > level);
+        let (Some(a), Some(b)) = (first, last) else { return 0 };
+        let mut enc = Encoder::new(0.2);
+        let pos = |j: usize| {
+            let lo = j.saturating_sub(SMOOTH_HALF).max(start);
+            let hi = (j + SMOOTH_HALF).min(end);
+            self.samples[lo..=hi].iter().map(|s| s.pos).sum::<DVec2>() / (hi - lo + 1) as f64
+        };
+        for j in a.max(start + 1)..b.min(end) {
+            enc.push(pos(j + 1) - pos(j - 1));
+        }
+        enc.quarters()
+    }
+
+    /// Where the top of the arc is along x: the centroid of the part within 10% of the peak,
+    /// which a wobbling hand moves far less than the single highest sample.
+    fn peak_centre(&self, start: usize, end: usize, peak_h: f64) -> f64 {
+        let base = self.smooth[start].min(self.smooth[end]).max(0.0).min(peak_h);
+        let level = peak_h - 0.1 * (peak_h - base);
+        let (mut wsum, mut xsum) = (0.0, 0.0);
+        for j in start..=end {
+            let w = self.smooth[j] - level;
+            if w > 0.0 {
+                wsum += w;
+                xsum += w * self.samples[j].pos.x;
+            }
+        }
+        if wsum > 0.0 {
+            xsum / wsum
+        } else {
+            self.samples[(start + end) / 2].pos.x
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn classify(
+        &mut self,
+        takeoff: Sample,
+        peak: Sample,
+        landing: Sample,
+        height: f64,
+        quarters: i32,
+        peak_x: f64,
+    ) -> Segment {
+        let p = &self.p;
+        let dx = landing.pos.x - takeoff.pos.x;
+        let direction = if dx.abs() < p.in_place_ratio * height.max(1e-9) {
+            Direction::InPlace
+        } else if dx > 0.0 {
+            Direction::Forward
+        } else {
+            Direction::Backward
+        };
+        // Loops beyond the quarter turns of a plain arc: +1 forward, −1 backward, and ±2 in
+        // place (up, then back down on either side), clockwise positive.
+        let extra = match direction {
+            Direction::Forward => ((quarters - 1) as f64 / 4.0).round() as i32,
+            Direction::Backward => ((quarters + 1) as f64 / 4.0).round() as i32,
+            Direction::InPlace => {
+                let q = quarters.abs();
+                quarters.signum() * if q <= 3 { 0 } else { ((q - 2) as f64 / 4.0).round() as i32 }
+            }
+        };
+        let peak_h = peak.pos.y;
+        let (kind, style) = if extra != 0 {
+            (if extra > 0 { Kind::FrontFlip } else { Kind::BackFlip }, Style::Normal)
+        } else if direction == Direction::InPlace {
+            (if peak_h < p.h_walk { Kind::StompInPlace } else { Kind::Jump }, Style::Normal)
+        } else if peak_h < p.h_walk && dx.abs() <= p.max_step {
+            let f = (peak_x - takeoff.pos.x) / dx;
+            let style = if f < p.tiptoe_below {
+                Style::Tiptoe
+            } else if f > p.stomp_above {
+                Style::Stomp
+            } else {
+                Style::Normal
+            };
+            (Kind::Step, style)
+        } else if self.feet_together {
+            (Kind::Jump, Style::Normal)
+        } else {
+            (Kind::Leap, Style::Normal)
+        };
+        self.feet_together = !matches!(kind, Kind::Step | Kind::Leap);
+        let mut peak_f = peak.pos;
+        let mut raised = false;
+        if kind.is_airborne() && kind != Kind::StompInPlace && peak_f.y < p.h_walk {
+            peak_f.y = p.h_walk;
+            raised = true;
+        }
+        let flight = kind.is_airborne().then(|| {
+            (
+                HalfParabola {
+                    from: (takeoff.t, takeoff.pos.x, takeoff.pos.y),
+                    to: (peak.t, peak_f.x, peak_f.y),
+                    vertex_at_end: true,
+                },
+                HalfParabola {
+                    from: (peak.t, peak_f.x, peak_f.y),
+                    to: (landing.t, landing.pos.x, landing.pos.y),
+                    vertex_at_end: false,
+                },
+            )
+        });
+        Segment {
+            kind,
+            style,
+            direction,
+            rotations: extra.unsigned_abs(),
+            start_ms: takeoff.t,
+            end_ms: landing.t,
+            takeoff: Some(self.to_canvas(takeoff.pos)),
+            peak: Some(self.to_canvas(peak_f)),
+            peak_ms: Some(peak.t),
+            landing: Some(self.to_canvas(landing.pos)),
+            flight,
+            raised,
+        }
+    }
+}
