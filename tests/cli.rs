@@ -175,3 +175,49 @@ fn rig_failure_is_one_error_line() {
         "{err}"
     );
 }
+
+#[test]
+fn motion_json_has_the_contract_shape() {
+    let f = samples().join("walk-jump-flip.json");
+    let out = doodle(&["motion", f.to_str().unwrap(), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc = stdout_json(&out);
+    assert_eq!(doc["ground_y"], 439.02);
+    assert!(doc["walk_height_y"].as_f64().unwrap() < 439.02);
+    assert!(doc["max_step"].as_f64().unwrap() > 0.0);
+    let segs = doc["segments"].as_array().unwrap();
+    let kinds: Vec<&str> = segs.iter().map(|s| s["kind"].as_str().unwrap()).collect();
+    assert_eq!(kinds, ["step", "step", "step", "stand", "jump", "stand", "front_flip", "step", "step"]);
+    for s in segs {
+        let mut keys: Vec<&str> = s.as_object().unwrap().keys().map(String::as_str).collect();
+        keys.sort_unstable();
+        if s["kind"] == "stand" {
+            assert_eq!(keys, ["direction", "end_ms", "kind", "rotations", "start_ms", "style"]);
+        } else {
+            assert_eq!(
+                keys,
+                [
+                    "direction",
+                    "end_ms",
+                    "kind",
+                    "landing",
+                    "peak",
+                    "rotations",
+                    "start_ms",
+                    "style",
+                    "takeoff"
+                ]
+            );
+        }
+    }
+    assert_eq!(segs[6]["rotations"], 1);
+    assert_eq!(segs[7]["style"], "tiptoe");
+    assert_eq!(segs[7]["direction"], "backward");
+    // Thresholds are options: with the walk height above the jump and a long enough longest
+    // step, the jump reads as a step.
+    let out = doodle(&["motion", f.to_str().unwrap(), "--json", "--max-step", "3.0", "--walk-height", "2.0"]);
+    let doc = stdout_json(&out);
+    let kinds: Vec<&str> =
+        doc["segments"].as_array().unwrap().iter().map(|s| s["kind"].as_str().unwrap()).collect();
+    assert_eq!(kinds[4], "step", "with a walk height above the jump and a long max step, the jump is a step");
+}

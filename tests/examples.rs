@@ -54,3 +54,23 @@ fn twins_agree() {
             .all(|(p, q)| p.pos.distance(q.pos) < 0.01 && (p.t - q.t).abs() < 0.01));
     }
 }
+
+#[test]
+fn example_doodles_read_as_they_were_scripted() {
+    use motion_doodles::doodle::{ground_y, pen_path, read, Thresholds};
+    use motion_doodles::rig::{build, infer, CharacterOptions, RigOptions};
+    let cases: [(&str, &str); 3] = [
+        ("walker.json", "step step step stand jump stand front_flip step"),
+        ("leaper.json", "step step leap step stand"),
+        ("flipper.quickdraw.ndjson", "stomp_in_place jump stand back_flip stand step"),
+    ];
+    for (name, want) in cases {
+        let s = from_file(&examples_dir().join(name), &Options::default()).unwrap();
+        let rig = infer(&s, &RigOptions::default()).unwrap();
+        let ch = build(&s, &rig, &CharacterOptions::default());
+        let path = pen_path(&s);
+        let got = read(&path, Thresholds::default().params(ch.leg_length, ground_y(&s, &path, 0.0))).segments;
+        let kinds: Vec<&str> = got.iter().map(|x| x.kind.as_str()).collect();
+        assert_eq!(kinds.join(" "), want, "{name}");
+    }
+}

@@ -31,7 +31,7 @@ impl Code {
     fn from_angle(a: f64) -> Code {
         // a in (-π, π], counterclockwise from +x (h up).
         use std::f64::consts::FRAC_PI_2;
-        if a >= 0.0 && a < FRAC_PI_2 {
+        if (0.0..FRAC_PI_2).contains(&a) {
             Code::UpRight
         } else if a >= FRAC_PI_2 {
             Code::UpLeft

@@ -26,8 +26,13 @@ pub struct Segmenter {
     /// Arc-length resampling state: the last raw point and the distance still to go.
     last_raw: Option<Sample>,
     to_next: f64,
-    /// Still detection on raw points: the anchor and where the current run started.
+    /// Where the current stand's still run started.
     anchor: Option<Sample>,
+    /// While standing, the sum and count of the resting points: a resting pen is measured
+    /// against where it rests on average, so a slow drift does not end the stand.
+    rest_sum: (DVec2, f64),
+    /// The raw points of the last two stand durations.
+    recent: std::collections::VecDeque<Sample>,
     standing: bool,
     /// Last raw point seen while standing.
     last_still: Option<Sample>,
@@ -39,6 +44,8 @@ pub struct Segmenter {
     feet_together: bool,
     /// End time of the last segment given out, so a stand never overlaps it.
     last_end: f64,
+    /// Floors of the latest footfalls, for the typical contact height.
+    floors: std::collections::VecDeque<f64>,
     out: Vec<Segment>,
 }
 
@@ -57,6 +64,8 @@ impl Segmenter {
             last_raw: None,
             to_next: 0.0,
             anchor: None,
+            rest_sum: (DVec2::ZERO, 0.0),
+            recent: std::collections::VecDeque::new(),
             standing: false,
             last_still: None,
             arc_start: 0,
@@ -65,6 +74,7 @@ impl Segmenter {
             valley: None,
             feet_together: true,
             last_end: f64::NEG_INFINITY,
+            floors: std::collections::VecDeque::new(),
             out: Vec::new(),
         }
     }
@@ -115,30 +125,37 @@ impl Segmenter {
     }
 
     fn still(&mut self, raw: Sample) {
-        let Some(anchor) = self.anchor else {
-            self.anchor = Some(raw);
-            return;
-        };
-        if raw.pos.distance(anchor.pos) > self.p.stand_radius {
-            if self.standing {
-                self.end_stand();
-            }
-            self.anchor = Some(raw);
-            return;
-        }
         if self.standing {
-            self.last_still = Some(raw);
+            let centre = self.rest_sum.0 / self.rest_sum.1.max(1.0);
+            if raw.pos.distance(centre) > self.p.stand_radius {
+                self.end_stand();
+                self.recent.clear();
+                self.recent.push_back(raw);
+            } else {
+                self.last_still = Some(raw);
+                self.rest_sum = (self.rest_sum.0 + raw.pos, self.rest_sum.1 + 1.0);
+            }
             return;
         }
-        let low = anchor.pos.y < 0.25 * self.p.leg;
-        if raw.t - anchor.t >= self.p.stand_ms && low {
+        // Keep just over one stand's worth of recent points.
+        self.recent.push_back(raw);
+        while self.recent.front().is_some_and(|f| raw.t - f.t > 2.0 * self.p.stand_ms) {
+            self.recent.pop_front();
+        }
+        // The still run: the latest points all within the radius of the newest one.
+        let r = self.p.stand_radius;
+        let run_start = self.recent.iter().rev().take_while(|q| q.pos.distance(raw.pos) <= r).last().copied();
+        let Some(first) = run_start else { return };
+        if raw.t - first.t >= self.p.stand_ms && raw.pos.y < 0.25 * self.p.leg {
             // The pen rests on the ground: whatever arc was open lands here.
             self.flush_smoothing();
             if let Some(end) = self.samples.len().checked_sub(1) {
                 self.close_arc(end);
             }
             self.standing = true;
+            self.anchor = Some(first);
             self.last_still = Some(raw);
+            self.rest_sum = (raw.pos, 1.0);
         }
     }
 
@@ -261,14 +278,26 @@ impl Segmenter {
             self.arc_start = end.max(start);
             return;
         }
-        let near = 0.02 * self.p.leg;
-        let floor = self.smooth[end];
-        // Landing: where the descent first comes down to the valley.
+        // The footfall's floor from the unsmoothed samples: smoothing rounds a sharp valley up.
+        let around = end.saturating_sub(2 * SMOOTH_HALF)..(end + 2 * SMOOTH_HALF + 1).min(self.samples.len());
+        let floor = around.map(|j| self.samples[j].pos.y).fold(f64::INFINITY, f64::min);
+        // Contact level: where footfalls usually touch (the ground, or the median of the latest
+        // floors when the ground is only the doodle's deepest dip), so a dip below it is an
+        // overshoot; an arc that does not quite touch lands at its own lowest point.
+        self.floors.push_back(floor);
+        if self.floors.len() > 7 {
+            self.floors.pop_front();
+        }
+        let mut recent: Vec<f64> = self.floors.iter().copied().collect();
+        recent.sort_by(f64::total_cmp);
+        let typical = recent[recent.len() / 2].min(0.05 * self.p.leg);
+        let level = floor.max(0.0).max(typical) + 0.005 * self.p.leg;
         let peak_k =
             (start..=end).max_by(|&a, &b| self.smooth[a].total_cmp(&self.smooth[b])).unwrap_or(start);
-        let landing_k = (peak_k..=end).find(|&j| self.smooth[j] <= floor + near).unwrap_or(end);
+        let last = self.samples.len().min(end + 2 * SMOOTH_HALF + 1);
+        let landing_k = (peak_k..last).find(|&j| self.samples[j].pos.y <= level).unwrap_or(end);
+        let landing = self.crossing(landing_k, level, -1);
         let takeoff = self.takeoff.unwrap_or(self.samples[start]);
-        let landing = self.samples[landing_k];
         let peak = self.samples[peak_k];
         let height = peak.pos.y - takeoff.pos.y.max(landing.pos.y).max(0.0).min(peak.pos.y);
         let real = peak.pos.y - takeoff.pos.y.min(landing.pos.y) > 0.03 * self.p.leg;
@@ -280,12 +309,29 @@ impl Segmenter {
             self.out.push(seg);
         }
         // The next arc takes off where the rise leaves the valley.
-        let next_takeoff =
-            (end..self.smooth.len()).take_while(|&j| self.smooth[j] <= floor + near).last().unwrap_or(end);
+        let next_takeoff = (landing_k..self.samples.len())
+            .take_while(|&j| self.samples[j].pos.y <= level)
+            .last()
+            .unwrap_or(end);
         self.arc_start = end;
-        self.takeoff = Some(self.samples[next_takeoff.min(self.samples.len() - 1)]);
+        self.takeoff = Some(self.crossing(next_takeoff.min(self.samples.len() - 1), level, 1));
         self.peak = None;
         self.valley = None;
+    }
+
+    /// The point between sample `k` and its neighbour (`dir` −1 before, +1 after) where the
+    /// pen passes height `level`, interpolated; sample `k` itself when there is none.
+    fn crossing(&self, k: usize, level: f64, dir: isize) -> Sample {
+        let here = self.samples[k];
+        let Some(other) = k.checked_add_signed(dir).and_then(|j| self.samples.get(j)).copied() else {
+            return here;
+        };
+        let (a, b) = (here.pos.y, other.pos.y);
+        if (a - level) * (b - level) > 0.0 || (a - b).abs() < 1e-12 {
+            return here;
+        }
+        let f = ((level - a) / (b - a)).clamp(0.0, 1.0);
+        Sample { pos: here.pos.lerp(other.pos, f), t: here.t + (other.t - here.t) * f }
     }
 
     /// Net quarter turns of the direction code over the airborne part of the arc (above 30%
@@ -307,14 +353,22 @@ impl Segmenter {
         enc.quarters()
     }
 
-    /// Where the top of the arc is along x: the centroid of the part within 10% of the peak,
+    /// The mean x of the samples within two spacings of `s`.
+    fn smooth_x_near(&self, s: Sample) -> f64 {
+        let k = self.samples.iter().rposition(|q| q.t <= s.t).unwrap_or(0);
+        let lo = k.saturating_sub(SMOOTH_HALF);
+        let hi = (k + SMOOTH_HALF).min(self.samples.len() - 1);
+        self.samples[lo..=hi].iter().map(|q| q.pos.x).sum::<f64>() / (hi - lo + 1) as f64
+    }
+
+    /// Where the top of the arc is along x: the centroid of the part within 5% of the peak,
     /// which a wobbling hand moves far less than the single highest sample.
     fn peak_centre(&self, start: usize, end: usize, peak_h: f64) -> f64 {
         let base = self.smooth[start].min(self.smooth[end]).max(0.0).min(peak_h);
-        let level = peak_h - 0.1 * (peak_h - base);
+        let level = peak_h - 0.05 * (peak_h - base);
         let (mut wsum, mut xsum) = (0.0, 0.0);
         for j in start..=end {
-            let w = self.smooth[j] - level;
+            let w = (self.smooth[j] - level).max(0.0).powi(2);
             if w > 0.0 {
                 wsum += w;
                 xsum += w * self.samples[j].pos.x;
@@ -338,7 +392,8 @@ impl Segmenter {
         peak_x: f64,
     ) -> Segment {
         let p = &self.p;
-        let dx = landing.pos.x - takeoff.pos.x;
+        // Travel from the smoothed ends, so a trembling hand does not make an up-and-down move.
+        let dx = self.smooth_x_near(landing) - self.smooth_x_near(takeoff);
         let direction = if dx.abs() < p.in_place_ratio * height.max(1e-9) {
             Direction::InPlace
         } else if dx > 0.0 {
@@ -357,6 +412,8 @@ impl Segmenter {
             }
         };
         let peak_h = peak.pos.y;
+        // Loops below the walk height are a hand's hairpin, not a somersault.
+        let extra = if peak.pos.y < p.h_walk { 0 } else { extra };
         let (kind, style) = if extra != 0 {
             (if extra > 0 { Kind::FrontFlip } else { Kind::BackFlip }, Style::Normal)
         } else if direction == Direction::InPlace {
@@ -383,7 +440,7 @@ impl Segmenter {
             peak_f.y = p.h_walk;
             raised = true;
         }
-        let flight = kind.is_airborne().then(|| {
+        let flight = kind.is_airborne().then_some({
             (
                 HalfParabola {
                     from: (takeoff.t, takeoff.pos.x, takeoff.pos.y),

@@ -165,7 +165,8 @@ pub fn doodle(actions: &[Action], spec: &DoodleSpec, hand: &Hand, rng: &mut Rng)
             Action::Stand => ("stand", StepStyle::Normal, Travel::InPlace, 0),
         };
         if let Action::Stand = action {
-            let dur = rng.range(700.0, 1100.0) * spec.slowness;
+            // However fast the hand, a stand is a real rest (the reader needs 500 ms).
+            let dur = (rng.range(700.0, 1100.0) * spec.slowness).max(rng.range(650.0, 800.0));
             push(&mut samples, hand.hold(from, t, dur, rng));
             t += dur;
             expected.push(Expected {
@@ -198,9 +199,9 @@ pub fn doodle(actions: &[Action], spec: &DoodleSpec, hand: &Hand, rng: &mut Rng)
                 rng.range(0.42, 0.58),
                 rng.range(700.0, 950.0),
             ),
-            Action::StompInPlace => (leg * 0.03, leg * rng.range(0.2, 0.32), 0.5, rng.range(380.0, 500.0)),
+            Action::StompInPlace => (leg * 0.01, leg * rng.range(0.2, 0.32), 0.5, rng.range(380.0, 500.0)),
             Action::Flip { travel, rotations, .. } => {
-                let len = if travel == Travel::InPlace { leg * 0.05 } else { leg * rng.range(1.4, 2.0) };
+                let len = if travel == Travel::InPlace { leg * 0.03 } else { leg * rng.range(1.4, 2.0) };
                 (len, leg * rng.range(1.1, 1.5), 0.5, rng.range(900.0, 1200.0) + 500.0 * f64::from(rotations))
             }
             Action::Stand => unreachable!("handled above"),
@@ -212,14 +213,8 @@ pub fn doodle(actions: &[Action], spec: &DoodleSpec, hand: &Hand, rng: &mut Rng)
                 // Loops are drawn forward-travelling and mirrored for backward travel, which
                 // turns their sense: draw the opposite sense before mirroring.
                 let clockwise = front == (sign > 0.0);
-                flip_path(
-                    from,
-                    len * sign.abs().max(1.0),
-                    height,
-                    leg * rng.range(0.25, 0.35),
-                    rotations,
-                    clockwise,
-                )
+                let in_place = dir == Travel::InPlace;
+                flip_path(from, len, height, leg * rng.range(0.25, 0.35), rotations, clockwise, in_place)
             }
             _ if dir == Travel::InPlace => {
                 // Up and back down, a hair apart so the pen visibly returns.
@@ -254,7 +249,7 @@ pub fn doodle(actions: &[Action], spec: &DoodleSpec, hand: &Hand, rng: &mut Rng)
             path.push(landing + back * 0.5 + DVec2::new(0.0, leg * 0.02));
         }
         let peak = path.iter().copied().fold(from, |a, b| if b.y < a.y { b } else { a });
-        let drawn = hand.draw_for(&path, t, dur, rng);
+        let drawn = hand.draw_for(&path, t, dur, 0.5, rng);
         t = drawn.last().map_or(t, |s| s.1);
         x = drawn.last().map_or(x, |s| s.0.x);
         push(&mut samples, drawn);
@@ -270,7 +265,7 @@ pub fn doodle(actions: &[Action], spec: &DoodleSpec, hand: &Hand, rng: &mut Rng)
         });
         // A tiny pause at footfalls, as people make.
         if rng.chance(0.3) {
-            let pause = rng.range(30.0, 120.0);
+            let pause = rng.range(20.0, 80.0);
             let at = samples.last().map_or(from, |s| s.0);
             push(&mut samples, hand.hold(at, t, pause, rng));
             t += pause;
@@ -283,14 +278,26 @@ pub fn doodle(actions: &[Action], spec: &DoodleSpec, hand: &Hand, rng: &mut Rng)
 /// creep forward like cursive, then come down to land. Clockwise: enter the loop at its left
 /// side going up and leave at its right side going down. Counterclockwise: enter at its right
 /// side going up and leave along its bottom going right.
-fn flip_path(from: DVec2, len: f64, height: f64, radius: f64, rotations: u32, clockwise: bool) -> Vec<DVec2> {
+/// In place, both senses leave at the far side going down.
+fn flip_path(
+    from: DVec2,
+    len: f64,
+    height: f64,
+    radius: f64,
+    rotations: u32,
+    clockwise: bool,
+    in_place: bool,
+) -> Vec<DVec2> {
     let centre = DVec2::new(from.x + len / 2.0, from.y - height + radius);
     let landing = DVec2::new(from.x + len, from.y);
     let creep = radius * 0.35;
     let n = f64::from(rotations);
     // Screen angles (y down): increasing angle is clockwise on screen.
-    let (enter, spin, total) =
-        if clockwise { (PI, 1.0, TAU * n + PI) } else { (0.0, -1.0, TAU * (n - 1.0) + 1.5 * PI) };
+    let (enter, spin, total) = match (clockwise, in_place) {
+        (true, _) => (PI, 1.0, TAU * n + PI),
+        (false, true) => (0.0, -1.0, TAU * n + PI),
+        (false, false) => (0.0, -1.0, TAU * (n - 1.0) + 1.5 * PI),
+    };
     let on = |turned: f64| {
         let c = centre + DVec2::new(creep * (turned / TAU - n / 2.0), 0.0);
         c + radius * DVec2::from_angle(enter + spin * turned)
@@ -313,10 +320,51 @@ fn flip_path(from: DVec2, len: f64, height: f64, radius: f64, rotations: u32, cl
     }
     let exit = *path.last().expect("loop points");
     let fall = (landing - exit).length();
-    let out_dir = if clockwise { DVec2::new(0.0, 1.0) } else { DVec2::new(1.0, 0.0) };
+    let out_dir = if clockwise || in_place { DVec2::new(0.0, 1.0) } else { DVec2::new(1.0, 0.0) };
     let (d1, d2) = (exit + out_dir * 0.4 * fall, landing + DVec2::new(-0.35, -0.35) * fall * 0.5);
     for k in 1..=40 {
         path.push(bezier(exit, d1, d2, landing, k as f64 / 40.0));
     }
     path
+}
+
+/// A random script of `n` actions that follows the feet rules: a jump-like arc is a `Jump`
+/// when the feet are together (at the start, after a stand, a jump, a stomp or a flip) and a
+/// `Leap` after walking.
+pub fn random_script(n: usize, rng: &mut Rng) -> Vec<Action> {
+    let mut out = Vec::with_capacity(n);
+    let mut feet_together = true;
+    let travel = |rng: &mut Rng| if rng.chance(0.5) { Travel::Forward } else { Travel::Backward };
+    while out.len() < n {
+        let a = match rng.below(10) {
+            0..=3 => {
+                let style = [StepStyle::Normal, StepStyle::Tiptoe, StepStyle::Stomp][rng.below(3)];
+                Action::Step(style, travel(rng))
+            }
+            4 | 5 => {
+                let d = travel(rng);
+                if feet_together {
+                    Action::Jump(d)
+                } else {
+                    Action::Leap(d)
+                }
+            }
+            6 => {
+                let t = [Travel::Forward, Travel::Backward, Travel::InPlace][rng.below(3)];
+                Action::Flip { front: rng.chance(0.5), rotations: 1 + rng.below(3) as u32, travel: t }
+            }
+            7 => Action::StompInPlace,
+            8 if feet_together => Action::Jump(Travel::InPlace),
+            8 => continue,
+            _ => {
+                if matches!(out.last(), Some(Action::Stand) | None) {
+                    continue;
+                }
+                Action::Stand
+            }
+        };
+        feet_together = !matches!(a, Action::Step(..) | Action::Leap(_));
+        out.push(a);
+    }
+    out
 }

@@ -56,32 +56,44 @@ impl Hand {
         let cum = cumulative(path);
         let len = cum.last().copied().unwrap_or(0.0);
         let duration = (len / self.speed * 1000.0).max(60.0);
-        self.draw_timed(path, &cum, t0, duration, rng)
+        self.draw_timed(path, &cum, t0, duration, 1.0, rng)
     }
 
-    /// Draws `path` over exactly `duration` ms, a minimum-jerk stroke.
-    pub fn draw_for(&self, path: &[DVec2], t0: f64, duration: f64, rng: &mut Rng) -> Vec<Sample> {
+    /// Draws `path` over exactly `duration` ms as part of a longer gesture: the pen slows
+    /// toward the ends but does not stop (`ease` 0 is constant speed, 1 is a full stop).
+    pub fn draw_for(&self, path: &[DVec2], t0: f64, duration: f64, ease: f64, rng: &mut Rng) -> Vec<Sample> {
         let cum = cumulative(path);
-        self.draw_timed(path, &cum, t0, duration, rng)
+        self.draw_timed(path, &cum, t0, duration, ease, rng)
     }
 
-    fn draw_timed(&self, path: &[DVec2], cum: &[f64], t0: f64, duration: f64, rng: &mut Rng) -> Vec<Sample> {
+    fn draw_timed(
+        &self,
+        path: &[DVec2],
+        cum: &[f64],
+        t0: f64,
+        duration: f64,
+        ease: f64,
+        rng: &mut Rng,
+    ) -> Vec<Sample> {
         let len = cum.last().copied().unwrap_or(0.0);
         let dt = 1000.0 / self.rate_hz;
         let n = ((duration / dt).ceil() as usize).max(2);
         let (ph1, ph2) = (rng.range(0.0, 6.3), rng.range(0.0, 6.3));
+        // Short flicks wobble less than long strokes.
+        let wobble_amp = self.wobble * (len / 200.0).min(1.0);
         let cycles = rng.range(1.0, 3.0);
         let mut out = Vec::with_capacity(n + 1);
         for k in 0..=n {
             let u = k as f64 / n as f64;
-            // Minimum-jerk position profile: s(u) = 10u³ − 15u⁴ + 6u⁵.
-            let s = len * (10.0 * u.powi(3) - 15.0 * u.powi(4) + 6.0 * u.powi(5));
+            // Minimum-jerk position profile s(u) = 10u³ − 15u⁴ + 6u⁵, eased toward constant speed.
+            let jerk = 10.0 * u.powi(3) - 15.0 * u.powi(4) + 6.0 * u.powi(5);
+            let s = len * (ease * jerk + (1.0 - ease) * u);
             let p = at_length(path, cum, s);
             let ahead = at_length(path, cum, (s + 1.0).min(len));
             let behind = at_length(path, cum, (s - 1.0).max(0.0));
             let tangent = (ahead - behind).normalize_or_zero();
             let normal = DVec2::new(-tangent.y, tangent.x);
-            let wobble = self.wobble
+            let wobble = wobble_amp
                 * ((u * cycles * std::f64::consts::TAU + ph1).sin() * 0.7 + (u * 5.3 + ph2).sin() * 0.3);
             let tremor = DVec2::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)) * self.tremor;
             out.push((p + normal * wobble + tremor, t0 + duration * u));

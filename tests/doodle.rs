@@ -1,0 +1,285 @@
+//! Reading doodles: generated scripts with known answers (jitter, 60–240 Hz, slow and fast
+//! drawing, overshooting landings, no explicit ground, several strokes), the paper's
+//! Figure 13, the shared sample, and online reading agreeing with batch reading.
+
+use glam::DVec2;
+use motion_doodles::doodle::{read, Params, Segment, Segmenter, Thresholds};
+use motion_doodles::gen::doodle::{
+    doodle, random_script, Action, Doodle, DoodleSpec, Expected, StepStyle, Travel,
+};
+use motion_doodles::gen::hand::Hand;
+use motion_doodles::gen::Rng;
+
+const LEG: f64 = 110.0;
+const GROUND: f64 = 500.0;
+
+fn draw(script: &[Action], rng: &mut Rng, hard: bool) -> Doodle {
+    let hand = if hard {
+        Hand {
+            rate_hz: rng.range(60.0, 240.0),
+            wobble: rng.range(0.3, 1.5),
+            tremor: rng.range(0.1, 0.5),
+            ..Hand::default()
+        }
+    } else {
+        Hand::default()
+    };
+    let spec = DoodleSpec {
+        start_x: 600.0,
+        ground_y: GROUND,
+        leg: LEG,
+        slowness: if hard { rng.range(0.4, 2.5) } else { 1.0 },
+        overshoot: hard && rng.chance(0.5),
+    };
+    doodle(script, &spec, &hand, rng)
+}
+
+/// The doodle's points as the reader gets them, optionally split into strokes at footfalls.
+fn pen_points(d: &Doodle, split: bool, rng: &mut Rng) -> Vec<(DVec2, f64)> {
+    let mut pts: Vec<(DVec2, f64)> = d.samples.clone();
+    if split {
+        // Lift the pen for a moment at two footfalls: the gap is a short rest, not a stand.
+        let cuts: Vec<f64> = d.expected.iter().filter(|e| e.kind != "stand").map(|e| e.span.1).collect();
+        for cut in cuts.iter().take(2) {
+            let gap = rng.range(40.0, 120.0);
+            if let Some(i) = pts.iter().position(|p| p.1 >= *cut) {
+                for p in &mut pts[i..] {
+                    p.1 += gap;
+                }
+                let last = pts[i - 1].0;
+                pts.insert(i, (last, pts[i].1));
+            }
+        }
+    }
+    pts
+}
+
+fn params(ground: f64) -> Params {
+    Thresholds::default().params(LEG, ground)
+}
+
+fn same(got: &Segment, want: &Expected) -> bool {
+    got.kind.as_str() == want.kind
+        && got.direction.as_str() == want.direction
+        && got.rotations == want.rotations
+        && (want.kind != "step" || got.style.as_str() == want.style)
+}
+
+fn describe(s: &[Segment]) -> String {
+    s.iter()
+        .map(|x| format!("{}/{}/{}/{}", x.kind.as_str(), x.style.as_str(), x.direction.as_str(), x.rotations))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+fn describe_expected(s: &[Expected]) -> String {
+    s.iter()
+        .map(|x| format!("{}/{}/{}/{}", x.kind, x.style, x.direction, x.rotations))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+#[test]
+fn generated_doodles_read_as_scripted() {
+    let mut rng = Rng::new(4242);
+    let n = 300;
+    let (mut exact, mut worst_landing) = (0, 0.0f64);
+    let mut landing_errors = Vec::new();
+    for case in 0..n {
+        let script = random_script(3 + rng.below(6), &mut rng);
+        let hard = case % 2 == 1;
+        let d = draw(&script, &mut rng, hard);
+        let split = hard && rng.chance(0.4);
+        let pts = pen_points(&d, split, &mut rng);
+        // Half the cases have no explicit ground: the lowest point of the doodle is the ground.
+        let ground =
+            if rng.chance(0.5) { GROUND } else { pts.iter().map(|p| p.0.y).fold(f64::MIN, f64::max) };
+        let got = read(&pts, params(ground)).segments;
+        let ok = got.len() == d.expected.len() && got.iter().zip(&d.expected).all(|(g, w)| same(g, w));
+        if ok {
+            exact += 1;
+            for (g, w) in got.iter().zip(&d.expected) {
+                if let (Some(a), Some(b)) = (g.landing, w.landing) {
+                    let e = a.distance(b) / LEG;
+                    if e > 0.05 {
+                        println!(
+                            "case {case} (hard {hard}): {} landing {a:.1} vs drawn {b:.1}: {:.1}%",
+                            w.kind,
+                            100.0 * e
+                        );
+                    }
+                    worst_landing = worst_landing.max(e);
+                    landing_errors.push(e);
+                }
+            }
+        } else {
+            println!(
+                "case {case} (hard {hard}, split {split}):\n  want {}\n   got {}",
+                describe_expected(&d.expected),
+                describe(&got)
+            );
+        }
+    }
+    landing_errors.sort_by(f64::total_cmp);
+    let median = landing_errors[landing_errors.len() / 2];
+    println!(
+        "{n} doodles: {exact} read exactly ({:.1}%); landing error median {:.1}%, worst {:.1}% of the leg",
+        100.0 * exact as f64 / n as f64,
+        100.0 * median,
+        100.0 * worst_landing
+    );
+    assert!(exact as f64 >= 0.98 * n as f64, "only {exact} of {n} read exactly");
+    assert!(worst_landing < 0.05, "a landing is {:.1}% of the leg off", 100.0 * worst_landing);
+}
+
+#[test]
+fn figure_13_of_the_paper() {
+    use Action::*;
+    use StepStyle::Normal;
+    use Travel::*;
+    let script = [
+        Step(Normal, Forward),
+        Step(Normal, Forward),
+        Step(Normal, Forward),
+        Leap(Forward),
+        Step(Normal, Forward),
+        Step(Normal, Forward),
+        Step(Normal, Forward),
+        Leap(Forward),
+        Step(Normal, Backward),
+        Step(Normal, Backward),
+        Step(Normal, Backward),
+        Flip { front: true, rotations: 2, travel: Backward },
+        Flip { front: true, rotations: 1, travel: Backward },
+    ];
+    let mut rng = Rng::new(13);
+    let d = draw(&script, &mut rng, false);
+    let got = read(&d.samples, params(GROUND)).segments;
+    let want = [
+        "step/normal/forward/0",
+        "step/normal/forward/0",
+        "step/normal/forward/0",
+        "leap/normal/forward/0",
+        "step/normal/forward/0",
+        "step/normal/forward/0",
+        "step/normal/forward/0",
+        "leap/normal/forward/0",
+        "step/normal/backward/0",
+        "step/normal/backward/0",
+        "step/normal/backward/0",
+        "front_flip/normal/backward/2",
+        "front_flip/normal/backward/1",
+    ];
+    assert_eq!(describe(&got), want.join(" "));
+}
+
+#[test]
+fn online_and_batch_agree_and_segments_come_out_early() {
+    let mut rng = Rng::new(77);
+    for _ in 0..60 {
+        let script = random_script(4 + rng.below(4), &mut rng);
+        let d = draw(&script, &mut rng, true);
+        let p = params(GROUND);
+        let batch = read(&d.samples, p.clone()).segments;
+        let mut seg = Segmenter::new(p);
+        let mut online: Vec<(Segment, f64)> = Vec::new();
+        for &(q, t) in &d.samples {
+            for s in seg.push(q, t) {
+                online.push((s, t));
+            }
+        }
+        let at_end = d.samples.last().unwrap().1;
+        for s in seg.finish() {
+            online.push((s, at_end));
+        }
+        let got: Vec<Segment> = online.iter().map(|x| x.0.clone()).collect();
+        assert_eq!(got, batch);
+        // Every segment but the last two is out before the pen finishes the one after it.
+        for w in online.windows(2).take(online.len().saturating_sub(2)) {
+            assert!(
+                w[0].1 <= w[1].0.end_ms + 1e-9,
+                "{} came out at {} ms, after the next ended",
+                w[0].0.kind.as_str(),
+                w[0].1
+            );
+        }
+    }
+}
+
+#[test]
+fn airborne_segments_carry_their_parabolas() {
+    let mut rng = Rng::new(5);
+    let d = draw(&[Action::Jump(Travel::Forward), Action::Stand], &mut rng, false);
+    let got = read(&d.samples, params(GROUND)).segments;
+    let jump = &got[0];
+    let (up, down) = jump.flight.expect("a jump flies");
+    let peak_t = jump.peak_ms.unwrap();
+    let peak = jump.peak.unwrap();
+    // The halves meet at the peak and start and end at take-off and landing.
+    assert!((up.at(peak_t) - DVec2::new(peak.x, GROUND - peak.y)).length() < 1e-6);
+    assert!((down.at(peak_t) - up.at(peak_t)).length() < 1e-6);
+    let t0 = jump.takeoff.unwrap();
+    assert!((up.at(jump.start_ms) - DVec2::new(t0.x, GROUND - t0.y)).length() < 1e-6);
+    // Halfway up in time is three quarters of the way up in height.
+    let mid = up.at((jump.start_ms + peak_t) / 2.0);
+    let (h0, hp) = (GROUND - t0.y, GROUND - peak.y);
+    assert!((mid.y - (h0 + 0.75 * (hp - h0))).abs() < 1e-6);
+}
+
+#[test]
+fn long_low_arc_is_a_jump_with_its_peak_raised() {
+    // A low arc longer than the longest step.
+    let pts: Vec<(DVec2, f64)> = (0..=200)
+        .map(|k| {
+            let u = k as f64 / 200.0;
+            (
+                DVec2::new(100.0 + 1.6 * LEG * u, GROUND - 0.3 * LEG * (std::f64::consts::PI * u).sin()),
+                10.0 * k as f64,
+            )
+        })
+        .collect();
+    let got = read(&pts, params(GROUND)).segments;
+    assert_eq!(got.len(), 1);
+    assert_eq!(got[0].kind.as_str(), "jump");
+    assert!(got[0].raised);
+    assert!((GROUND - got[0].peak.unwrap().y - 0.5 * LEG).abs() < 1e-9);
+}
+
+#[test]
+fn the_shared_sample_reads_as_expected() {
+    use motion_doodles::import::{from_file, Options};
+    use motion_doodles::rig::{build, infer, CharacterOptions, RigOptions};
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/samples");
+    let expected: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("walk-jump-flip.expected.json")).unwrap())
+            .unwrap();
+    for name in ["walk-jump-flip.json", "walk-jump-flip.svg"] {
+        let sketch = from_file(&dir.join(name), &Options::default()).unwrap();
+        let rig = infer(&sketch, &RigOptions::default()).unwrap();
+        let ch = build(&sketch, &rig, &CharacterOptions::default());
+        let path = motion_doodles::doodle::pen_path(&sketch);
+        let g = motion_doodles::doodle::ground_y(&sketch, &path, 0.0);
+        let mut got = read(&path, Thresholds::default().params(ch.leg_length, g)).segments;
+        // Leading and trailing stands aside.
+        while got.first().is_some_and(|s| s.kind.as_str() == "stand") {
+            got.remove(0);
+        }
+        while got.last().is_some_and(|s| s.kind.as_str() == "stand") {
+            got.pop();
+        }
+        let want = expected["segments"].as_array().unwrap();
+        assert_eq!(got.len(), want.len(), "{name}: {}", describe(&got));
+        for (g, w) in got.iter().zip(want) {
+            assert_eq!(g.kind.as_str(), w["kind"], "{name}");
+            if let Some(s) = w.get("style") {
+                assert_eq!(g.style.as_str(), s, "{name}");
+            }
+            if let Some(d) = w.get("direction") {
+                assert_eq!(g.direction.as_str(), d, "{name}");
+            }
+            if let Some(r) = w.get("rotations") {
+                assert_eq!(u64::from(g.rotations), r.as_u64().unwrap(), "{name}");
+            }
+        }
+    }
+}
