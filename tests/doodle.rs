@@ -283,3 +283,24 @@ fn the_shared_sample_reads_as_expected() {
         }
     }
 }
+
+#[test]
+fn a_doodle_minutes_long() {
+    let mut rng = Rng::new(600);
+    let script = random_script(300, &mut rng);
+    let d = draw(&script, &mut rng, true);
+    let minutes = d.samples.last().unwrap().1 / 60_000.0;
+    let got = read(&d.samples, params(GROUND)).segments;
+    let right = got.iter().zip(&d.expected).take_while(|(g, w)| same(g, w)).count();
+    println!(
+        "{:.1} minutes, {} points: {} of {} segments read in order",
+        minutes,
+        d.samples.len(),
+        right,
+        d.expected.len()
+    );
+    assert!(minutes > 3.0);
+    assert_eq!(got.len(), d.expected.len(), "{}", describe(&got[right.saturating_sub(2)..]));
+    let wrong = got.iter().zip(&d.expected).filter(|(g, w)| !same(g, w)).count();
+    assert!(wrong * 50 <= d.expected.len(), "{wrong} of {} segments wrong", d.expected.len());
+}

@@ -139,7 +139,10 @@ impl Segmenter {
         }
         // Keep just over one stand's worth of recent points.
         self.recent.push_back(raw);
-        while self.recent.front().is_some_and(|f| raw.t - f.t > 2.0 * self.p.stand_ms) {
+        // Bounded in count too, for pens that report many points with one time stamp.
+        while self.recent.front().is_some_and(|f| raw.t - f.t > 2.0 * self.p.stand_ms)
+            || self.recent.len() > 4096
+        {
             self.recent.pop_front();
         }
         // The still run: the latest points all within the radius of the newest one.
