@@ -8,6 +8,7 @@
 mod approx;
 pub mod doodle;
 pub mod gen;
+pub mod motion;
 pub mod report;
 pub mod rig;
 
