@@ -6,10 +6,13 @@
 //! previews. The `doodle` binary is thin glue over these.
 
 mod approx;
+pub mod check;
 pub mod doodle;
 pub mod gen;
 pub mod motion;
+pub mod pipeline;
 pub mod report;
 pub mod rig;
+pub mod scene;
 
 pub use doodle_import as import;

@@ -54,6 +54,54 @@ enum Command {
         #[command(flatten)]
         thresholds: ThresholdArgs,
     },
+    /// Convert sketches into skinned, animated glTF 2.0 (.glb by default, .gltf + .bin when the
+    /// output name says so). With several inputs, -o names a folder.
+    Convert {
+        /// Sketch files.
+        #[arg(required = true)]
+        inputs: Vec<PathBuf>,
+        /// Output file (one input) or folder (several).
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Output format in a folder (a single output file's extension decides otherwise).
+        #[arg(long, value_enum, default_value = "glb")]
+        format: OutFormat,
+        /// Animation frames a second.
+        #[arg(long, default_value_t = 30.0)]
+        fps: f64,
+        /// The character's height, sole to head top, metres.
+        #[arg(long, default_value_t = 1.75)]
+        height: f64,
+        /// How annotations follow the skeleton.
+        #[arg(long, value_enum, default_value = "per-vertex")]
+        binding: BindingArg,
+        /// A keyframe database to use instead of the built-in one.
+        #[arg(long)]
+        keyframes: Option<PathBuf>,
+        #[command(flatten)]
+        thresholds: ThresholdArgs,
+    },
+    /// Reload an output and check it: names and hierarchy, inverse bind matrices, weights, key
+    /// times, quaternions, duration; with --blender, import it in Blender headless too.
+    Check {
+        /// A .glb or .gltf file.
+        file: PathBuf,
+        /// Print one JSON document on stdout.
+        #[arg(long)]
+        json: bool,
+        /// Also import the file in Blender (`blender` on the PATH) and compare posed bones.
+        #[arg(long)]
+        blender: bool,
+    },
+}
+
+/// Output format of `convert`.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum OutFormat {
+    /// Binary glTF, one file.
+    Glb,
+    /// JSON glTF with its `.bin` beside it.
+    Gltf,
 }
 
 /// The doodle thresholds of `docs/formats.md` §4, as fractions of the leg length.
@@ -147,6 +195,18 @@ fn main() -> ExitCode {
         Command::Motion { input, json, thresholds } => {
             (json, motion_command(&input, json, &thresholds.into()))
         }
+        Command::Convert { inputs, output, format, fps, height, binding, keyframes, thresholds } => {
+            let settings = ConvertSettings {
+                format,
+                fps,
+                height,
+                binding: binding.into(),
+                keyframes,
+                thresholds: thresholds.into(),
+            };
+            (false, convert_command(&inputs, &output, &settings))
+        }
+        Command::Check { file, json, blender } => (json, check_command(&file, json, blender)),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -214,4 +274,159 @@ fn motion_command(input: &std::path::Path, json: bool, thresholds: &Thresholds) 
         print!("{}", report.to_text(&input.display().to_string()));
     }
     Ok(())
+}
+
+struct ConvertSettings {
+    format: OutFormat,
+    fps: f64,
+    height: f64,
+    binding: Binding,
+    keyframes: Option<PathBuf>,
+    thresholds: Thresholds,
+}
+
+fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSettings) -> Result<(), Failure> {
+    use motion_doodles::motion::{Keyframes, MotionOptions};
+    use motion_doodles::pipeline::{convert, ConvertOptions};
+    use motion_doodles::scene::SceneOptions;
+    let fail = |code: &'static str, message: String| Failure { code, message };
+    if !(s.fps.is_finite() && s.fps > 0.0 && s.fps <= 1000.0) {
+        return Err(fail(
+            "usage",
+            format!("--fps {}: expected a number of frames a second in (0, 1000]", s.fps),
+        ));
+    }
+    if !(s.height.is_finite() && s.height > 0.0) {
+        return Err(fail("usage", format!("--height {}: expected a positive number of metres", s.height)));
+    }
+    let keyframes = match &s.keyframes {
+        None => Keyframes::default(),
+        Some(p) => {
+            let text =
+                std::fs::read_to_string(p).map_err(|e| fail("keyframes", format!("{}: {e}", p.display())))?;
+            Keyframes::from_json(&text).map_err(|e| fail("keyframes", format!("{}: {e}", p.display())))?
+        }
+    };
+    let opts = ConvertOptions {
+        character: CharacterOptions { binding: s.binding, ..CharacterOptions::default() },
+        thresholds: s.thresholds.clone(),
+        motion: MotionOptions { keyframes },
+        scene: SceneOptions { height: s.height, ..SceneOptions::default() },
+        fps: s.fps,
+        ..ConvertOptions::default()
+    };
+    let several = inputs.len() > 1;
+    if several {
+        std::fs::create_dir_all(output)
+            .map_err(|e| fail("io", format!("{}: cannot create the folder: {e}", output.display())))?;
+    }
+    let stem_of =
+        |p: &PathBuf| p.file_stem().map_or_else(|| "out".into(), |x| x.to_string_lossy().into_owned());
+    for input in inputs {
+        let (out, gltf) = if several {
+            // Inputs that share a stem (walker.json, walker.svg) keep their extension apart.
+            let mut stem = stem_of(input);
+            if inputs.iter().filter(|i| stem_of(i) == stem).count() > 1 {
+                let ext = input.extension().map_or_else(String::new, |e| e.to_string_lossy().into_owned());
+                stem = format!("{stem}-{ext}");
+            }
+            let ext = if s.format == OutFormat::Gltf { "gltf" } else { "glb" };
+            (output.join(format!("{stem}.{ext}")), s.format == OutFormat::Gltf)
+        } else {
+            let gltf = output.extension().is_some_and(|e| e.eq_ignore_ascii_case("gltf"));
+            (output.to_path_buf(), gltf)
+        };
+        let bin = out.with_extension("bin");
+        // Never write over an input.
+        for target in [&out, &bin] {
+            if let (Ok(a), Ok(b)) = (std::fs::canonicalize(target), std::fs::canonicalize(input)) {
+                if a == b {
+                    return Err(fail(
+                        "io",
+                        format!("{}: the output would overwrite the input", target.display()),
+                    ));
+                }
+            }
+            if inputs.iter().any(|i| {
+                std::fs::canonicalize(i).ok() == std::fs::canonicalize(target).ok() && target.exists()
+            }) {
+                return Err(fail("io", format!("{}: the output would overwrite an input", target.display())));
+            }
+        }
+        let sketch = import::from_file(input, &import::Options::default())?;
+        let done = convert(&sketch, &opts).map_err(|e| fail("rig", format!("{}: {e}", input.display())))?;
+        let write = |p: &std::path::Path, bytes: &[u8]| {
+            doodle_export::write_atomic(p, bytes)
+                .map_err(|e| fail("io", format!("{}: cannot write: {e}", p.display())))
+        };
+        if gltf {
+            let name = bin.file_name().map_or_else(|| "out.bin".into(), |x| x.to_string_lossy().into_owned());
+            let (doc, data) = doodle_export::to_gltf(&done.scene, &name);
+            write(&bin, &data)?;
+            write(&out, &doc)?;
+        } else {
+            write(&out, &doodle_export::to_glb(&done.scene))?;
+        }
+        for w in sketch.warnings() {
+            eprintln!("warning: {}: {w}", input.display());
+        }
+        let what = done.doodle.as_ref().map_or(0, |d| d.segments.len());
+        println!("{} -> {} ({what} segments)", input.display(), out.display());
+    }
+    Ok(())
+}
+
+fn check_command(file: &std::path::Path, json: bool, blender: bool) -> Result<(), Failure> {
+    let (report, b) = motion_doodles::check::run(file, blender)
+        .map_err(|e| Failure { code: "check", message: format!("{}: {e}", file.display()) })?;
+    let shown = file.display().to_string();
+    if json {
+        let mut doc = report.to_json(&shown);
+        if let Some(b) = &b {
+            doc["blender"] = serde_json::json!({
+                "bones": b.bones.len(),
+                "action": b.action,
+                "frame_range": b.frame_range.map(|r| [r.0, r.1]),
+                "times": b.times,
+                "worst_mm": b.worst_mm,
+            });
+        }
+        println!("{}", serde_json::to_string_pretty(&doc).expect("reports serialize"));
+    } else {
+        println!(
+            "{shown}: {} joints, {} triangles, animation {:?} {:.3} s, {} channels, {} keys, {} segments",
+            report.joints,
+            report.triangles,
+            report.animation,
+            report.duration,
+            report.channels,
+            report.keys,
+            report.segments
+        );
+        if let Some(b) = &b {
+            println!(
+                "  blender: {} bones, action {:?}, frames {:?}, posed joints within {:.3} mm at {} times",
+                b.bones.len(),
+                b.action,
+                b.frame_range,
+                b.worst_mm,
+                b.times.len()
+            );
+        }
+        for p in &report.problems {
+            println!("  problem: {p}");
+        }
+    }
+    if report.problems.is_empty() {
+        Ok(())
+    } else {
+        Err(Failure {
+            code: "check",
+            message: format!(
+                "{shown}: {} problem(s), the first: {}",
+                report.problems.len(),
+                report.problems[0]
+            ),
+        })
+    }
 }

@@ -1,0 +1,73 @@
+//! Key reduction: drop the samples that linear interpolation of their neighbours reproduces
+//! within a tolerance, over every channel at once, so all channels share one time base.
+
+use glam::{Quat, Vec3};
+
+/// Tolerances for dropping keys.
+#[derive(Clone, Copy, Debug)]
+pub struct Tolerance {
+    /// Largest rotation error, radians. Default: 0.05°.
+    pub angle: f32,
+    /// Largest translation error, metres. Default: 0.5 mm.
+    pub distance: f32,
+}
+
+impl Default for Tolerance {
+    fn default() -> Self {
+        Self { angle: 0.05f32.to_radians(), distance: 0.0005 }
+    }
+}
+
+/// Indices of the samples to keep. Greedy: from the last kept key, extend the span while every
+/// sample inside it is within tolerance of the line between the span's ends. `keep` marks
+/// samples that must stay (stage boundaries).
+#[must_use]
+pub fn reduce(
+    times: &[f32],
+    rotations: &[Vec<Quat>],
+    translations: &[Vec<Vec3>],
+    keep: &[bool],
+    tol: Tolerance,
+) -> Vec<usize> {
+    let n = times.len();
+    if n <= 2 {
+        return (0..n).collect();
+    }
+    let fits = |a: usize, b: usize| -> bool {
+        let span = times[b] - times[a];
+        (a + 1..b).all(|k| {
+            let u = if span > 0.0 { (times[k] - times[a]) / span } else { 0.0 };
+            rotations.iter().all(|ch| {
+                let q = ch[a].slerp(ch[b], u);
+                q.angle_between(ch[k]) <= tol.angle
+            }) && translations.iter().all(|ch| ch[a].lerp(ch[b], u).distance(ch[k]) <= tol.distance)
+        })
+    };
+    let mut out = vec![0];
+    let mut a = 0;
+    let mut b = 2;
+    while b < n {
+        if keep[b - 1] || !fits(a, b) {
+            a = b - 1;
+            out.push(a);
+        }
+        b += 1;
+    }
+    out.push(n - 1);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn straight_lines_collapse_and_corners_stay() {
+        let times: Vec<f32> = (0..11).map(|k| k as f32).collect();
+        let tr: Vec<Vec3> =
+            times.iter().map(|&t| Vec3::new(if t <= 5.0 { t } else { 10.0 - t }, 0.0, 0.0)).collect();
+        let keep = vec![false; 11];
+        let kept = reduce(&times, &[], &[tr], &keep, Tolerance::default());
+        assert_eq!(kept, vec![0, 5, 10]);
+    }
+}

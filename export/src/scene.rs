@@ -1,0 +1,110 @@
+//! The neutral scene `doodle-export` writes: joints, skinned and static meshes, materials, one
+//! animation and a camera, already in glTF conventions (metres, +Y up, right-handed).
+
+use glam::{Quat, Vec3};
+
+/// A joint node.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint {
+    /// Node name (the contract's, e.g. `upper_arm.R`).
+    pub name: String,
+    /// Index of the parent joint; none for the root.
+    pub parent: Option<usize>,
+    /// Rest translation relative to the parent (rest rotations are the identity).
+    pub translation: Vec3,
+}
+
+/// Triangles of one material.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Primitive {
+    /// Material index.
+    pub material: usize,
+    /// Vertex positions in the bind pose.
+    pub positions: Vec<Vec3>,
+    /// Triangle list.
+    pub indices: Vec<u32>,
+    /// Up to four joints per vertex (skinned meshes only).
+    pub joints: Vec<[u16; 4]>,
+    /// Their weights, summing to one (skinned meshes only).
+    pub weights: Vec<[f32; 4]>,
+}
+
+/// A mesh node.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeshNode {
+    /// Node and mesh name (`body`, `background`, …).
+    pub name: String,
+    /// Its primitives.
+    pub primitives: Vec<Primitive>,
+}
+
+/// An unlit, double-sided material.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    /// Name.
+    pub name: String,
+    /// Linear RGBA base colour.
+    pub color: [f32; 4],
+}
+
+/// The animation: one shared time base, rotations for joints, translations for the root.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Animation {
+    /// Name (`doodle`).
+    pub name: String,
+    /// Sample times, seconds, strictly increasing.
+    pub times: Vec<f32>,
+    /// Per animated joint, one rotation per time.
+    pub rotations: Vec<(usize, Vec<Quat>)>,
+    /// Per translated joint, one translation per time.
+    pub translations: Vec<(usize, Vec<Vec3>)>,
+    /// `extras` of the animation (the recognized segments).
+    pub extras: serde_json::Value,
+}
+
+/// An orthographic camera node.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OrthoCamera {
+    /// Node translation.
+    pub translation: Vec3,
+    /// Node rotation (the camera looks down its local −Z).
+    pub rotation: Quat,
+    /// Half width of the view, metres.
+    pub xmag: f32,
+    /// Half height of the view, metres.
+    pub ymag: f32,
+    /// Near plane.
+    pub znear: f32,
+    /// Far plane.
+    pub zfar: f32,
+}
+
+/// Everything one file holds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// Joints, parents before children; joint 0 is the root.
+    pub joints: Vec<Joint>,
+    /// The skinned mesh (`body`).
+    pub skinned: Option<MeshNode>,
+    /// Static world meshes.
+    pub statics: Vec<MeshNode>,
+    /// Materials.
+    pub materials: Vec<Material>,
+    /// The animation.
+    pub animation: Option<Animation>,
+    /// The camera.
+    pub camera: Option<OrthoCamera>,
+}
+
+impl Scene {
+    /// World rest translation of every joint.
+    #[must_use]
+    pub fn rest_world(&self) -> Vec<Vec3> {
+        let mut out: Vec<Vec3> = Vec::with_capacity(self.joints.len());
+        for j in &self.joints {
+            let base = j.parent.map_or(Vec3::ZERO, |p| out[p]);
+            out.push(base + j.translation);
+        }
+        out
+    }
+}

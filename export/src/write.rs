@@ -1,0 +1,368 @@
+//! A [`Scene`] to glTF 2.0: the JSON document through `gltf-json`, the binary buffer laid out
+//! with every view 4-byte aligned, and the `.glb` container.
+
+use crate::scene::{MeshNode, Scene};
+use gltf_json as json;
+use json::validation::{Checked::Valid, USize64};
+use json::Index;
+use std::collections::BTreeMap;
+
+/// The generator string written into every file.
+pub const GENERATOR: &str = concat!("motion-doodles ", env!("CARGO_PKG_VERSION"));
+
+struct Bin {
+    data: Vec<u8>,
+    views: Vec<json::buffer::View>,
+}
+
+impl Bin {
+    fn push(&mut self, bytes: &[u8], target: Option<json::buffer::Target>) -> Index<json::buffer::View> {
+        while self.data.len() % 4 != 0 {
+            self.data.push(0);
+        }
+        let offset = self.data.len();
+        self.data.extend_from_slice(bytes);
+        self.views.push(json::buffer::View {
+            buffer: Index::new(0),
+            byte_length: USize64(bytes.len() as u64),
+            byte_offset: Some(USize64(offset as u64)),
+            byte_stride: None,
+            name: None,
+            target: target.map(Valid),
+            extensions: None,
+            extras: None,
+        });
+        Index::new(self.views.len() as u32 - 1)
+    }
+}
+
+fn f32_bytes(v: &[f32]) -> Vec<u8> {
+    v.iter().flat_map(|x| x.to_le_bytes()).collect()
+}
+
+fn min_max(values: &[f32], width: usize) -> (serde_json::Value, serde_json::Value) {
+    let mut lo = vec![f32::INFINITY; width];
+    let mut hi = vec![f32::NEG_INFINITY; width];
+    for chunk in values.chunks(width) {
+        for (k, &x) in chunk.iter().enumerate() {
+            lo[k] = lo[k].min(x);
+            hi[k] = hi[k].max(x);
+        }
+    }
+    (serde_json::json!(lo), serde_json::json!(hi))
+}
+
+struct Doc {
+    root: json::Root,
+    bin: Bin,
+}
+
+impl Doc {
+    #[allow(clippy::too_many_arguments)]
+    fn accessor(
+        &mut self,
+        bytes: &[u8],
+        count: usize,
+        component: json::accessor::ComponentType,
+        type_: json::accessor::Type,
+        target: Option<json::buffer::Target>,
+        bounds: Option<(serde_json::Value, serde_json::Value)>,
+    ) -> Index<json::Accessor> {
+        let view = self.bin.push(bytes, target);
+        let (min, max) = bounds.map_or((None, None), |(a, b)| (Some(a), Some(b)));
+        self.root.push(json::Accessor {
+            buffer_view: Some(view),
+            byte_offset: None,
+            count: USize64(count as u64),
+            component_type: Valid(json::accessor::GenericComponentType(component)),
+            extensions: None,
+            extras: None,
+            type_: Valid(type_),
+            min,
+            max,
+            name: None,
+            normalized: false,
+            sparse: None,
+        })
+    }
+
+    fn floats(
+        &mut self,
+        v: &[f32],
+        width: usize,
+        target: Option<json::buffer::Target>,
+        bounds: bool,
+    ) -> Index<json::Accessor> {
+        use json::accessor::Type;
+        let type_ = match width {
+            1 => Type::Scalar,
+            3 => Type::Vec3,
+            4 => Type::Vec4,
+            _ => Type::Mat4,
+        };
+        let b = bounds.then(|| min_max(v, width));
+        self.accessor(&f32_bytes(v), v.len() / width, json::accessor::ComponentType::F32, type_, target, b)
+    }
+
+    fn mesh(&mut self, m: &MeshNode, skinned: bool) -> Index<json::Mesh> {
+        use json::accessor::{ComponentType, Type};
+        use json::buffer::Target;
+        let mut primitives = Vec::new();
+        for p in &m.primitives {
+            let pos: Vec<f32> = p.positions.iter().flat_map(|v| v.to_array()).collect();
+            let mut attributes = BTreeMap::new();
+            attributes.insert(
+                Valid(json::mesh::Semantic::Positions),
+                self.floats(&pos, 3, Some(Target::ArrayBuffer), true),
+            );
+            if skinned {
+                let joints: Vec<u8> = p.joints.iter().flatten().flat_map(|j| j.to_le_bytes()).collect();
+                let ja = self.accessor(
+                    &joints,
+                    p.joints.len(),
+                    ComponentType::U16,
+                    Type::Vec4,
+                    Some(Target::ArrayBuffer),
+                    None,
+                );
+                attributes.insert(Valid(json::mesh::Semantic::Joints(0)), ja);
+                let w: Vec<f32> = p.weights.iter().flatten().copied().collect();
+                attributes.insert(
+                    Valid(json::mesh::Semantic::Weights(0)),
+                    self.floats(&w, 4, Some(Target::ArrayBuffer), false),
+                );
+            }
+            let idx: Vec<u8> = p.indices.iter().flat_map(|i| i.to_le_bytes()).collect();
+            let indices = self.accessor(
+                &idx,
+                p.indices.len(),
+                ComponentType::U32,
+                Type::Scalar,
+                Some(Target::ElementArrayBuffer),
+                None,
+            );
+            primitives.push(json::mesh::Primitive {
+                attributes,
+                extensions: None,
+                extras: None,
+                indices: Some(indices),
+                material: Some(Index::new(p.material as u32)),
+                mode: Valid(json::mesh::Mode::Triangles),
+                targets: None,
+            });
+        }
+        self.root.push(json::Mesh {
+            extensions: None,
+            extras: None,
+            name: Some(m.name.clone()),
+            primitives,
+            weights: None,
+        })
+    }
+}
+
+fn node(name: &str) -> json::Node {
+    json::Node {
+        camera: None,
+        children: None,
+        extensions: None,
+        extras: None,
+        matrix: None,
+        mesh: None,
+        name: Some(name.to_string()),
+        rotation: None,
+        scale: None,
+        translation: None,
+        skin: None,
+        weights: None,
+    }
+}
+
+/// The glTF JSON document and its binary buffer. `uri` names the buffer file for `.gltf`;
+/// none for `.glb`.
+#[must_use]
+pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
+    let mut doc = Doc { root: json::Root::default(), bin: Bin { data: Vec::new(), views: Vec::new() } };
+    doc.root.asset = json::Asset {
+        generator: Some(GENERATOR.to_string()),
+        version: "2.0".to_string(),
+        ..Default::default()
+    };
+    doc.root.extensions_used = vec!["KHR_materials_unlit".to_string()];
+    for m in &scene.materials {
+        doc.root.push(json::Material {
+            name: Some(m.name.clone()),
+            double_sided: true,
+            pbr_metallic_roughness: json::material::PbrMetallicRoughness {
+                base_color_factor: json::material::PbrBaseColorFactor(m.color),
+                metallic_factor: json::material::StrengthFactor(0.0),
+                roughness_factor: json::material::StrengthFactor(1.0),
+                ..Default::default()
+            },
+            extensions: Some(json::extensions::material::Material {
+                unlit: Some(json::extensions::material::Unlit {}),
+            }),
+            ..Default::default()
+        });
+    }
+    // Joint nodes first, in scene order, so joint i is node i.
+    let n = scene.joints.len();
+    for j in &scene.joints {
+        let mut nd = node(&j.name);
+        nd.translation = Some(j.translation.to_array());
+        doc.root.push(nd);
+    }
+    for (i, j) in scene.joints.iter().enumerate() {
+        if let Some(p) = j.parent {
+            doc.root.nodes[p].children.get_or_insert_with(Vec::new).push(Index::new(i as u32));
+        }
+    }
+    let mut scene_nodes: Vec<Index<json::Node>> = Vec::new();
+    if n > 0 {
+        scene_nodes.push(Index::new(0));
+    }
+    if let Some(body) = &scene.skinned {
+        // Inverse bind matrices: the inverse of each joint's world rest transform, a pure
+        // translation, so the fourth row is exactly 0 0 0 1.
+        let world = scene.rest_world();
+        let ibm: Vec<f32> = world
+            .iter()
+            .flat_map(|t| [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, -t.x, -t.y, -t.z, 1.0])
+            .collect();
+        let ibm = doc.floats(&ibm, 16, None, false);
+        let skin = doc.root.push(json::Skin {
+            extensions: None,
+            extras: None,
+            inverse_bind_matrices: Some(ibm),
+            joints: (0..n as u32).map(Index::new).collect(),
+            name: Some("armature".to_string()),
+            skeleton: Some(Index::new(0)),
+        });
+        let mesh = doc.mesh(body, true);
+        let mut nd = node(&body.name);
+        nd.mesh = Some(mesh);
+        nd.skin = Some(skin);
+        scene_nodes.push(doc.root.push(nd));
+    }
+    for m in &scene.statics {
+        let mesh = doc.mesh(m, false);
+        let mut nd = node(&m.name);
+        nd.mesh = Some(mesh);
+        scene_nodes.push(doc.root.push(nd));
+    }
+    if let Some(c) = &scene.camera {
+        let cam = doc.root.push(json::Camera {
+            name: Some("side".to_string()),
+            orthographic: Some(json::camera::Orthographic {
+                xmag: c.xmag,
+                ymag: c.ymag,
+                zfar: c.zfar,
+                znear: c.znear,
+                extensions: None,
+                extras: None,
+            }),
+            perspective: None,
+            type_: Valid(json::camera::Type::Orthographic),
+            extensions: None,
+            extras: None,
+        });
+        let mut nd = node("camera");
+        nd.camera = Some(cam);
+        nd.translation = Some(c.translation.to_array());
+        nd.rotation = Some(json::scene::UnitQuaternion(c.rotation.normalize().to_array()));
+        scene_nodes.push(doc.root.push(nd));
+    }
+    if let Some(a) = &scene.animation {
+        let input = doc.floats(&a.times, 1, None, true);
+        let mut channels = Vec::new();
+        let mut samplers = Vec::new();
+        let mut add =
+            |doc: &mut Doc, joint: usize, values: Vec<f32>, width: usize, path: json::animation::Property| {
+                let output = doc.floats(&values, width, None, false);
+                samplers.push(json::animation::Sampler {
+                    extensions: None,
+                    extras: None,
+                    input,
+                    interpolation: Valid(json::animation::Interpolation::Linear),
+                    output,
+                });
+                channels.push(json::animation::Channel {
+                    sampler: Index::new(samplers.len() as u32 - 1),
+                    target: json::animation::Target {
+                        extensions: None,
+                        extras: None,
+                        node: Index::new(joint as u32),
+                        path: Valid(path),
+                    },
+                    extensions: None,
+                    extras: None,
+                });
+            };
+        for (j, qs) in &a.rotations {
+            let v: Vec<f32> = qs.iter().flat_map(|q| q.to_array()).collect();
+            add(&mut doc, *j, v, 4, json::animation::Property::Rotation);
+        }
+        for (j, ts) in &a.translations {
+            let v: Vec<f32> = ts.iter().flat_map(|t| t.to_array()).collect();
+            add(&mut doc, *j, v, 3, json::animation::Property::Translation);
+        }
+        let extras = serde_json::value::to_raw_value(&a.extras).ok();
+        doc.root.push(json::Animation {
+            extensions: None,
+            extras,
+            channels,
+            name: Some(a.name.clone()),
+            samplers,
+        });
+    }
+    let scene_index = doc.root.push(json::Scene {
+        extensions: None,
+        extras: None,
+        name: Some("scene".to_string()),
+        nodes: scene_nodes,
+    });
+    doc.root.scene = Some(scene_index);
+    let Doc { mut root, bin } = doc;
+    let mut data = bin.data;
+    while data.len() % 4 != 0 {
+        data.push(0);
+    }
+    root.buffer_views = bin.views;
+    root.buffers = vec![json::Buffer {
+        byte_length: USize64(data.len() as u64),
+        name: None,
+        uri: uri.map(str::to_string),
+        extensions: None,
+        extras: None,
+    }];
+    (root, data)
+}
+
+/// A `.glb` file: header, JSON chunk padded with spaces, BIN chunk padded with zeros.
+#[must_use]
+pub fn to_glb(scene: &Scene) -> Vec<u8> {
+    let (root, bin) = to_document(scene, None);
+    let mut json = root.to_vec().expect("documents serialize");
+    while json.len() % 4 != 0 {
+        json.push(b' ');
+    }
+    let total = 12 + 8 + json.len() + 8 + bin.len();
+    let mut out = Vec::with_capacity(total);
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&json);
+    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"BIN\0");
+    out.extend_from_slice(&bin);
+    out
+}
+
+/// A `.gltf` document (pretty JSON) and the bytes of its `.bin`, named `bin_name`.
+#[must_use]
+pub fn to_gltf(scene: &Scene, bin_name: &str) -> (Vec<u8>, Vec<u8>) {
+    let (root, bin) = to_document(scene, Some(bin_name));
+    (root.to_vec_pretty().expect("documents serialize"), bin)
+}

@@ -1,0 +1,36 @@
+# Imports a glTF in headless Blender and prints what an animator would see, as one JSON line
+# prefixed "DOODLE-CHECK ": the armature's bones, the action, its frame range, and the world
+# head position of every bone at the given times (seconds). Arguments after "--": the file,
+# the frame rate, then the times.
+import json
+import sys
+
+import bpy
+
+args = sys.argv[sys.argv.index("--") + 1:]
+path, fps, times = args[0], float(args[1]), [float(t) for t in args[2:]]
+bpy.ops.wm.read_factory_settings(use_empty=True)
+scene = bpy.context.scene
+scene.render.fps = int(round(fps))
+scene.render.fps_base = scene.render.fps / fps
+# Debian's Blender 3.4 crashes in the default shading path with Debian's numpy.
+bpy.ops.import_scene.gltf(filepath=path, import_shading='FLAT')
+arm = next((o for o in bpy.data.objects if o.type == 'ARMATURE'), None)
+out = {"bones": [], "action": None, "frame_range": None, "poses": []}
+if arm is not None:
+    out["bones"] = [b.name for b in arm.data.bones]
+    ad = arm.animation_data
+    act = ad.action if ad and ad.action else (bpy.data.actions[0] if bpy.data.actions else None)
+    if act is not None:
+        if ad is None:
+            ad = arm.animation_data_create()
+        ad.action = act
+        out["action"] = act.name
+        out["frame_range"] = list(act.frame_range)
+    for t in times:
+        f = t * fps
+        scene.frame_set(int(f), subframe=f - int(f))
+        bpy.context.view_layer.update()
+        heads = {pb.name: list(arm.matrix_world @ pb.head) for pb in arm.pose.bones}
+        out["poses"].append({"time": t, "heads": heads})
+print("DOODLE-CHECK " + json.dumps(out))

@@ -1,0 +1,116 @@
+//! `doodle check`: reload an output and report what it holds and what is wrong; with Blender,
+//! import it headless and compare its posed bones with the file's own animation.
+
+use doodle_export::check::{check, load, sample, world_matrices, Report};
+use glam::Vec3;
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::process::Command;
+
+/// The Blender script, run with `blender -b --python-expr`.
+pub const BLENDER_SCRIPT: &str = include_str!("blender.py");
+
+/// What Blender saw.
+#[derive(Clone, Debug, Default)]
+pub struct BlenderReport {
+    /// Bone names.
+    pub bones: Vec<String>,
+    /// The action's name.
+    pub action: Option<String>,
+    /// Its frame range.
+    pub frame_range: Option<(f64, f64)>,
+    /// The largest distance between a Blender bone head and the file's own joint, metres.
+    pub worst_mm: f64,
+    /// The times compared.
+    pub times: Vec<f64>,
+}
+
+/// Checks a file; with `blender`, also in Blender. Returns the report and Blender's, or the
+/// reason the file could not be read at all.
+pub fn run(path: &Path, blender: bool) -> Result<(Report, Option<BlenderReport>), String> {
+    let loaded = load(path)?;
+    let mut report = check(&loaded);
+    if !blender {
+        return Ok((report, None));
+    }
+    let fps = 30.0;
+    let times: Vec<f64> = (0..5).map(|k| report.duration * f64::from(k) / 4.0).collect();
+    let script = BLENDER_SCRIPT;
+    let mut cmd = Command::new("blender");
+    cmd.args(["-b", "--factory-startup", "--python-expr", script, "--"]).arg(path).arg(fps.to_string());
+    for t in &times {
+        cmd.arg(t.to_string());
+    }
+    let out = cmd.output().map_err(|e| format!("cannot run blender: {e}"))?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    let line = text.lines().find_map(|l| l.strip_prefix("DOODLE-CHECK ")).ok_or_else(|| {
+        let err = String::from_utf8_lossy(&out.stderr);
+        format!(
+            "blender printed no report (exit {:?}): {}",
+            out.status.code(),
+            err.lines().last().unwrap_or("")
+        )
+    })?;
+    let v: serde_json::Value = serde_json::from_str(line).map_err(|e| format!("blender's report: {e}"))?;
+    let mut b = BlenderReport {
+        bones: v["bones"]
+            .as_array()
+            .map(|a| a.iter().filter_map(|x| x.as_str().map(str::to_string)).collect())
+            .unwrap_or_default(),
+        action: v["action"].as_str().map(str::to_string),
+        frame_range: v["frame_range"]
+            .as_array()
+            .and_then(|a| Some((a.first()?.as_f64()?, a.get(1)?.as_f64()?))),
+        worst_mm: 0.0,
+        times: times.clone(),
+    };
+    for (name, _) in doodle_export::check::contract_hierarchy() {
+        if !b.bones.contains(&name) {
+            report.problems.push(format!("blender: no bone named {name}"));
+        }
+    }
+    if report.animation.is_some() {
+        match &b.action {
+            None => report.problems.push("blender: no action".into()),
+            Some(_) => {
+                let want_end = report.duration * fps;
+                if let Some((_, end)) = b.frame_range {
+                    if (end - want_end).abs() > 1.01 {
+                        report
+                            .problems
+                            .push(format!("blender: the action ends at frame {end}, expected {want_end:.1}"));
+                    }
+                }
+            }
+        }
+    }
+    // Compare bone heads with the file's own forward kinematics (Blender maps glTF (x, y, z)
+    // to (x, −z, y)).
+    let names: BTreeMap<String, usize> =
+        loaded.doc.nodes().filter_map(|n| n.name().map(|s| (s.to_string(), n.index()))).collect();
+    for (k, pose) in v["poses"].as_array().cloned().unwrap_or_default().iter().enumerate() {
+        let t = times[k] as f32;
+        let world = world_matrices(&loaded.doc, &sample(&loaded, t));
+        let Some(heads) = pose["heads"].as_object() else { continue };
+        for (name, xyz) in heads {
+            let Some(&i) = names.get(name) else { continue };
+            let a = xyz
+                .as_array()
+                .map(|a| a.iter().filter_map(serde_json::Value::as_f64).collect::<Vec<_>>())
+                .unwrap_or_default();
+            if a.len() != 3 {
+                continue;
+            }
+            let ours = world[i].transform_point3(Vec3::ZERO);
+            let theirs = Vec3::new(a[0] as f32, a[2] as f32, -a[1] as f32);
+            let d = f64::from(ours.distance(theirs)) * 1000.0;
+            b.worst_mm = b.worst_mm.max(d);
+        }
+    }
+    if b.worst_mm > 1.0 {
+        report
+            .problems
+            .push(format!("blender: a posed bone is {:.2} mm from the file's own pose", b.worst_mm));
+    }
+    Ok((report, Some(b)))
+}

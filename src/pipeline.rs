@@ -1,0 +1,70 @@
+//! The whole conversion, sketch to scene, as one call: rig, character, doodle, motion, scene.
+
+use crate::doodle::{self, Doodle, Thresholds};
+use crate::motion::{Clip, Motion, MotionOptions};
+use crate::rig::{self, Character, CharacterOptions, RigError, RigOptions, SketchRig};
+use crate::scene::{self, SceneOptions};
+use doodle_export::Scene;
+use doodle_import::{Layer, Sketch};
+
+/// Every setting of the conversion.
+#[derive(Clone, Debug, Default)]
+pub struct ConvertOptions {
+    /// Rig inference.
+    pub rig: RigOptions,
+    /// The character (binding).
+    pub character: CharacterOptions,
+    /// Doodle thresholds.
+    pub thresholds: Thresholds,
+    /// Motion synthesis (keyframes).
+    pub motion: MotionOptions,
+    /// Export (height, key reduction).
+    pub scene: SceneOptions,
+    /// Frames a second of the baked animation. Default (when 0): 30.
+    pub fps: f64,
+}
+
+/// What a conversion made, for reports and previews.
+#[derive(Clone, Debug)]
+pub struct Converted {
+    /// The rig as sketched.
+    pub rig: SketchRig,
+    /// The character.
+    pub character: Character,
+    /// The read doodle (none without a motion layer).
+    pub doodle: Option<Doodle>,
+    /// The baked clip.
+    pub clip: Option<Clip>,
+    /// The export scene.
+    pub scene: Scene,
+    /// The doodle's first point's canvas x, where the character starts.
+    pub start_x: f64,
+    /// The ground's canvas y.
+    pub ground_y: f64,
+}
+
+/// Converts a sketch.
+pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, RigError> {
+    let rig = rig::infer(sketch, &opts.rig)?;
+    let character = rig::build(sketch, &rig, &opts.character);
+    let path = doodle::pen_path(sketch);
+    let lowest =
+        rig.links.iter().flat_map(|l| l.fit.samples.iter().map(|p| p.y)).fold(f64::NEG_INFINITY, f64::max);
+    let ground_y = doodle::ground_y(sketch, &path, lowest);
+    let start_x = path.first().map_or(rig.joints[rig::Joint::Hip].x, |p| p.0.x);
+    let fps = if opts.fps > 0.0 { opts.fps } else { 30.0 };
+    let (doodle, clip) = if sketch.layer(Layer::Motion).next().is_some() && !path.is_empty() {
+        let d = doodle::read(&path, opts.thresholds.params(character.leg_length, ground_y));
+        if d.segments.is_empty() {
+            (Some(d), None)
+        } else {
+            let m = Motion::new(&character, &d, start_x, &opts.motion);
+            let clip = m.bake(fps);
+            (Some(d), Some(clip))
+        }
+    } else {
+        (None, None)
+    };
+    let scene = scene::build(&character, clip.as_ref(), sketch, start_x, ground_y, &opts.scene);
+    Ok(Converted { rig, character, doodle, clip, scene, start_x, ground_y })
+}

@@ -1,0 +1,300 @@
+//! From the rigged character, its clip and the world layers to the neutral export scene, in
+//! glTF conventions: metres, +Y up, the character facing +Z. This is the one place the
+//! character frame (x forward, y up, canvas px) becomes glTF's (X across, Y up, Z forward).
+
+use crate::motion::Clip;
+use crate::rig::{Character, Pose, Side, StrokeKind};
+use doodle_export::reduce::{reduce, Tolerance};
+use doodle_export::ribbon::{tessellate, PlaneStroke};
+use doodle_export::{Animation, Joint, Material, MeshNode, OrthoCamera, Primitive, Scene};
+use doodle_import::{Color, Layer, Sketch};
+use glam::{DVec2, Quat, Vec2, Vec3};
+
+/// Export settings.
+#[derive(Clone, Debug)]
+pub struct SceneOptions {
+    /// The character's reference-pose height, sole to head top, metres. Default: 1.75.
+    pub height: f64,
+    /// Key reduction tolerances. Default: 0.05° and 0.5 mm.
+    pub tolerance: Tolerance,
+}
+
+impl Default for SceneOptions {
+    fn default() -> Self {
+        Self { height: 1.75, tolerance: Tolerance::default() }
+    }
+}
+
+/// The character frame (px) to glTF metres, at depth `x_depth`.
+#[derive(Clone, Copy, Debug)]
+pub struct Frame {
+    /// Metres per canvas px.
+    pub scale: f64,
+}
+
+impl Frame {
+    /// A character-frame point (x forward, y up, px) at glTF depth `depth` (m).
+    #[must_use]
+    pub fn point(&self, p: DVec2, depth: f32) -> Vec3 {
+        Vec3::new(depth, (p.y * self.scale) as f32, (p.x * self.scale) as f32)
+    }
+
+    /// A rotation by `angle` (counterclockwise in the character frame) as a glTF rotation
+    /// about X: turning +Z (forward) toward +Y (up) is a negative turn about +X.
+    #[must_use]
+    pub fn rotation(angle: f64) -> Quat {
+        Quat::from_rotation_x(-angle as f32)
+    }
+}
+
+fn srgb_to_linear(c: u8) -> f32 {
+    let c = f32::from(c) / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+struct Materials(Vec<(Color, bool, Material)>);
+
+impl Materials {
+    fn get(&mut self, c: Color, far: bool) -> usize {
+        if let Some(i) = self.0.iter().position(|m| m.0 == c && m.1 == far) {
+            return i;
+        }
+        let k = if far { 0.65 } else { 1.0 };
+        let color = [srgb_to_linear(c.r) * k, srgb_to_linear(c.g) * k, srgb_to_linear(c.b) * k, 1.0];
+        let name = if far { format!("{c} far") } else { c.to_string() };
+        self.0.push((c, far, Material { name, color }));
+        self.0.len() - 1
+    }
+}
+
+/// Builds the scene. `clip` is none for a sketch without a doodle: the character stands in its
+/// reference pose. `start_x` and `ground_y` place the world layers (canvas px).
+#[must_use]
+pub fn build(
+    ch: &Character,
+    clip: Option<&Clip>,
+    sketch: &Sketch,
+    start_x: f64,
+    ground_y: f64,
+    opts: &SceneOptions,
+) -> Scene {
+    let frame = Frame { scale: opts.height / ch.height.max(1e-9) };
+    let sk = &ch.skeleton;
+    // Near limbs toward −X, far limbs toward +X, the trunk between (formats.md §6).
+    let side_depth = (0.06 * opts.height) as f32;
+    let depth_of = |side: Option<Side>| match side {
+        Some(Side::Near) => -side_depth,
+        Some(Side::Far) => side_depth,
+        None => 0.0,
+    };
+    let joints: Vec<Joint> = sk
+        .nodes
+        .iter()
+        .map(|n| {
+            let here = frame.point(n.rest, depth_of(n.id.side));
+            let parent = n.parent.map(|p| {
+                let pn = &sk.nodes[p];
+                frame.point(pn.rest, depth_of(pn.id.side))
+            });
+            Joint {
+                name: n.id.to_string(),
+                parent: n.parent,
+                translation: here - parent.unwrap_or(Vec3::ZERO),
+            }
+        })
+        .collect();
+
+    let mut materials = Materials(Vec::new());
+    let mut by_material: Vec<Primitive> = Vec::new();
+    let tol = (0.2 * frame.scale) as f32;
+    for s in &ch.strokes {
+        // The stroke's depth: its main bone's side, annotations a little in front.
+        let main = s.weights.first().map_or(0, |w| if w[0].1 >= w[1].1 { w[0].0 } else { w[1].0 });
+        let mut depth = depth_of(sk.nodes[main].id.side);
+        if let StrokeKind::Annotation(_) = s.kind {
+            depth -= 0.002 * opts.height as f32;
+        }
+        if s.side == Side::Far {
+            depth = depth.max(side_depth);
+        }
+        let plane = PlaneStroke {
+            points: s
+                .rest
+                .iter()
+                .map(|p| Vec2::new((p.x * frame.scale) as f32, (p.y * frame.scale) as f32))
+                .collect(),
+            weights: s.weights.iter().map(|w| w.map(|(n, x)| (n as u16, x as f32))).collect(),
+            width: (s.width * frame.scale) as f32,
+            closed: s.closed,
+            filled: s.filled,
+        };
+        let mesh = tessellate(&plane, tol);
+        let m = materials.get(s.color, s.side == Side::Far);
+        let prim = match by_material.iter_mut().find(|p| p.material == m) {
+            Some(p) => p,
+            None => {
+                by_material.push(Primitive { material: m, ..Primitive::default() });
+                by_material.last_mut().expect("just pushed")
+            }
+        };
+        let base = prim.positions.len() as u32;
+        for (p, w) in mesh.positions.iter().zip(&mesh.weights) {
+            prim.positions.push(Vec3::new(depth, p.y, p.x));
+            // Exactly one: the second weight is what the first leaves.
+            let w0 = w[0].1.clamp(0.0, 1.0);
+            let (j1, w1) = if w[1].0 == w[0].0 || w[1].1 <= 0.0 { (0, 0.0) } else { (w[1].0, 1.0 - w0) };
+            let w0 = if w1 == 0.0 { 1.0 } else { w0 };
+            prim.joints.push([w[0].0, j1, 0, 0]);
+            prim.weights.push([w0, w1, 0.0, 0.0]);
+        }
+        prim.indices.extend(mesh.indices.iter().map(|i| base + i));
+    }
+    by_material.retain(|p| !p.indices.is_empty());
+    let skinned = Some(MeshNode { name: "body".to_string(), primitives: by_material });
+
+    // World layers: static meshes in the canvas plane.
+    let world = |p: DVec2| DVec2::new(p.x - start_x, ground_y - p.y);
+    let mut statics = Vec::new();
+    for (layer, name, depth) in [
+        (Layer::Background, "background", (0.5 * opts.height) as f32),
+        (Layer::Water, "water", side_depth * 1.5),
+        (Layer::Foreground, "foreground", -(0.5 * opts.height) as f32),
+    ] {
+        let mut prims: Vec<Primitive> = Vec::new();
+        for (_, s) in sketch.layer(layer) {
+            let plane = PlaneStroke {
+                points: s
+                    .points()
+                    .iter()
+                    .map(|p| {
+                        let w = world(p.pos);
+                        Vec2::new((w.x * frame.scale) as f32, (w.y * frame.scale) as f32)
+                    })
+                    .collect(),
+                weights: Vec::new(),
+                width: (s.width * frame.scale) as f32,
+                closed: s.closed,
+                filled: s.filled,
+            };
+            let mesh = tessellate(&plane, tol);
+            let m = materials.get(s.color, false);
+            let prim = match prims.iter_mut().find(|p| p.material == m) {
+                Some(p) => p,
+                None => {
+                    prims.push(Primitive { material: m, ..Primitive::default() });
+                    prims.last_mut().expect("just pushed")
+                }
+            };
+            let base = prim.positions.len() as u32;
+            prim.positions.extend(mesh.positions.iter().map(|p| Vec3::new(depth, p.y, p.x)));
+            prim.indices.extend(mesh.indices.iter().map(|i| base + i));
+        }
+        prims.retain(|p| !p.indices.is_empty());
+        if !prims.is_empty() {
+            statics.push(MeshNode { name: name.to_string(), primitives: prims });
+        }
+    }
+
+    let animation = clip.map(|c| animation(ch, c, &frame, &joints, opts.tolerance));
+    let mut scene = Scene {
+        joints,
+        skinned,
+        statics,
+        materials: materials.0.into_iter().map(|m| m.2).collect(),
+        animation,
+        camera: None,
+    };
+    scene.camera = Some(camera(&scene, ch, clip, &frame));
+    scene
+}
+
+fn animation(ch: &Character, clip: &Clip, frame: &Frame, joints: &[Joint], tol: Tolerance) -> Animation {
+    let sk = &ch.skeleton;
+    let times: Vec<f32> = clip.times.iter().map(|&t| t as f32).collect();
+    let n = sk.nodes.len();
+    let animated: Vec<usize> =
+        (0..n).filter(|&i| clip.poses.iter().any(|p: &Pose| p.angles[i].abs() > 1e-9)).collect();
+    let mut rotations: Vec<Vec<Quat>> =
+        animated.iter().map(|&i| clip.poses.iter().map(|p| Frame::rotation(p.angles[i])).collect()).collect();
+    // Neighbouring quaternions in one hemisphere, so interpolation takes the short way.
+    for ch in &mut rotations {
+        for k in 1..ch.len() {
+            if ch[k].dot(ch[k - 1]) < 0.0 {
+                ch[k] = -ch[k];
+            }
+        }
+    }
+    let root_rest = joints[0].translation;
+    let translations: Vec<Vec3> = clip
+        .poses
+        .iter()
+        .map(|p| Vec3::new(root_rest.x, (p.root.y * frame.scale) as f32, (p.root.x * frame.scale) as f32))
+        .collect();
+    let keep: Vec<bool> =
+        clip.times.iter().map(|t| clip.stage_times.iter().any(|s| (s - t).abs() < 1e-6)).collect();
+    let kept = reduce(&times, &rotations, std::slice::from_ref(&translations), &keep, tol);
+    let pick = |v: &[Quat]| kept.iter().map(|&k| v[k].normalize()).collect::<Vec<_>>();
+    let segments: Vec<serde_json::Value> = clip
+        .segments
+        .iter()
+        .map(|s| {
+            serde_json::json!({
+                "kind": s.kind.as_str(),
+                "style": s.style.as_str(),
+                "direction": s.direction.as_str(),
+                "rotations": s.rotations,
+                "start": (s.start * 1e6).round() / 1e6,
+                "end": (s.end * 1e6).round() / 1e6,
+            })
+        })
+        .collect();
+    Animation {
+        name: "doodle".to_string(),
+        times: kept.iter().map(|&k| times[k]).collect(),
+        rotations: animated.iter().zip(&rotations).map(|(&i, qs)| (i, pick(qs))).collect(),
+        translations: vec![(0, kept.iter().map(|&k| translations[k]).collect())],
+        extras: serde_json::json!({ "segments": segments }),
+    }
+}
+
+/// A side view from −X (the drawn side) that frames everything the animation shows.
+fn camera(scene: &Scene, ch: &Character, clip: Option<&Clip>, frame: &Frame) -> OrthoCamera {
+    let mut lo = Vec2::splat(f32::INFINITY);
+    let mut hi = Vec2::splat(f32::NEG_INFINITY);
+    let mut grow = |p: DVec2| {
+        let q = Vec2::new((p.x * frame.scale) as f32, (p.y * frame.scale) as f32);
+        lo = lo.min(q);
+        hi = hi.max(q);
+    };
+    let rest = ch.skeleton.rest_pose();
+    let poses: Vec<&Pose> = clip.map_or_else(|| vec![&rest], |c| c.poses.iter().step_by(3).collect());
+    for p in poses {
+        for s in ch.posed_strokes(p) {
+            for q in s {
+                grow(q);
+            }
+        }
+    }
+    for m in &scene.statics {
+        for p in m.primitives.iter().flat_map(|p| &p.positions) {
+            lo = lo.min(Vec2::new(p.z, p.y));
+            hi = hi.max(Vec2::new(p.z, p.y));
+        }
+    }
+    let centre = (lo + hi) / 2.0;
+    let half = ((hi - lo) / 2.0 * 1.1).max(Vec2::splat(0.1));
+    let distance = 10.0 + half.x.max(half.y);
+    OrthoCamera {
+        translation: Vec3::new(-distance, centre.y, centre.x),
+        // Looking down local −Z: turn −Z to +X (about +Y by −90°); local +X becomes +Z.
+        rotation: Quat::from_rotation_y(-std::f32::consts::FRAC_PI_2),
+        xmag: half.x,
+        ymag: half.y,
+        znear: 0.01,
+        zfar: 2.0 * distance + 10.0,
+    }
+}
