@@ -353,6 +353,10 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
                 return Err(fail("io", format!("{}: the output would overwrite an input", target.display())));
             }
         }
+        if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir)
+                .map_err(|e| fail("io", format!("{}: cannot create the folder: {e}", dir.display())))?;
+        }
         let sketch = import::from_file(input, &import::Options::default())?;
         let done = convert(&sketch, &opts).map_err(|e| fail("rig", format!("{}: {e}", input.display())))?;
         let write = |p: &std::path::Path, bytes: &[u8]| {

@@ -83,7 +83,12 @@ pub struct Loaded {
 /// Loads a `.glb`, or a `.gltf` with its buffer file beside it (never anything else).
 pub fn load(path: &Path) -> Result<Loaded, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("cannot read the file: {e}"))?;
-    let g = gltf::Gltf::from_slice(&bytes).map_err(|e| format!("not valid glTF: {e}"))?;
+    load_bytes(&bytes, path.parent())
+}
+
+/// Loads glTF bytes; a `.gltf`'s buffer is read from `dir`.
+pub fn load_bytes(bytes: &[u8], dir: Option<&Path>) -> Result<Loaded, String> {
+    let g = gltf::Gltf::from_slice(bytes).map_err(|e| format!("not valid glTF: {e}"))?;
     let bin = match g.blob.clone() {
         Some(b) => b,
         None => {
@@ -92,7 +97,7 @@ pub fn load(path: &Path) -> Result<Loaded, String> {
                 gltf::buffer::Source::Uri(uri)
                     if !uri.contains(':') && !uri.contains('/') && !uri.contains('\\') =>
                 {
-                    let p = path.parent().unwrap_or(Path::new(".")).join(uri);
+                    let p = dir.unwrap_or(Path::new(".")).join(uri);
                     std::fs::read(&p).map_err(|e| format!("cannot read the buffer {}: {e}", p.display()))?
                 }
                 _ => return Err("the buffer is not a file beside the document".into()),

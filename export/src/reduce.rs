@@ -35,6 +35,11 @@ pub fn reduce(
     }
     let fits = |a: usize, b: usize| -> bool {
         let span = times[b] - times[a];
+        // Keep neighbouring keys within 10° of each other: importers that interpolate
+        // quaternions component-wise then agree with a true slerp.
+        if rotations.iter().any(|ch| ch[a].angle_between(ch[b]) > 10f32.to_radians()) {
+            return false;
+        }
         (a + 1..b).all(|k| {
             let u = if span > 0.0 { (times[k] - times[a]) / span } else { 0.0 };
             rotations.iter().all(|ch| {

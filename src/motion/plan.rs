@@ -456,7 +456,26 @@ impl<'c> Motion<'c> {
         times.push(dur);
         times.sort_by(f64::total_cmp);
         times.dedup_by(|x, y| (*x - *y).abs() < 1e-6);
-        let poses = times.iter().map(|&s| self.pose_at(a + s * 1000.0)).collect();
+        let mut poses: Vec<Pose> = times.iter().map(|&s| self.pose_at(a + s * 1000.0)).collect();
+        // Fast turns (a flip's spin) get extra samples, so no joint turns more than 10° between
+        // neighbours and every importer's interpolation agrees with the motion.
+        let max_step = 10f64.to_radians();
+        let mut k = 1;
+        while k < times.len() {
+            let step = poses[k]
+                .angles
+                .iter()
+                .zip(&poses[k - 1].angles)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+            if step > max_step && times[k] - times[k - 1] > 1e-3 {
+                let mid = (times[k] + times[k - 1]) / 2.0;
+                times.insert(k, mid);
+                poses.insert(k, self.pose_at(a + mid * 1000.0));
+            } else {
+                k += 1;
+            }
+        }
         let segments = self
             .segments
             .iter()

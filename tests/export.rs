@@ -1,0 +1,74 @@
+//! Export round trips: convert, reload with the `gltf` crate, check, and compare the file's own
+//! animation with the synthesized clip at every frame.
+
+use doodle_export::check::{check, load_bytes, sample, world_matrices};
+use glam::Vec3;
+use motion_doodles::import::{from_file, Options};
+use motion_doodles::pipeline::{convert, ConvertOptions};
+use motion_doodles::scene::Frame;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+fn example(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples").join(name)
+}
+
+#[test]
+fn round_trip_matches_the_clip_at_every_frame() {
+    for name in ["walker.json", "leaper.json", "flipper.quickdraw.ndjson"] {
+        let sketch = from_file(&example(name), &Options::default()).unwrap();
+        let done = convert(&sketch, &ConvertOptions::default()).unwrap();
+        let glb = doodle_export::to_glb(&done.scene);
+        let loaded = load_bytes(&glb, None).unwrap();
+        let report = check(&loaded);
+        assert!(report.problems.is_empty(), "{name}: {:?}", report.problems);
+        assert_eq!(report.joints, 22);
+        let clip = done.clip.as_ref().unwrap();
+        assert!((report.duration - clip.duration()).abs() < 1e-4, "{name}: duration");
+        assert_eq!(report.segments, clip.segments.len());
+        // Our own forward kinematics in glTF coordinates, against the reloaded file's.
+        let frame = Frame { scale: 1.75 / done.character.height };
+        let rest = done.scene.rest_world();
+        let sk = &done.character.skeleton;
+        let names: BTreeMap<String, usize> =
+            loaded.doc.nodes().filter_map(|n| n.name().map(|s| (s.to_string(), n.index()))).collect();
+        let mut worst = 0.0f32;
+        for (t, pose) in clip.times.iter().zip(&clip.poses) {
+            let ours = sk.world(pose);
+            let theirs = world_matrices(&loaded.doc, &sample(&loaded, *t as f32));
+            for (i, n) in sk.nodes.iter().enumerate() {
+                let p = frame.point(ours[i].translation, rest[i].x);
+                let q = theirs[names[&n.id.to_string()]].transform_point3(Vec3::ZERO);
+                worst = worst.max(p.distance(q));
+            }
+        }
+        println!("{name}: worst joint {:.3} mm over {} frames", worst * 1000.0, clip.times.len());
+        // Key reduction drops keys reproduced within 0.05° and 0.5 mm; along a chain of a few
+        // bones that is at most a couple of millimetres.
+        assert!(worst < 0.003, "{name}: {:.3} mm", worst * 1000.0);
+    }
+}
+
+#[test]
+fn same_input_same_bytes() {
+    let sketch = from_file(&example("walker.svg"), &Options::default()).unwrap();
+    let a = doodle_export::to_glb(&convert(&sketch, &ConvertOptions::default()).unwrap().scene);
+    let b = doodle_export::to_glb(&convert(&sketch, &ConvertOptions::default()).unwrap().scene);
+    assert!(a == b, "output is not deterministic");
+}
+
+#[test]
+fn a_sketch_without_a_doodle_is_the_rigged_character_standing() {
+    let sketch = from_file(&example("stick.quickdraw.ndjson"), &Options::default()).unwrap();
+    let done = convert(&sketch, &ConvertOptions::default()).unwrap();
+    assert!(done.scene.animation.is_none());
+    let loaded = load_bytes(&doodle_export::to_glb(&done.scene), None).unwrap();
+    let report = check(&loaded);
+    assert!(report.problems.is_empty(), "{:?}", report.problems);
+    assert!(report.animation.is_none());
+    // The reference pose is 1.75 m tall, sole to head top.
+    let world = world_matrices(&loaded.doc, &BTreeMap::new());
+    let head_end = loaded.doc.nodes().find(|n| n.name() == Some("head_end")).unwrap().index();
+    let top = world[head_end].transform_point3(Vec3::ZERO).y;
+    assert!(top > 1.5 && top <= 1.7501, "head top at {top} m");
+}
