@@ -221,3 +221,60 @@ fn motion_json_has_the_contract_shape() {
         doc["segments"].as_array().unwrap().iter().map(|s| s["kind"].as_str().unwrap()).collect();
     assert_eq!(kinds[4], "step", "with a walk height above the jump and a long max step, the jump is a step");
 }
+
+#[test]
+fn convert_writes_glb_and_gltf_and_never_over_the_input() {
+    let dir = std::env::temp_dir().join(format!("doodle-convert-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let walker = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/walker.json");
+    let glb = dir.join("w.glb");
+    let out = doodle(&["convert", walker.to_str().unwrap(), "-o", glb.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(&std::fs::read(&glb).unwrap()[..4], b"glTF");
+    let gltf = dir.join("sub/w.gltf");
+    let out = doodle(&["convert", walker.to_str().unwrap(), "-o", gltf.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(dir.join("sub/w.bin").exists());
+    let check = doodle(&["check", gltf.to_str().unwrap(), "--json"]);
+    assert!(check.status.success(), "{}", String::from_utf8_lossy(&check.stdout));
+    assert_eq!(stdout_json(&check)["ok"], true);
+    // Two inputs with one stem in a folder keep apart.
+    let svg = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/walker.svg");
+    let folder = dir.join("many");
+    let out =
+        doodle(&["convert", walker.to_str().unwrap(), svg.to_str().unwrap(), "-o", folder.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(folder.join("walker-json.glb").exists() && folder.join("walker-svg.glb").exists());
+    // The output is never the input.
+    let copy = dir.join("copy.json");
+    std::fs::copy(&walker, &copy).unwrap();
+    let before = std::fs::read(&copy).unwrap();
+    let out = doodle(&["convert", copy.to_str().unwrap(), "-o", copy.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("would overwrite the input"));
+    assert_eq!(std::fs::read(&copy).unwrap(), before);
+    // A broken file fails cleanly and leaves nothing behind.
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, b"{\"format\": \"motion-doodles.strokes\", \"version\": 1, \"strokes\": [}")
+        .unwrap();
+    let target = dir.join("bad.glb");
+    let out = doodle(&["convert", bad.to_str().unwrap(), "-o", target.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(!target.exists());
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(Result::ok)
+        .filter(|e| e.file_name().to_string_lossy().contains(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty());
+}
+
+#[test]
+fn check_fails_on_a_file_that_is_not_gltf() {
+    let bad = temp_file("not.glb", b"glTF but not really");
+    let out = doodle(&["check", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.starts_with(&format!("error: {}: not valid glTF", bad.display())), "{err}");
+}
