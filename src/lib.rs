@@ -11,6 +11,7 @@ pub mod doodle;
 pub mod gen;
 pub mod motion;
 pub mod pipeline;
+pub mod preview;
 pub mod report;
 pub mod rig;
 pub mod scene;

@@ -81,6 +81,27 @@ enum Command {
         #[command(flatten)]
         thresholds: ThresholdArgs,
     },
+    /// Draw a preview sheet: the inferred rig on the sketch, the reference pose, the read
+    /// doodle, and a filmstrip of the motion — from the same rig and clip `convert` exports.
+    Preview {
+        /// A sketch file.
+        input: PathBuf,
+        /// The sheet, a .png file.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Also write one PNG per frame of the clip into this folder (frame_0001.png, …).
+        #[arg(long)]
+        frames: Option<PathBuf>,
+        /// Time between filmstrip poses, ms.
+        #[arg(long, default_value_t = 250.0)]
+        every: f64,
+        /// Sheet width, px.
+        #[arg(long, default_value_t = 1600)]
+        width: u32,
+        /// Frames a second of the clip.
+        #[arg(long, default_value_t = 30.0)]
+        fps: f64,
+    },
     /// Reload an output and check it: names and hierarchy, inverse bind matrices, weights, key
     /// times, quaternions, duration; with --blender, import it in Blender headless too.
     Check {
@@ -207,6 +228,9 @@ fn main() -> ExitCode {
             (false, convert_command(&inputs, &output, &settings))
         }
         Command::Check { file, json, blender } => (json, check_command(&file, json, blender)),
+        Command::Preview { input, output, frames, every, width, fps } => {
+            (false, preview_command(&input, &output, frames.as_deref(), every, width, fps))
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -433,4 +457,49 @@ fn check_command(file: &std::path::Path, json: bool, blender: bool) -> Result<()
             ),
         })
     }
+}
+
+fn preview_command(
+    input: &std::path::Path,
+    output: &std::path::Path,
+    frames: Option<&std::path::Path>,
+    every: f64,
+    width: u32,
+    fps: f64,
+) -> Result<(), Failure> {
+    use motion_doodles::pipeline::{convert, ConvertOptions};
+    use motion_doodles::preview::{frame, frame_view, sheet, PreviewOptions};
+    let fail = |code: &'static str, message: String| Failure { code, message };
+    if !(every.is_finite() && every > 0.0)
+        || !(fps.is_finite() && fps > 0.0 && fps <= 1000.0)
+        || !(64..=16384).contains(&width)
+    {
+        return Err(fail("usage", "--every and --fps must be positive, --width between 64 and 16384".into()));
+    }
+    if std::fs::canonicalize(output).ok().is_some_and(|o| std::fs::canonicalize(input).ok() == Some(o)) {
+        return Err(fail("io", format!("{}: the output would overwrite the input", output.display())));
+    }
+    let sketch = import::from_file(input, &import::Options::default())?;
+    let opts = ConvertOptions { fps, ..ConvertOptions::default() };
+    let done = convert(&sketch, &opts).map_err(|e| fail("rig", format!("{}: {e}", input.display())))?;
+    let (pic, _) = sheet(&sketch, &done, &PreviewOptions { width, every_ms: every, labels: true });
+    let png = pic.to_png().map_err(|e| fail("preview", format!("{}: {e}", output.display())))?;
+    doodle_export::write_atomic(output, &png)
+        .map_err(|e| fail("io", format!("{}: cannot write: {e}", output.display())))?;
+    println!("{} -> {}", input.display(), output.display());
+    if let Some(dir) = frames {
+        std::fs::create_dir_all(dir).map_err(|e| fail("io", format!("{}: {e}", dir.display())))?;
+        let view = frame_view(&sketch, &done);
+        let duration = done.clip.as_ref().map_or(0.0, motion_doodles::motion::Clip::duration);
+        let n = (duration * fps).floor() as usize + 1;
+        for k in 0..n {
+            let pic = frame(&sketch, &done, k as f64 / fps, width.min(1280), view);
+            let png = pic.to_png().map_err(|e| fail("preview", e))?;
+            let p = dir.join(format!("frame_{:04}.png", k + 1));
+            doodle_export::write_atomic(&p, &png)
+                .map_err(|e| fail("io", format!("{}: cannot write: {e}", p.display())))?;
+        }
+        println!("{n} frames -> {}", dir.display());
+    }
+    Ok(())
 }
