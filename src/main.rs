@@ -470,10 +470,8 @@ fn preview_command(
     use motion_doodles::pipeline::{convert, ConvertOptions};
     use motion_doodles::preview::{frame, frame_view, sheet, PreviewOptions};
     let fail = |code: &'static str, message: String| Failure { code, message };
-    if !(every.is_finite() && every > 0.0)
-        || !(fps.is_finite() && fps > 0.0 && fps <= 1000.0)
-        || !(64..=16384).contains(&width)
-    {
+    let rates_ok = every.is_finite() && every > 0.0 && fps.is_finite() && fps > 0.0 && fps <= 1000.0;
+    if !rates_ok || !(64..=16384).contains(&width) {
         return Err(fail("usage", "--every and --fps must be positive, --width between 64 and 16384".into()));
     }
     if std::fs::canonicalize(output).ok().is_some_and(|o| std::fs::canonicalize(input).ok() == Some(o)) {

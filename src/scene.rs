@@ -273,11 +273,9 @@ fn camera(scene: &Scene, ch: &Character, clip: Option<&Clip>, frame: &Frame) -> 
     let rest = ch.skeleton.rest_pose();
     let poses: Vec<&Pose> = clip.map_or_else(|| vec![&rest], |c| c.poses.iter().step_by(3).collect());
     for p in poses {
-        for s in ch.posed_strokes(p) {
-            for q in s {
-                grow(q);
-            }
-        }
+        let (a, b) = ch.bounds(p);
+        grow(a);
+        grow(b);
     }
     for m in &scene.statics {
         for p in m.primitives.iter().flat_map(|p| &p.positions) {

@@ -401,8 +401,7 @@ impl<'c> Motion<'c> {
     pub fn lowest(&self, pose: &Pose) -> f64 {
         let joints =
             self.ch.skeleton.world(pose).iter().map(|m| m.translation.y).fold(f64::INFINITY, f64::min);
-        let verts = self.ch.posed_strokes(pose).iter().flatten().map(|p| p.y).fold(f64::INFINITY, f64::min);
-        joints.min(verts)
+        joints.min(self.ch.bounds(pose).0.y)
     }
 
     /// The pose at time `t` ms.

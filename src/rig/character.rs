@@ -109,6 +109,64 @@ pub struct Character {
     pub torso_length: f64,
     /// Sole to head top in the reference pose, px.
     pub height: f64,
+    /// Outline of the ink riding on each node (convex hulls of its vertices), and the
+    /// vertices that blend between nodes: enough to find the extremes of any pose quickly.
+    pub extent: Extent,
+}
+
+/// What the extremes of a posed character are made of.
+#[derive(Clone, Debug, Default)]
+pub struct Extent {
+    /// Per node: the convex hull of the rest vertices riding on it alone.
+    pub hulls: Vec<(usize, Vec<DVec2>)>,
+    /// Vertices blended between two nodes.
+    pub blended: Vec<(Influences, DVec2)>,
+}
+
+/// Convex hull (monotone chain), counterclockwise.
+fn hull(mut pts: Vec<DVec2>) -> Vec<DVec2> {
+    pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    pts.dedup();
+    if pts.len() < 3 {
+        return pts;
+    }
+    let cross = |o: DVec2, a: DVec2, b: DVec2| (a - o).perp_dot(b - o);
+    let mut lower: Vec<DVec2> = Vec::new();
+    for &p in &pts {
+        while lower.len() >= 2 && cross(lower[lower.len() - 2], lower[lower.len() - 1], p) <= 0.0 {
+            lower.pop();
+        }
+        lower.push(p);
+    }
+    let mut upper: Vec<DVec2> = Vec::new();
+    for &p in pts.iter().rev() {
+        while upper.len() >= 2 && cross(upper[upper.len() - 2], upper[upper.len() - 1], p) <= 0.0 {
+            upper.pop();
+        }
+        upper.push(p);
+    }
+    lower.pop();
+    upper.pop();
+    lower.extend(upper);
+    lower
+}
+
+fn extent_of(nodes: usize, strokes: &[SkinnedStroke]) -> Extent {
+    let mut per: Vec<Vec<DVec2>> = vec![Vec::new(); nodes];
+    let mut blended = Vec::new();
+    for s in strokes {
+        for (p, w) in s.rest.iter().zip(&s.weights) {
+            let main = if w[0].1 >= w[1].1 { w[0] } else { w[1] };
+            if main.1 >= 1.0 - 1e-12 {
+                per[main.0].push(*p);
+            } else {
+                blended.push((*w, *p));
+            }
+        }
+    }
+    let hulls =
+        per.into_iter().enumerate().filter(|(_, v)| !v.is_empty()).map(|(i, v)| (i, hull(v))).collect();
+    Extent { hulls, blended }
 }
 
 /// A bone frame: origin, unit axis, unit normal (the axis turned counterclockwise).
@@ -437,6 +495,7 @@ pub fn build(sketch: &Sketch, rig: &SketchRig, opts: &CharacterOptions) -> Chara
     }
     let head_top = skeleton.nodes[idx(&skeleton, t(HeadEnd))].rest.y;
     let highest = strokes.iter().flat_map(|s| s.rest.iter().map(|p| p.y)).fold(head_top, f64::max);
+    let extent = extent_of(skeleton.nodes.len(), &strokes);
     Character {
         skeleton,
         strokes,
@@ -445,6 +504,7 @@ pub fn build(sketch: &Sketch, rig: &SketchRig, opts: &CharacterOptions) -> Chara
         leg_length: ul + ll,
         torso_length: torso_len,
         height: highest,
+        extent,
     }
 }
 
@@ -499,6 +559,28 @@ impl Character {
         let skin = self.skeleton.skinning(pose);
         let total = self.mass().max(1e-12);
         self.masses.iter().map(|m| skin[m.node].transform_point2(m.rest) * m.mass).sum::<DVec2>() / total
+    }
+
+    /// The lowest and highest corners of the posed ink, exact (extremes of an affine image of
+    /// a point set lie on its hull), without skinning every vertex.
+    #[must_use]
+    pub fn bounds(&self, pose: &Pose) -> (DVec2, DVec2) {
+        let skin = self.skeleton.skinning(pose);
+        let mut lo = DVec2::splat(f64::INFINITY);
+        let mut hi = DVec2::splat(f64::NEG_INFINITY);
+        for (n, h) in &self.extent.hulls {
+            for p in h {
+                let q = skin[*n].transform_point2(*p);
+                lo = lo.min(q);
+                hi = hi.max(q);
+            }
+        }
+        for (w, p) in &self.extent.blended {
+            let q: DVec2 = w.iter().map(|&(n, x)| skin[n].transform_point2(*p) * x).sum();
+            lo = lo.min(q);
+            hi = hi.max(q);
+        }
+        (lo, hi)
     }
 
     /// Every stroke's vertices in a pose (linear blend skinning).

@@ -59,6 +59,19 @@ struct Tables<'a> {
     scale: f64,
     /// `end_stroke[i][e][j]`: from end `e` of box `i` to stroke `j`, scaled.
     end_stroke: Vec<[[f64; 7]; 2]>,
+    /// [`meet`] for every pair of box ends, filled once.
+    meets: Vec<f64>,
+    /// [`shoulder`] and [`hip`] for every torso, orientation and box end, filled once.
+    shoulders: Vec<f64>,
+    hips: Vec<f64>,
+}
+
+fn end_index(i: usize, e: usize) -> usize {
+    2 * i + e
+}
+
+fn torso_index(t: usize, bottom: usize, j: usize, e: usize) -> usize {
+    ((t * 2 + bottom) * 7 + j) * 2 + e
 }
 
 impl Tables<'_> {
@@ -89,6 +102,10 @@ impl Tables<'_> {
 /// the distance from one end to the other stroke (people draw one link into the side of the
 /// next).
 fn meet(tb: &Tables, child: usize, ce: usize, parent: usize, pe: usize) -> f64 {
+    tb.meets[end_index(child, ce) * 14 + end_index(parent, pe)]
+}
+
+fn meet_raw(tb: &Tables, child: usize, ce: usize, parent: usize, pe: usize) -> f64 {
     let ends = tb.end_end(child, ce, parent, pe);
     let side = tb.end_stroke[child][ce][parent].min(tb.end_stroke[parent][pe][child]);
     0.5 * ends + 0.5 * side
@@ -113,10 +130,37 @@ pub fn label(boxes: &[OrientedBox], w: &Weights) -> Labelling {
             t
         })
         .collect();
-    let tb = Tables { boxes, scale, end_stroke };
+    let mut tb =
+        Tables { boxes, scale, end_stroke, meets: Vec::new(), shoulders: Vec::new(), hips: Vec::new() };
+    let mut meets = vec![0.0; 14 * 14];
+    for c in 0..7 {
+        for ce in 0..2 {
+            for p in 0..7 {
+                for pe in 0..2 {
+                    meets[end_index(c, ce) * 14 + end_index(p, pe)] = meet_raw(&tb, c, ce, p, pe);
+                }
+            }
+        }
+    }
+    let mut shoulders = vec![0.0; 7 * 2 * 7 * 2];
+    let mut hips = vec![0.0; 7 * 2 * 7 * 2];
+    for t in 0..7 {
+        for bottom in 0..2 {
+            for j in 0..7 {
+                for e in 0..2 {
+                    shoulders[torso_index(t, bottom, j, e)] = shoulder_raw(&tb, w, t, bottom, j, e);
+                    hips[torso_index(t, bottom, j, e)] = hip_raw(&tb, w, t, bottom, j, e);
+                }
+            }
+        }
+    }
+    tb.meets = meets;
+    tb.shoulders = shoulders;
+    tb.hips = hips;
 
-    let mut best: Option<([Placed; 7], f64)> = None;
-    let mut all: Vec<([Placed; 7], f64)> = Vec::new();
+    // The three cheapest layouts: each labelling appears twice (the torso either way up), so
+    // the third is sure to hold a runner-up with other labels when there is one.
+    let mut cheapest: Vec<([Placed; 7], f64)> = Vec::with_capacity(4);
     for t in 0..7 {
         for bottom in 0..2 {
             let top = 1 - bottom;
@@ -141,28 +185,36 @@ pub fn label(boxes: &[OrientedBox], w: &Weights) -> Labelling {
                                 Placed { stroke: ll, proximal: leg_o.1 },
                                 Placed { stroke: f, proximal: leg_o.2 },
                             ];
-                            if best.as_ref().is_none_or(|b| cost < b.1) {
-                                best = Some((links, cost));
+                            if cheapest.len() < 3 || cost < cheapest[2].1 {
+                                let at = cheapest.partition_point(|x| x.1 <= cost);
+                                cheapest.insert(at, (links, cost));
+                                cheapest.truncate(3);
                             }
-                            all.push((links, cost));
                         }
                     }
                 }
             }
         }
     }
-    let (links, cost) = best.expect("seven boxes have a labelling");
+    let (links, cost) = cheapest[0];
     let same_labels = |a: &[Placed; 7], b: &[Placed; 7]| a.iter().zip(b).all(|(x, y)| x.stroke == y.stroke);
-    let runner_up =
-        all.into_iter().filter(|(l, _)| !same_labels(l, &links)).min_by(|a, b| a.1.total_cmp(&b.1));
+    let runner_up = cheapest.into_iter().find(|(l, _)| !same_labels(l, &links));
     let worst_joint = worst(&tb, &links);
     Labelling { links, cost, runner_up, worst_joint }
 }
 
 const PERMS3: [[usize; 3]; 6] = [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
 
+fn shoulder(tb: &Tables, _w: &Weights, t: usize, bottom: usize, ua: usize, e: usize) -> f64 {
+    tb.shoulders[torso_index(t, bottom, ua, e)]
+}
+
+fn hip(tb: &Tables, _w: &Weights, t: usize, bottom: usize, ul: usize, e: usize) -> f64 {
+    tb.hips[torso_index(t, bottom, ul, e)]
+}
+
 /// Shoulder cost: the upper arm's proximal end on the torso's upper part.
-fn shoulder(tb: &Tables, w: &Weights, t: usize, bottom: usize, ua: usize, e: usize) -> f64 {
+fn shoulder_raw(tb: &Tables, w: &Weights, t: usize, bottom: usize, ua: usize, e: usize) -> f64 {
     let s = tb.along_torso(t, bottom, ua, e);
     let top = 1 - bottom;
     let touch = tb.end_stroke[ua][e][t].min(tb.end_end(ua, e, t, top));
@@ -170,7 +222,7 @@ fn shoulder(tb: &Tables, w: &Weights, t: usize, bottom: usize, ua: usize, e: usi
 }
 
 /// Hip cost: the upper leg's proximal end at the torso's bottom.
-fn hip(tb: &Tables, w: &Weights, t: usize, bottom: usize, ul: usize, e: usize) -> f64 {
+fn hip_raw(tb: &Tables, w: &Weights, t: usize, bottom: usize, ul: usize, e: usize) -> f64 {
     let s = tb.along_torso(t, bottom, ul, e);
     let touch = tb.end_stroke[ul][e][t].min(tb.end_end(ul, e, t, bottom));
     touch + w.hip_high * (s - 0.25).max(0.0) * tb.torso_len(t)
