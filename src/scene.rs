@@ -133,14 +133,7 @@ pub fn build(
             filled: s.filled,
         };
         let mesh = tessellate(&plane, tol);
-        let m = materials.get(s.color, s.side == Side::Far);
-        let prim = match by_material.iter_mut().find(|p| p.material == m) {
-            Some(p) => p,
-            None => {
-                by_material.push(Primitive { material: m, ..Primitive::default() });
-                by_material.last_mut().expect("just pushed")
-            }
-        };
+        let prim = primitive_for(&mut by_material, materials.get(s.color, s.side == Side::Far));
         let base = prim.positions.len() as u32;
         for (p, w) in mesh.positions.iter().zip(&mesh.weights) {
             prim.positions.push(Vec3::new(depth, p.y, p.x));
@@ -181,14 +174,7 @@ pub fn build(
                 filled: s.filled,
             };
             let mesh = tessellate(&plane, tol);
-            let m = materials.get(s.color, false);
-            let prim = match prims.iter_mut().find(|p| p.material == m) {
-                Some(p) => p,
-                None => {
-                    prims.push(Primitive { material: m, ..Primitive::default() });
-                    prims.last_mut().expect("just pushed")
-                }
-            };
+            let prim = primitive_for(&mut prims, materials.get(s.color, false));
             let base = prim.positions.len() as u32;
             prim.positions.extend(mesh.positions.iter().map(|p| Vec3::new(depth, p.y, p.x)));
             prim.indices.extend(mesh.indices.iter().map(|i| base + i));
@@ -210,6 +196,17 @@ pub fn build(
     };
     scene.camera = Some(camera(&scene, ch, clip, &frame));
     scene
+}
+
+/// The primitive of material `m`, made when there is none yet: one primitive per material.
+fn primitive_for(prims: &mut Vec<Primitive>, m: usize) -> &mut Primitive {
+    match prims.iter().position(|p| p.material == m) {
+        Some(i) => &mut prims[i],
+        None => {
+            prims.push(Primitive { material: m, ..Primitive::default() });
+            prims.last_mut().expect("just pushed")
+        }
+    }
 }
 
 fn animation(ch: &Character, clip: &Clip, frame: &Frame, joints: &[Joint], tol: Tolerance) -> Animation {

@@ -21,11 +21,11 @@ fn sample(name: &str) -> Sketch {
     from_file(&p, &Options::default()).unwrap()
 }
 
-/// Retimes strokes so that they follow one another (reordering breaks file-order times).
-fn retimed(s: &Sketch) -> Sketch {
+/// A sketch of strokes retimed so that they follow one another (reordering breaks file-order
+/// times).
+fn retimed(strokes: &[Stroke]) -> Sketch {
     let mut t = 0.0;
-    let strokes = s
-        .strokes()
+    let strokes = strokes
         .iter()
         .map(|st| {
             let pts: Vec<Point> = st
@@ -36,15 +36,7 @@ fn retimed(s: &Sketch) -> Sketch {
                     Point { t, ..*p }
                 })
                 .collect();
-            let style = StrokeStyle {
-                layer: st.layer,
-                color: st.color,
-                width: st.width,
-                closed: st.closed,
-                filled: st.filled,
-                timing: st.timing,
-            };
-            Stroke::new(pts, vec![], style, st.source.clone()).unwrap()
+            Stroke::new(pts, vec![], st.style(), st.source.clone()).unwrap()
         })
         .collect();
     Sketch::new(Format::Json, None, None, strokes, vec![]).unwrap()
@@ -77,7 +69,7 @@ fn check_invariance(s: &Sketch, name: &str) {
                 }
                 reverse = (0..n).map(|_| rng.chance(0.5)).collect();
             }
-            let t = retimed(&transformed_unchecked(s, m, &order, &reverse));
+            let t = transformed_unchecked(s, m, &order, &reverse);
             let rig = infer(&t, &RigOptions::default()).unwrap_or_else(|e| panic!("{name} {what}: {e}"));
             let torso = base.joints[Joint::Hip].distance(base.joints[Joint::Neck]);
             for role in LinkRole::ALL {
@@ -113,41 +105,10 @@ fn transformed_unchecked(s: &Sketch, m: DAffine2, order: &[usize], reverse: &[bo
                     p.t = t0 + k as f64;
                 }
             }
-            let style = StrokeStyle {
-                layer: st.layer,
-                color: st.color,
-                width: st.width,
-                closed: st.closed,
-                filled: st.filled,
-                timing: st.timing,
-            };
-            Stroke::new(pts, vec![], style, st.source.clone()).unwrap()
+            Stroke::new(pts, vec![], st.style(), st.source.clone()).unwrap()
         })
         .collect();
-    let mut t = 0.0;
-    let strokes = strokes
-        .into_iter()
-        .map(|st| {
-            let pts: Vec<Point> = st
-                .points()
-                .iter()
-                .map(|p| {
-                    t += 1.0;
-                    Point { t, ..*p }
-                })
-                .collect();
-            let style = StrokeStyle {
-                layer: st.layer,
-                color: st.color,
-                width: st.width,
-                closed: st.closed,
-                filled: st.filled,
-                timing: st.timing,
-            };
-            Stroke::new(pts, vec![], style, st.source.clone()).unwrap()
-        })
-        .collect();
-    Sketch::new(Format::Json, None, None, strokes, vec![]).unwrap()
+    retimed(&strokes)
 }
 
 #[test]

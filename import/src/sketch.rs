@@ -339,6 +339,19 @@ impl Stroke {
         })
     }
 
+    /// Everything but the points, to build a changed copy with [`Stroke::new`].
+    #[must_use]
+    pub fn style(&self) -> StrokeStyle {
+        StrokeStyle {
+            layer: self.layer,
+            color: self.color,
+            width: self.width,
+            closed: self.closed,
+            filled: self.filled,
+            timing: self.timing,
+        }
+    }
+
     /// The points, never empty, times non-decreasing.
     #[must_use]
     pub fn points(&self) -> &[Point] {
