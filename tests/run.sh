@@ -31,11 +31,9 @@ have blender || apt_install blender python3-numpy
 echo "== cargo fmt --check"
 cargo fmt --all -- --check
 
-echo "== cargo clippy -D warnings"
+# Clippy runs every rustc lint too, so this is also the warning-free build of every target.
+echo "== cargo clippy -D warnings (and no compiler warnings)"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
-
-echo "== cargo build (no warnings)"
-RUSTFLAGS="-D warnings" cargo build --workspace --all-targets --quiet
 
 echo "== cargo test"
 test_log=$(mktemp)
