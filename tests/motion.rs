@@ -261,3 +261,54 @@ fn motion_quality_on_generated_cases() {
     assert!(f.speed_jump <= 5.0, "{:.2} m/s at a stage boundary", f.speed_jump);
     assert!(f.speed_jump_flight <= 20.0, "{:.2} m/s at a take-off or touch-down", f.speed_jump_flight);
 }
+
+#[test]
+fn motion_quality_on_every_example() {
+    use motion_doodles::doodle::{ground_y, pen_path};
+    use motion_doodles::import::{from_file, Options};
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples");
+    for name in
+        ["walker.json", "walker.svg", "leaper.json", "leaper.svg", "flipper.svg", "flipper.quickdraw.ndjson"]
+    {
+        let sketch = from_file(&dir.join(name), &Options::default()).unwrap();
+        let rig = infer(&sketch, &RigOptions::default()).unwrap();
+        let ch = build(&sketch, &rig, &CharacterOptions::default());
+        let path = pen_path(&sketch);
+        let g = ground_y(&sketch, &path, 0.0);
+        let read = read(&path, Thresholds::default().params(ch.leg_length, g));
+        let m = Motion::new(&ch, &read, path[0].0.x, &MotionOptions::default());
+        let metres = 1.75 / ch.height;
+        let sk = &ch.skeleton;
+        let ball =
+            [sk.index(NodeId::limb(Part::Toes, Side::Near)), sk.index(NodeId::limb(Part::Toes, Side::Far))];
+        let (mut below, mut slide) = (0.0f64, 0.0f64);
+        for ph in &m.phases {
+            if let Phase::Ground { t0, t1, .. } = ph {
+                for (s, &b) in ball.iter().enumerate() {
+                    let mut lo = f64::INFINITY;
+                    let mut hi = f64::NEG_INFINITY;
+                    let mut t = *t0 + 1.0;
+                    while t < *t1 - 1.0 {
+                        if m.planted(t)[s] {
+                            let x = sk.world(&m.pose_at(t))[b].translation.x;
+                            lo = lo.min(x);
+                            hi = hi.max(x);
+                        }
+                        t += 10.0;
+                    }
+                    if lo.is_finite() {
+                        slide = slide.max((hi - lo) * metres * 100.0);
+                    }
+                }
+            }
+        }
+        let mut t = m.span.0;
+        while t <= m.span.1 {
+            below = below.max(-m.lowest(&m.pose_at(t)) * metres * 100.0);
+            t += 10.0;
+        }
+        println!("{name}: stance slide {slide:.2} cm, lowest {below:.2} cm below the ground");
+        assert!(slide < 1.0, "{name}: stance foot slides {slide:.2} cm");
+        assert!(below <= 1.0, "{name}: {below:.2} cm below the ground");
+    }
+}
