@@ -46,6 +46,11 @@ struct V {
     at: f32,
 }
 
+/// A tessellated vertex: its position and where along the stroke it came from.
+fn vertex(p: lyon_tessellation::math::Point, attributes: &[f32]) -> V {
+    V { p: Vec2::new(p.x, p.y), at: attributes.first().copied().unwrap_or(0.0) }
+}
+
 fn blend(w: &[Influences], at: f32) -> Influences {
     let n = w.len();
     if n == 0 {
@@ -103,9 +108,7 @@ pub fn tessellate(s: &PlaneStroke, tolerance: f32) -> PlaneMesh {
             &path,
             &opts,
             &mut BuffersBuilder::new(&mut buffers, |mut v: StrokeVertex| {
-                let at = v.interpolated_attributes().first().copied().unwrap_or(0.0);
-                let p = v.position();
-                V { p: Vec2::new(p.x, p.y), at }
+                vertex(v.position(), v.interpolated_attributes())
             }),
         );
     }
@@ -115,9 +118,7 @@ pub fn tessellate(s: &PlaneStroke, tolerance: f32) -> PlaneMesh {
             &path,
             &opts,
             &mut BuffersBuilder::new(&mut buffers, |mut v: FillVertex| {
-                let at = v.interpolated_attributes().first().copied().unwrap_or(0.0);
-                let p = v.position();
-                V { p: Vec2::new(p.x, p.y), at }
+                vertex(v.position(), v.interpolated_attributes())
             }),
         );
     }

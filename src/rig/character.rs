@@ -3,7 +3,7 @@
 //! annotation re-expressed in its bone's frame and skinned to the skeleton; and the mass of
 //! each link, so that the centre of mass of any pose is known.
 
-use super::fit::{fit, OrientedBox};
+use super::fit::OrientedBox;
 use super::infer::{Facing, SketchRig};
 use super::joint::Joint;
 use super::skeleton::{Node, NodeId, Part, Pose, Side, Skeleton};
@@ -466,7 +466,10 @@ pub fn build(sketch: &Sketch, rig: &SketchRig, opts: &CharacterOptions) -> Chara
     // Masses: per link from its outline's area, split over the nodes it rides on.
     let mut masses = Vec::new();
     for link in &rig.links {
-        let (area, centre) = area_and_centre(&fit_in_character(link, sketch, &to_c), opts.min_thickness);
+        // Area and centroid of the box the rig already fitted, in canvas px; the mirror to the
+        // character frame keeps the area and moves the centroid with it.
+        let (area, centre) = area_and_centre(&link.fit, opts.min_thickness);
+        let centre = to_c.transform_point2(centre);
         let c = to_ref(link.role, centre) + lift;
         let sides: &[Side] = if limb(link.role) { &[Side::Near, Side::Far] } else { &[Side::Near] };
         for &side in sides {
@@ -506,14 +509,6 @@ pub fn build(sketch: &Sketch, rig: &SketchRig, opts: &CharacterOptions) -> Chara
         height: highest,
         extent,
     }
-}
-
-/// A link's box refitted in the character frame (mirroring changes nothing but the sign of
-/// the centroid's x).
-fn fit_in_character(link: &super::infer::Link, sketch: &Sketch, to_c: &DAffine2) -> OrientedBox {
-    let pts: Vec<DVec2> =
-        sketch.strokes()[link.stroke].points().iter().map(|p| to_c.transform_point2(p.pos)).collect();
-    fit(&pts)
 }
 
 /// For each vertex of an annotation: the link before and after the nearest change of closest
