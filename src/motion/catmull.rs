@@ -7,6 +7,7 @@
 pub struct Channel {
     times: Vec<f64>,
     values: Vec<f64>,
+    monotone: bool,
 }
 
 impl Channel {
@@ -27,7 +28,16 @@ impl Channel {
             times.push(t);
             values.push(v);
         }
-        Self { times, values }
+        Self { times, values, monotone: false }
+    }
+
+    /// A channel that never overshoots its keys: where the keys turn or rest, the slope there
+    /// is zero, and elsewhere the Catmull-Rom slope is limited (Fritsch–Carlson), so a run of
+    /// equal keys holds its value exactly. For quantities whose sign matters, such as which
+    /// end of a foot it stands on.
+    #[must_use]
+    pub fn monotone(keys: &[(f64, f64)]) -> Self {
+        Self { monotone: true, ..Self::new(keys) }
     }
 
     /// The tangent at key `i`: centred difference, one-sided at the ends.
@@ -37,7 +47,17 @@ impl Channel {
             return 0.0;
         }
         let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
-        (self.values[b] - self.values[a]) / (self.times[b] - self.times[a])
+        let centred = (self.values[b] - self.values[a]) / (self.times[b] - self.times[a]);
+        if !self.monotone {
+            return centred;
+        }
+        let slope = |j: usize| (self.values[j + 1] - self.values[j]) / (self.times[j + 1] - self.times[j]);
+        let (before, after) = (slope(a), slope(b - 1));
+        if i == 0 || i == n - 1 || before * after <= 0.0 {
+            return 0.0;
+        }
+        let limit = 3.0 * before.abs().min(after.abs());
+        centred.clamp(-limit, limit)
     }
 
     /// The value at `t`, held constant outside the keys.
@@ -105,5 +125,33 @@ mod tests {
             let t = k as f64 * 0.1;
             assert_approx_eq!(c.at(t), 2.0 * t, 1e-12);
         }
+    }
+
+    #[test]
+    fn monotone_never_overshoots_and_holds_runs() {
+        let keys =
+            [(0.0, 15.0), (1.0, 20.0), (2.0, 0.0), (3.5, 0.0), (4.0, -10.0), (5.0, -10.0), (6.0, 25.0)];
+        let c = Channel::monotone(&keys);
+        for w in keys.windows(2) {
+            let (lo, hi) = (w[0].1.min(w[1].1), w[0].1.max(w[1].1));
+            let mut t = w[0].0;
+            while t <= w[1].0 {
+                let v = c.at(t);
+                assert!(v >= lo - 1e-9 && v <= hi + 1e-9, "{v} outside {lo}..{hi} at {t}");
+                t += 0.01;
+            }
+        }
+        // A run of equal keys is held exactly, with no slope at either end.
+        assert_eq!(c.at(2.7), 0.0);
+        let h = 1e-6;
+        assert_approx_eq!((c.at(2.0 + h) - c.at(2.0 - h)) / (2.0 * h), 0.0, 1e-4);
+        // Through a monotone run the slope stays continuous.
+        let m = Channel::monotone(&[(0.0, 0.0), (1.0, 1.0), (2.0, 3.0), (3.0, 4.0)]);
+        let left = (m.at(1.0) - m.at(1.0 - h)) / h;
+        let right = (m.at(1.0 + h) - m.at(1.0)) / h;
+        assert_approx_eq!(left, right, 1e-4);
+        // The ordinary channel does overshoot there, which is why this one exists.
+        let plain = Channel::new(&keys);
+        assert!((0..100).any(|k| plain.at(2.0 + k as f64 * 0.015) > 1e-3));
     }
 }
