@@ -123,6 +123,60 @@ pub struct Extent {
     pub blended: Vec<(Influences, DVec2)>,
 }
 
+impl Extent {
+    /// The lowest and highest corners under the skinning matrices `skin`.
+    #[must_use]
+    pub fn bounds(&self, skin: &[DAffine2]) -> (DVec2, DVec2) {
+        let mut lo = DVec2::splat(f64::INFINITY);
+        let mut hi = DVec2::splat(f64::NEG_INFINITY);
+        for (n, h) in &self.hulls {
+            for p in h {
+                let q = skin[*n].transform_point2(*p);
+                lo = lo.min(q);
+                hi = hi.max(q);
+            }
+        }
+        for (w, p) in &self.blended {
+            let q: DVec2 = w.iter().map(|&(n, x)| skin[n].transform_point2(*p) * x).sum();
+            lo = lo.min(q);
+            hi = hi.max(q);
+        }
+        (lo, hi)
+    }
+
+    /// The ink that does not ride on any of `nodes`, even in part.
+    #[must_use]
+    pub fn without(&self, nodes: &[usize]) -> Extent {
+        Extent {
+            hulls: self.hulls.iter().filter(|(n, _)| !nodes.contains(n)).cloned().collect(),
+            blended: self
+                .blended
+                .iter()
+                .filter(|(w, _)| !w.iter().any(|(n, x)| *x > 0.0 && nodes.contains(n)))
+                .cloned()
+                .collect(),
+        }
+    }
+}
+
+/// The two nodes with the most weight among `pairs` (a node may come more than once),
+/// normalized to sum to one.
+fn strongest_two(pairs: impl Iterator<Item = (usize, f64)>) -> Influences {
+    let mut sums: Vec<(usize, f64)> = Vec::with_capacity(4);
+    for (n, x) in pairs.filter(|p| p.1 > 0.0) {
+        match sums.iter_mut().find(|s| s.0 == n) {
+            Some(s) => s.1 += x,
+            None => sums.push((n, x)),
+        }
+    }
+    sums.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    match sums.as_slice() {
+        [] => [(0, 1.0), (0, 0.0)],
+        [(n, _)] => [(*n, 1.0), (0, 0.0)],
+        [(a, x), (b, y), ..] => [(*a, x / (x + y)), (*b, y / (x + y))],
+    }
+}
+
 /// Convex hull (monotone chain), counterclockwise.
 fn hull(mut pts: Vec<DVec2>) -> Vec<DVec2> {
     pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
@@ -337,7 +391,12 @@ pub fn build(sketch: &Sketch, rig: &SketchRig, opts: &CharacterOptions) -> Chara
             LinkRole::UpperArm => [(n(UpperArm), 1.0), (0, 0.0)],
             LinkRole::LowerArm => [(n(LowerArm), 1.0), (0, 0.0)],
             LinkRole::UpperLeg => [(n(UpperLeg), 1.0), (0, 0.0)],
-            LinkRole::LowerLeg => [(n(LowerLeg), 1.0), (0, 0.0)],
+            // The bottom of the shin, drawn over the foot, bends with the ankle like skin
+            // instead of cutting into the ground when the shin leans over a planted foot.
+            LinkRole::LowerLeg => {
+                let [(shin, a), (foot, b)] = between(n(LowerLeg), n(Foot), ankle.y + 0.5 * blend, p.y);
+                [(shin, b), (foot, a)]
+            }
             LinkRole::Foot => between(n(Foot), n(Toes), ankle.x + ball_f * foot, p.x),
         }
     };
@@ -379,14 +438,6 @@ pub fn build(sketch: &Sketch, rig: &SketchRig, opts: &CharacterOptions) -> Chara
             Binding::Rigid => vec![(closest, closest, 0.0); pts.len()],
             Binding::PerVertex => blend_roles(&pts, rig, blend),
         };
-        let main_node = |role: LinkRole, r: DVec2| {
-            let w = link_weights(&skeleton, role, Side::Near, r);
-            if w[0].1 >= w[1].1 {
-                w[0].0
-            } else {
-                w[1].0
-            }
-        };
         let (rest, mut weights): (Vec<DVec2>, Vec<Influences>) = pts
             .iter()
             .zip(&roles)
@@ -394,9 +445,18 @@ pub fn build(sketch: &Sketch, rig: &SketchRig, opts: &CharacterOptions) -> Chara
                 let pc = to_c.transform_point2(p);
                 let (ra, rb) = (to_ref(a, pc), to_ref(b, pc));
                 let r = ra.lerp(rb, wb);
-                let (na, nb) = (main_node(a, r), main_node(b, r));
-                let w = if na == nb { [(na, 1.0), (0, 0.0)] } else { [(na, 1.0 - wb), (nb, wb)] };
-                (r, w)
+                // Ride as the link ink there does (the bottom of a shin blends into the foot),
+                // blended between the two links where the stroke passes from one to the other.
+                let wa = link_weights(&skeleton, a, Side::Near, r);
+                let wbs = link_weights(&skeleton, b, Side::Near, r);
+                (
+                    r,
+                    strongest_two(
+                        wa.iter()
+                            .map(|&(n, x)| (n, x * (1.0 - wb)))
+                            .chain(wbs.iter().map(|&(n, x)| (n, x * wb))),
+                    ),
+                )
             })
             .unzip();
         if opts.binding == Binding::Rigid {
@@ -560,22 +620,7 @@ impl Character {
     /// a point set lie on its hull), without skinning every vertex.
     #[must_use]
     pub fn bounds(&self, pose: &Pose) -> (DVec2, DVec2) {
-        let skin = self.skeleton.skinning(pose);
-        let mut lo = DVec2::splat(f64::INFINITY);
-        let mut hi = DVec2::splat(f64::NEG_INFINITY);
-        for (n, h) in &self.extent.hulls {
-            for p in h {
-                let q = skin[*n].transform_point2(*p);
-                lo = lo.min(q);
-                hi = hi.max(q);
-            }
-        }
-        for (w, p) in &self.extent.blended {
-            let q: DVec2 = w.iter().map(|&(n, x)| skin[n].transform_point2(*p) * x).sum();
-            lo = lo.min(q);
-            hi = hi.max(q);
-        }
-        (lo, hi)
+        self.extent.bounds(&self.skeleton.skinning(pose))
     }
 
     /// Every stroke's vertices in a pose (linear blend skinning).

@@ -8,7 +8,7 @@ pub mod label;
 mod link;
 pub mod skeleton;
 
-pub use character::{build, Binding, Character, CharacterOptions, SkinnedStroke, StrokeKind};
+pub use character::{build, Binding, Character, CharacterOptions, Extent, SkinnedStroke, StrokeKind};
 pub use infer::{infer, Facing, Link, RigError, RigOptions, SketchRig};
 pub use joint::{Joint, Joints};
 pub use link::LinkRole;
