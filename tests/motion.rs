@@ -2,7 +2,7 @@
 //! character, with the figures printed.
 
 use glam::DVec2;
-use motion_doodles::doodle::{read, Kind, Thresholds};
+use motion_doodles::doodle::{read, Direction, Kind, Style as DoodleStyle, Thresholds};
 use motion_doodles::gen::doodle::{doodle, random_script, DoodleSpec};
 use motion_doodles::gen::figure::{figure, Placement, Pose as GenPose, Proportions, Style};
 use motion_doodles::gen::hand::Hand;
@@ -13,6 +13,7 @@ use motion_doodles::rig::{build, infer, Character, CharacterOptions, NodeId, Par
 
 const GROUND: f64 = 560.0;
 
+#[derive(Default)]
 struct Figures {
     slide_cm: f64,
     below_cm: f64,
@@ -23,7 +24,15 @@ struct Figures {
     landing_err: f64,
     bone_err: f64,
     speed_jump: f64,
-    speed_jump_flight: f64,
+    com_jump: f64,
+    flight_speed: f64,
+    heel_strikes: usize,
+    strike_pitch_min: f64,
+    strike_heel_cm: f64,
+    toe_strikes: usize,
+    toe_pitch_min: f64,
+    toe_off_cm: f64,
+    strikes_not_flat: usize,
     cases: usize,
 }
 
@@ -42,6 +51,69 @@ fn character(rng: &mut Rng, props: Proportions) -> Character {
     build(&sketch, &rig, &CharacterOptions::default())
 }
 
+fn dir(seg: &motion_doodles::doodle::Segment) -> f64 {
+    if seg.direction == Direction::Backward {
+        -1.0
+    } else {
+        1.0
+    }
+}
+
+/// The back of a foot's heel on the ground, in the reference pose: what it turns about when
+/// the toes are raised.
+fn heel_rest(ch: &Character, foot: usize) -> DVec2 {
+    let ankle = ch.skeleton.nodes[foot].rest;
+    let back = ch
+        .extent
+        .hulls
+        .iter()
+        .filter(|(n, _)| *n == foot)
+        .flat_map(|(_, h)| h.iter().map(|p| p.x))
+        .fold(ankle.x, f64::min);
+    DVec2::new(back, 0.0)
+}
+
+/// The most the point a planted foot stands on moves along the ground in one contact, cm: the
+/// ball while the heel is up or the foot flat, the back of the heel while the toes are up or
+/// the foot flat.
+fn contact_slide(m: &Motion, metres: f64) -> f64 {
+    let ch = m.character();
+    let sk = &ch.skeleton;
+    let foot = [Side::Near, Side::Far].map(|s| sk.index(NodeId::limb(Part::Foot, s)));
+    let ball = [Side::Near, Side::Far].map(|s| sk.index(NodeId::limb(Part::Toes, s)));
+    let mut worst = 0.0f64;
+    for ph in &m.phases {
+        let Phase::Ground { t0, t1, .. } = ph else { continue };
+        for s in 0..2 {
+            let mut ball_x = (f64::INFINITY, f64::NEG_INFINITY);
+            let mut heel_x = (f64::INFINITY, f64::NEG_INFINITY);
+            let mut t = *t0 + 1.0;
+            while t < *t1 - 1.0 {
+                if m.planted(t)[s] {
+                    let pose = m.pose_at(t);
+                    let w = sk.world(&pose);
+                    let pitch = w[foot[s]].matrix2.x_axis.to_angle().to_degrees();
+                    let b = w[ball[s]].translation.x;
+                    let h = sk.skinning(&pose)[foot[s]].transform_point2(heel_rest(ch, foot[s])).x;
+                    if pitch < 0.5 {
+                        ball_x = (ball_x.0.min(b), ball_x.1.max(b));
+                    }
+                    if pitch > -0.5 {
+                        heel_x = (heel_x.0.min(h), heel_x.1.max(h));
+                    }
+                }
+                t += 10.0;
+            }
+            for (lo, hi) in [ball_x, heel_x] {
+                if lo.is_finite() {
+                    worst = worst.max((hi - lo) * metres * 100.0);
+                }
+            }
+        }
+    }
+    worst
+}
+
 fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
     let script = random_script(3 + rng.below(5), rng);
     let spec =
@@ -54,11 +126,8 @@ fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
     let sk = &ch.skeleton;
     let fps = 30.0;
     let frame_ms = 1000.0 / fps;
-    let foot =
-        [sk.index(NodeId::limb(Part::Foot, Side::Near)), sk.index(NodeId::limb(Part::Foot, Side::Far))];
-    // The ball of the foot: what stays put on the ground, flat or on tip-toe.
-    let ball =
-        [sk.index(NodeId::limb(Part::Toes, Side::Near)), sk.index(NodeId::limb(Part::Toes, Side::Far))];
+    let foot = [Side::Near, Side::Far].map(|s| sk.index(NodeId::limb(Part::Foot, s)));
+    let ball = [Side::Near, Side::Far].map(|s| sk.index(NodeId::limb(Part::Toes, s)));
     // Bone lengths and ground, every 10 ms.
     let rest = sk.world(&sk.rest_pose());
     let mut t = m.span.0;
@@ -72,44 +141,116 @@ fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
                 f.bone_err = f.bone_err.max((a - b).abs() * metres);
             }
         }
-        f.below_cm = f.below_cm.max(-m.lowest(&pose) * metres * 100.0);
+        let below = -m.lowest(&pose) * metres * 100.0;
+        if below > f.below_cm && std::env::var("DEBUG_BELOW").is_ok() {
+            let kinds: Vec<&str> = read
+                .segments
+                .iter()
+                .filter(|x| x.start_ms <= t && x.end_ms >= t)
+                .map(|x| x.kind.as_str())
+                .collect();
+            let lowest_joint = sk
+                .world(&pose)
+                .iter()
+                .enumerate()
+                .min_by(|a, b| a.1.translation.y.total_cmp(&b.1.translation.y))
+                .map(|(i, w)| format!("{} at {:.2}", sk.nodes[i].id, w.translation.y))
+                .unwrap();
+            let posed = ch.posed_strokes(&pose);
+            let (si, vi, y) = posed
+                .iter()
+                .enumerate()
+                .flat_map(|(si, st)| st.iter().enumerate().map(move |(vi, p)| (si, vi, p.y)))
+                .min_by(|a, b| a.2.total_cmp(&b.2))
+                .unwrap();
+            let st = &ch.strokes[si];
+            let names: Vec<String> =
+                st.weights[vi].iter().map(|(n, w)| format!("{}:{w:.2}", sk.nodes[*n].id)).collect();
+            println!("below {below:.2} cm at {t:.0} ms in {kinds:?}; lowest joint {lowest_joint}; vertex {vi} of stroke {si} ({:?}) at {y:.2} rest {:.2} {names:?}", st.kind, st.rest[vi]);
+        }
+        f.below_cm = f.below_cm.max(below);
         t += 10.0;
     }
-    // Planted feet: the ankle of a foot that stays put.
-    for ph in &m.phases {
-        if let Phase::Ground { t0, t1, .. } = ph {
-            for (s, &b) in ball.iter().enumerate() {
-                let at = |t: f64| sk.world(&m.pose_at(t))[b].translation;
-                let (a, b) = (at(*t0 + 1.0), at(*t1 - 1.0));
-                // Only feet that do not travel in this phase.
-                if (a.x - b.x).abs() > 0.02 * leg {
-                    continue;
-                }
-                let mut lo = DVec2::splat(f64::INFINITY);
-                let mut hi = DVec2::splat(f64::NEG_INFINITY);
-                let mut t = *t0 + 1.0;
-                while t < *t1 - 1.0 {
-                    let p = at(t);
-                    if m.planted(t)[s] {
-                        lo = lo.min(p);
-                        hi = hi.max(p);
-                    }
-                    t += 10.0;
-                }
-                if lo.x.is_finite() {
-                    let cm = (hi.x - lo.x) * metres * 100.0;
-                    if cm > f.slide_cm && std::env::var("DEBUG_SLIDE").is_ok() {
-                        let kinds: Vec<&str> = read
-                            .segments
-                            .iter()
-                            .filter(|x| x.start_ms <= *t1 && x.end_ms >= *t0)
-                            .map(|x| x.kind.as_str())
-                            .collect();
-                        println!("slide {cm:.2} cm side {s} in {t0:.0}..{t1:.0} {kinds:?} lo {lo:.2} hi {hi:.2} leg {leg:.1}");
-                    }
-                    f.slide_cm = f.slide_cm.max(cm);
-                }
+    // Planted feet: the point a foot stands on stays put.
+    f.slide_cm = f.slide_cm.max(contact_slide(&m, metres));
+    // Heel strikes: a stomp step forward arrives toes up on its heel, which is on the ground,
+    // and the foot then rolls down flat; stepping backward it arrives on its ball, heel up.
+    for seg in read.segments.iter().filter(|x| x.kind == Kind::Step && x.style == DoodleStyle::Stomp) {
+        let t = seg.end_ms - 0.5;
+        if t >= m.span.1 - 1.0 {
+            continue;
+        }
+        let back = seg.direction == Direction::Backward;
+        let pose = m.pose_at(t);
+        let w = sk.world(&pose);
+        // The foot that arrives is the one furthest along the step.
+        let s = if w[foot[0]].translation.x * dir(seg) > w[foot[1]].translation.x * dir(seg) { 0 } else { 1 };
+        let pitch = w[foot[s]].matrix2.x_axis.to_angle().to_degrees();
+        // The point it comes down on.
+        let strike = if back {
+            w[ball[s]].translation.y - sk.nodes[ball[s]].rest.y
+        } else {
+            sk.skinning(&pose)[foot[s]].transform_point2(heel_rest(ch, foot[s])).y
+        } * metres
+            * 100.0;
+        if std::env::var("DEBUG_HEEL").is_ok() && (pitch.abs() < 10.0 || strike.abs() > 1.0) {
+            println!(
+                "strike at {t:.0}: foot {s} pitch {pitch:.1} strike point {strike:.2} cm, {:?}",
+                seg.direction
+            );
+        }
+        let (strikes, pitch_min, off) = if back {
+            (&mut f.toe_strikes, &mut f.toe_pitch_min, &mut f.toe_off_cm)
+        } else {
+            (&mut f.heel_strikes, &mut f.strike_pitch_min, &mut f.strike_heel_cm)
+        };
+        *strikes += 1;
+        *pitch_min = pitch_min.min(if back { -pitch } else { pitch });
+        *off = off.max(strike.abs());
+        // Flat again before it next leaves the ground (or the clip ends), unless after a step
+        // back it stays on its ball to walk on tip-toe or to spring off again.
+        let next = read.segments.iter().find(|x| x.start_ms >= seg.end_ms - 1.0);
+        let on_ball = |x: &motion_doodles::doodle::Segment| {
+            (x.kind == Kind::Step && x.style == DoodleStyle::Tiptoe)
+                || !matches!(x.kind, Kind::Step | Kind::Stand)
+        };
+        if back && next.is_some_and(on_ball) {
+            continue;
+        }
+        let mut t = seg.end_ms;
+        let mut flat = false;
+        while t < m.span.1 && m.planted(t)[s] {
+            let w = sk.world(&m.pose_at(t));
+            let p = w[foot[s]].matrix2.x_axis.to_angle().to_degrees();
+            if (!back && p < 1.0) || (back && p > -1.0) {
+                flat = true;
+                break;
             }
+            t += 1.0;
+        }
+        if !flat && t < m.span.1 {
+            if std::env::var("DEBUG_HEEL").is_ok() {
+                let next: Vec<String> = read
+                    .segments
+                    .iter()
+                    .filter(|x| x.start_ms >= seg.end_ms - 1.0)
+                    .take(2)
+                    .map(|x| {
+                        format!(
+                            "{} {} {:?} {:.0}",
+                            x.kind.as_str(),
+                            x.style.as_str(),
+                            x.direction,
+                            x.start_ms
+                        )
+                    })
+                    .collect();
+                println!(
+                    "not flat: {:?} stomp ending {:.0}, lifted at {t:.0}, then {next:?}",
+                    seg.direction, seg.end_ms
+                );
+            }
+            f.strikes_not_flat += 1;
         }
     }
     // Jumps: the centre-of-mass apex against the drawn peak lifted by the standing COM.
@@ -157,7 +298,8 @@ fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
         let e = (near - want).abs().min((far - want).abs()) / leg;
         f.landing_err = f.landing_err.max(e);
     }
-    // Joint speeds across stage boundaries.
+    // Joint speeds across stage boundaries, take-offs and touch-downs included, and the
+    // centre of mass's velocity through take-offs and touch-downs.
     let clip = m.bake(fps);
     let flight_ends: Vec<f64> = m
         .phases
@@ -167,19 +309,47 @@ fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
         .collect();
     let boundaries: Vec<f64> =
         clip.stage_times.iter().map(|tb| m.span.0 + tb * 1000.0).chain(flight_ends.iter().copied()).collect();
+    // m/s from px/ms.
+    let ms = metres * 1000.0;
+    let h = 0.5;
     for t in boundaries {
-        let at_flight_end = flight_ends.iter().any(|e| (e - t).abs() < 1e-6);
         if t <= m.span.0 + 2.0 || t >= m.span.1 - 2.0 {
             continue;
         }
-        let h = 2.0;
-        let p = |t: f64| sk.world(&m.pose_at(t));
-        let (a, b, c) = (p(t - h), p(t), p(t + h));
+        let at_flight_end = flight_ends.iter().any(|e| (e - t).abs() < 1e-6);
+        let poses = [t - h, t, t + h].map(|t| m.pose_at(t));
+        if at_flight_end {
+            let c = poses.each_ref().map(|p| ch.centre_of_mass(p));
+            let jump = ((c[2] - c[1]) - (c[1] - c[0])).length() / h * ms;
+            if jump > f.com_jump && std::env::var("DEBUG_COM").is_ok() {
+                let takeoff = flight_ends.iter().step_by(2).any(|e| (e - t).abs() < 1e-6);
+                let kinds: Vec<&str> = read
+                    .segments
+                    .iter()
+                    .filter(|s| s.start_ms <= t + 1.0 && s.end_ms >= t - 1.0)
+                    .map(|s| s.kind.as_str())
+                    .collect();
+                let v: Vec<String> = [-2.0, -1.0, -0.5, -0.25, 0.25, 0.5, 1.0, 2.0]
+                    .iter()
+                    .map(|&d: &f64| {
+                        let (x, y) = if d < 0.0 { (t + d, t) } else { (t, t + d) };
+                        let v = (ch.centre_of_mass(&m.pose_at(y)) - ch.centre_of_mass(&m.pose_at(x)))
+                            / (y - x)
+                            * ms;
+                        format!("{d}:{:.2},{:.2}", v.x, v.y)
+                    })
+                    .collect();
+                println!("com jump {jump:.2} at {t:.1} take-off {takeoff} {kinds:?} {v:?}");
+            }
+            f.com_jump = f.com_jump.max(jump);
+            let v = (c[1] - c[0]).length() / h * ms;
+            f.flight_speed = f.flight_speed.max(v);
+        }
+        let [a, b, c] = poses.each_ref().map(|p| sk.world(p));
         for i in 0..sk.nodes.len() {
             let v0 = (b[i].translation - a[i].translation) / h;
             let v1 = (c[i].translation - b[i].translation) / h;
-            // m/s: px/ms × metres/px × 1000.
-            let jump = (v1 - v0).length() * metres * 1000.0;
+            let jump = (v1 - v0).length() * ms;
             if jump > f.speed_jump && std::env::var("DEBUG_SPEED").is_ok() {
                 let kinds: Vec<&str> = read
                     .segments
@@ -187,17 +357,14 @@ fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
                     .filter(|s| s.start_ms <= t + 1.0 && s.end_ms >= t - 1.0)
                     .map(|s| s.kind.as_str())
                     .collect();
-                println!("speed jump {jump:.1} m/s at {t:.1} ms node {} in {kinds:?}", sk.nodes[i].id);
-                for dt in [-6.0, -4.0, -2.0, 0.0, 2.0, 4.0, 6.0] {
-                    let q = m.pose_at(t + dt);
-                    println!("   {dt}: {:?} root {:.2}", sk.world(&q)[i].translation, q.root);
-                }
+                println!(
+                    "speed jump {jump:.1} m/s at {t:.1} ms (flight end: {at_flight_end}) node {} in {kinds:?}; v {:.2} -> {:.2}",
+                    sk.nodes[i].id,
+                    v0 * ms,
+                    v1 * ms
+                );
             }
-            if at_flight_end {
-                f.speed_jump_flight = f.speed_jump_flight.max(jump);
-            } else {
-                f.speed_jump = f.speed_jump.max(jump);
-            }
+            f.speed_jump = f.speed_jump.max(jump);
         }
     }
     f.cases += 1;
@@ -205,37 +372,33 @@ fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
 
 #[test]
 fn motion_quality_on_generated_cases() {
-    let mut rng = Rng::new(31);
-    let mut f = Figures {
-        slide_cm: 0.0,
-        below_cm: 0.0,
-        apex_err: 0.0,
-        apex_frames: 0.0,
-        flip_turn_deg: 0.0,
-        flip_upright_deg: 0.0,
-        landing_err: 0.0,
-        bone_err: 0.0,
-        speed_jump: 0.0,
-        speed_jump_flight: 0.0,
-        cases: 0,
-    };
+    let seed = std::env::var("MOTION_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(31);
+    let mut rng = Rng::new(seed);
+    let mut f =
+        Figures { strike_pitch_min: f64::INFINITY, toe_pitch_min: f64::INFINITY, ..Figures::default() };
     let shapes = [
         ("typical", Proportions::typical(80.0)),
         ("long legs", Proportions { upper_leg: 85.0, lower_leg: 80.0, ..Proportions::typical(70.0) }),
         ("big head", Proportions { head_radius: 45.0, ..Proportions::typical(70.0) }),
         ("short legs", Proportions { upper_leg: 30.0, lower_leg: 28.0, ..Proportions::typical(80.0) }),
     ];
+    // Three characters of each shape, 25 doodles on each: 300 cases.
     for (name, props) in shapes {
-        let ch = character(&mut rng, props);
-        for _ in 0..25 {
-            measure(&ch, &mut rng, &mut f);
+        for _ in 0..3 {
+            let ch = character(&mut rng, props.clone());
+            for _ in 0..25 {
+                measure(&ch, &mut rng, &mut f);
+            }
         }
         println!("after {name}: {} cases", f.cases);
     }
     println!(
         "stance foot slide {:.2} cm; lowest {:.2} cm below the ground; jump apex {:.2}% of the leg, {:.2} frames; \
          flip turn error {:.2}°, landing {:.2}° off upright; landings {:.2}% of the leg; bone length error {:.1e} m; \
-         largest joint speed change at a stage boundary {:.2} m/s, at a take-off or touch-down {:.2} m/s",
+         largest joint speed change at a stage boundary, take-off or touch-down {:.2} m/s; centre of mass \
+         velocity change through a take-off or touch-down {:.2} m/s at speeds up to {:.2} m/s; stomps forward: {} heel \
+         strikes, toes up at least {:.1}°, heel within {:.2} cm of the ground; stomps backward: {} toe strikes, heel up \
+         at least {:.1}°, ball within {:.2} cm of the ground; {} not rolled flat",
         f.slide_cm,
         f.below_cm,
         100.0 * f.apex_err,
@@ -245,8 +408,17 @@ fn motion_quality_on_generated_cases() {
         100.0 * f.landing_err,
         f.bone_err,
         f.speed_jump,
-        f.speed_jump_flight
+        f.com_jump,
+        f.flight_speed,
+        f.heel_strikes,
+        f.strike_pitch_min,
+        f.strike_heel_cm,
+        f.toe_strikes,
+        f.toe_pitch_min,
+        f.toe_off_cm,
+        f.strikes_not_flat,
     );
+    assert!(f.cases >= 300);
     assert!(f.slide_cm < 1.0, "stance foot slides {:.2} cm", f.slide_cm);
     assert!(f.below_cm <= 1.0, "{:.2} cm below the ground", f.below_cm);
     assert!(f.apex_err <= 0.02, "apex {:.2}% of the leg off", 100.0 * f.apex_err);
@@ -255,11 +427,19 @@ fn motion_quality_on_generated_cases() {
     assert!(f.flip_upright_deg <= 15.0);
     assert!(f.landing_err <= 0.05, "landing {:.2}% of the leg off", 100.0 * f.landing_err);
     assert!(f.bone_err <= 1e-5);
-    // Stated bounds: within a phase of contact or of flight, joint speeds change smoothly; the
-    // launch into a drawn flight and the touch-down out of it are impulses (the doodle asks for
-    // the flight's speed at once), bounded separately.
+    // Stated bound: no joint's velocity changes by more than 5 m/s across a stage boundary, a
+    // take-off or a touch-down (measured over 0.5 ms either side, so the sharpest pushes count
+    // a little), while the flights themselves run at up to the speed printed.
     assert!(f.speed_jump <= 5.0, "{:.2} m/s at a stage boundary", f.speed_jump);
-    assert!(f.speed_jump_flight <= 20.0, "{:.2} m/s at a take-off or touch-down", f.speed_jump_flight);
+    // No pop: the centre of mass keeps its velocity into and out of the air.
+    assert!(f.com_jump <= 1.0, "centre of mass velocity changes {:.2} m/s", f.com_jump);
+    assert!(f.heel_strikes >= 20, "only {} stomp steps", f.heel_strikes);
+    assert!(f.strike_pitch_min >= 10.0, "a stomp lands only {:.1}° toes up", f.strike_pitch_min);
+    assert!(f.strike_heel_cm <= 1.0, "a heel strikes {:.2} cm off the ground", f.strike_heel_cm);
+    assert!(f.toe_strikes >= 10, "only {} stomp steps backward", f.toe_strikes);
+    assert!(f.toe_pitch_min >= 10.0, "a backward stomp lands only {:.1}° heel up", f.toe_pitch_min);
+    assert!(f.toe_off_cm <= 1.0, "a toe strikes {:.2} cm off the ground", f.toe_off_cm);
+    assert_eq!(f.strikes_not_flat, 0, "feet that stay on their heels or toes");
 }
 
 #[test]
@@ -278,30 +458,8 @@ fn motion_quality_on_every_example() {
         let read = read(&path, Thresholds::default().params(ch.leg_length, g));
         let m = Motion::new(&ch, &read, path[0].0.x, &MotionOptions::default());
         let metres = 1.75 / ch.height;
-        let sk = &ch.skeleton;
-        let ball =
-            [sk.index(NodeId::limb(Part::Toes, Side::Near)), sk.index(NodeId::limb(Part::Toes, Side::Far))];
-        let (mut below, mut slide) = (0.0f64, 0.0f64);
-        for ph in &m.phases {
-            if let Phase::Ground { t0, t1, .. } = ph {
-                for (s, &b) in ball.iter().enumerate() {
-                    let mut lo = f64::INFINITY;
-                    let mut hi = f64::NEG_INFINITY;
-                    let mut t = *t0 + 1.0;
-                    while t < *t1 - 1.0 {
-                        if m.planted(t)[s] {
-                            let x = sk.world(&m.pose_at(t))[b].translation.x;
-                            lo = lo.min(x);
-                            hi = hi.max(x);
-                        }
-                        t += 10.0;
-                    }
-                    if lo.is_finite() {
-                        slide = slide.max((hi - lo) * metres * 100.0);
-                    }
-                }
-            }
-        }
+        let slide = contact_slide(&m, metres);
+        let mut below = 0.0f64;
         let mut t = m.span.0;
         while t <= m.span.1 {
             below = below.max(-m.lowest(&m.pose_at(t)) * metres * 100.0);

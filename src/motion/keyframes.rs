@@ -34,11 +34,15 @@ pub enum Ch {
     StanceKnee,
     /// Stance ankle.
     StanceAnkle,
+    /// Swing foot on the ground: heel raised (negative: toes raised, the foot on its heel).
+    SwingHeel,
+    /// Stance foot on the ground: heel raised (negative: toes raised, the foot on its heel).
+    StanceHeel,
 }
 
 impl Ch {
     /// Every channel.
-    pub const ALL: [Ch; 14] = [
+    pub const ALL: [Ch; 16] = [
         Ch::Spine,
         Ch::Chest,
         Ch::Neck,
@@ -53,6 +57,8 @@ impl Ch {
         Ch::StanceHip,
         Ch::StanceKnee,
         Ch::StanceAnkle,
+        Ch::SwingHeel,
+        Ch::StanceHeel,
     ];
 
     fn name(self) -> &'static str {
@@ -71,6 +77,8 @@ impl Ch {
             Ch::StanceHip => "stance_hip",
             Ch::StanceKnee => "stance_knee",
             Ch::StanceAnkle => "stance_ankle",
+            Ch::SwingHeel => "swing_heel",
+            Ch::StanceHeel => "stance_heel",
         }
     }
 }
@@ -83,7 +91,7 @@ pub struct StagePose {
     /// Extra crouch per leg length of fall.
     pub crouch_per_leg: f64,
     /// Degrees of flexion per channel, in [`Ch::ALL`] order.
-    pub angles: [f64; 14],
+    pub angles: [f64; 16],
 }
 
 impl StagePose {
@@ -185,7 +193,7 @@ impl Keyframes {
                             .ok_or_else(|| err(format!("poses.{name}.{k}"), "expected a number")),
                     }
                 };
-                let mut angles = [0.0; 14];
+                let mut angles = [0.0; 16];
                 for c in Ch::ALL {
                     angles[c as usize] = num(c.name(), base.map_or(0.0, |b| b.get(c)))?;
                 }

@@ -7,7 +7,7 @@ use super::ik::two_bone;
 use super::keyframes::{Ch, Keyframes, StagePose};
 use super::{Clip, MotionOptions, SegmentSpan};
 use crate::doodle::{Direction, Doodle, Kind, Segment, Style};
-use crate::rig::{Character, NodeId, Part, Pose, Side};
+use crate::rig::{Character, Extent, NodeId, Part, Pose, Side};
 use glam::DVec2;
 use std::f64::consts::TAU;
 
@@ -40,6 +40,70 @@ impl FootPath {
     }
 }
 
+/// A stretch of a ground phase where the hips leave the keyed path for a cubic between two
+/// states (position and velocity): into a take-off, arriving at the speed that puts the centre
+/// of mass on the flight's arc with the flight's velocity, or out of a touch-down, leaving at
+/// the speed the flight arrived with. So a landing does not pop.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Blend {
+    /// Start, ms.
+    pub t0: f64,
+    /// End, ms.
+    pub t1: f64,
+    /// Leads into a take-off at `t1` (else out of a touch-down at `t0`).
+    pub takeoff: bool,
+    /// Hip position (px) and velocity (px/ms) at the start and at the end; `None` until the
+    /// flight next to it is known.
+    ends: Option<[(DVec2, DVec2); 2]>,
+}
+
+impl Blend {
+    fn new(t0: f64, t1: f64, takeoff: bool) -> Self {
+        Self { t0, t1, takeoff, ends: None }
+    }
+
+    /// The hips at `t`, if the blend covers it.
+    fn at(&self, t: f64) -> Option<DVec2> {
+        let [(p0, v0), (p1, v1)] = self.ends?;
+        if t < self.t0 || t > self.t1 || self.t1 <= self.t0 {
+            return None;
+        }
+        let h = self.t1 - self.t0;
+        let s = (t - self.t0) / h;
+        let (s2, s3) = (s * s, s * s * s);
+        Some(
+            p0 * (2.0 * s3 - 3.0 * s2 + 1.0)
+                + v0 * (h * (s3 - 2.0 * s2 + s))
+                + p1 * (3.0 * s2 - 2.0 * s3)
+                + v1 * (h * (s3 - s2)),
+        )
+    }
+}
+
+/// Both legs' joint angles (hip, knee, ankle, toes; near side first) and their rates (per ms).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Legs {
+    angles: [f64; 8],
+    rates: [f64; 8],
+    /// How far the ink is below the ground there (px, not negative): the feet may be as low
+    /// in the air next to it without the body being lifted off its arc.
+    dip: f64,
+}
+
+/// How far the legs extend (a fraction of their length) at take-off and touch-down: a straight
+/// leg can neither push off nor absorb a landing, its knee would have to turn infinitely fast.
+const CONTACT_REACH: f64 = 0.9;
+
+/// The furthest the legs extend (a fraction of their length) when the body is lifted off the
+/// ground: short of straight, where the knees would snap.
+const LIFT_REACH: f64 = 0.985;
+
+/// The most the body is lifted (a fraction of the leg) to keep ink off the ground.
+const MAX_LIFT: f64 = 0.2;
+
+/// How far below the ground (a fraction of the leg) ink may dip before the body is lifted.
+const GROUND_TOLERANCE: f64 = 0.003;
+
 /// How the body is placed during a span of time.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Phase {
@@ -51,6 +115,8 @@ pub enum Phase {
         t1: f64,
         /// Near and far foot.
         feet: [FootPath; 2],
+        /// Where the hips blend into a take-off or out of a touch-down.
+        blends: Vec<Blend>,
     },
     /// In the air: the centre of mass on two half-parabolas meeting at the apex.
     Air {
@@ -64,9 +130,9 @@ pub enum Phase {
         com: [DVec2; 3],
         /// Turning: start, end (ms) and total angle (radians, counterclockwise positive).
         spin: Option<(f64, f64, f64)>,
-        /// Leg angles at take-off and touch-down (upper, lower, foot per side), blended into
-        /// the keyed air pose near the ends.
-        legs: [[f64; 6]; 2],
+        /// The legs at take-off and at touch-down, as the ground phases next to the flight
+        /// have them: the air pose leaves the one and arrives at the other smoothly.
+        legs: Box<[Legs; 2]>,
     },
 }
 
@@ -78,8 +144,9 @@ pub struct Motion<'c> {
     pub phases: Vec<Phase>,
     channels: Vec<Channel>,
     height: Channel,
-    /// Heel raise of planted feet (radians), keyed: tip-toe steps walk on the balls of the feet.
-    heel: Channel,
+    /// Near and far foot's heel raise on the ground (radians; negative: the toes raised, the
+    /// foot on its heel), keyed, never overshooting so a flat foot stays flat.
+    heel: [Channel; 2],
     /// Recognized segments with their times (ms).
     segments: Vec<(Segment, f64, f64)>,
     /// Stage boundaries, ms.
@@ -89,6 +156,9 @@ pub struct Motion<'c> {
     start_x: f64,
     idx: Indices,
     geo: Geometry,
+    /// The ink and joints above the feet: what lifting the hips can keep off the ground.
+    body: Extent,
+    body_joints: Vec<usize>,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -114,6 +184,9 @@ struct Geometry {
     thigh: f64,
     shin: f64,
     ball: f64,
+    /// The back of the heel, px ahead of the ankle (so not positive): the foot turns about the
+    /// ground below it when the toes are raised.
+    heel_back: f64,
     com_rest: DVec2,
 }
 
@@ -125,7 +198,6 @@ struct Key {
     swing: Option<usize>,
     far_offset: f64,
     extra_height: f64,
-    tiptoe: bool,
 }
 
 impl<'c> Motion<'c> {
@@ -157,6 +229,13 @@ impl<'c> Motion<'c> {
             thigh: rest(idx.upper_leg[0]).distance(rest(idx.lower_leg[0])),
             shin: rest(idx.lower_leg[0]).distance(rest(idx.foot[0])),
             ball: rest(idx.foot[0]).distance(rest(idx.toes[0])),
+            heel_back: ch
+                .extent
+                .hulls
+                .iter()
+                .filter(|(n, _)| *n == idx.foot[0])
+                .flat_map(|(_, h)| h.iter().map(|p| p.x - rest(idx.foot[0]).x))
+                .fold(0.0, f64::min),
             com_rest: ch.centre_of_mass(&sk.rest_pose()) - hip,
         };
         let kf = &opts.keyframes;
@@ -168,7 +247,8 @@ impl<'c> Motion<'c> {
             stages: Vec::new(),
             feet: [0.0, 0.0],
             trailing: 0,
-            tiptoe: false,
+            after_step: false,
+            last_strike: (f64::NEG_INFINITY, 0.0),
         };
         let segs = &doodle.segments;
         let t_start = segs.first().map_or(0.0, |s| s.start_ms);
@@ -186,7 +266,10 @@ impl<'c> Motion<'c> {
             let ground_h = |p: Option<DVec2>| p.map_or(0.0, |p| doodle.params.ground_y - p.y);
             match s.kind {
                 Kind::Stand => planner.stand(t0, t1),
-                Kind::Step => planner.step(t0, t1, to_x(s.landing), ground_h(s.peak), s.style),
+                Kind::Step => {
+                    let backward = s.direction == Direction::Backward;
+                    planner.step(t0, t1, to_x(s.landing), ground_h(s.peak), s.style, backward);
+                }
                 _ => {
                     let tp = s.peak_ms.unwrap_or((t0 + t1) / 2.0).clamp(t0, t1);
                     let peak = DVec2::new(to_x(s.peak), ground_h(s.peak));
@@ -220,7 +303,7 @@ impl<'c> Motion<'c> {
         let n = sk.nodes.len();
         let mut per_node: Vec<Vec<(f64, f64)>> = vec![Vec::new(); n];
         let mut heights = Vec::new();
-        let mut heels = Vec::new();
+        let mut heels = [Vec::new(), Vec::new()];
         for k in &keys {
             let a = |c: Ch| k.pose.get(c).to_radians();
             let mut set = |i: usize, v: f64| per_node[i].push((k.t, v));
@@ -231,11 +314,26 @@ impl<'c> Motion<'c> {
             for (s, _) in SIDES.iter().enumerate() {
                 let swing_side = k.swing.is_none_or(|w| w == s);
                 let off = if s == 1 { k.far_offset.to_radians() } else { 0.0 };
-                let (sh, el, hp, kn, an) = if swing_side {
-                    (Ch::SwingShoulder, Ch::SwingElbow, Ch::SwingHip, Ch::SwingKnee, Ch::SwingAnkle)
+                let (sh, el, hp, kn, an, he) = if swing_side {
+                    (
+                        Ch::SwingShoulder,
+                        Ch::SwingElbow,
+                        Ch::SwingHip,
+                        Ch::SwingKnee,
+                        Ch::SwingAnkle,
+                        Ch::SwingHeel,
+                    )
                 } else {
-                    (Ch::StanceShoulder, Ch::StanceElbow, Ch::StanceHip, Ch::StanceKnee, Ch::StanceAnkle)
+                    (
+                        Ch::StanceShoulder,
+                        Ch::StanceElbow,
+                        Ch::StanceHip,
+                        Ch::StanceKnee,
+                        Ch::StanceAnkle,
+                        Ch::StanceHeel,
+                    )
                 };
+                heels[s].push((k.t, a(he)));
                 set(idx.upper_arm[s], a(sh) + off);
                 set(idx.lower_arm[s], a(el));
                 set(idx.upper_leg[s], a(hp) + off);
@@ -243,49 +341,42 @@ impl<'c> Motion<'c> {
                 set(idx.foot[s], a(an));
             }
             heights.push((k.t, k.pose.height + k.extra_height));
-            heels.push((k.t, if k.tiptoe { 25f64.to_radians() } else { 0.0 }));
         }
         let channels = per_node.iter().map(|keys| Channel::new(keys)).collect();
+        let toes_end = l(Part::ToesEnd);
+        let feet = [idx.foot, idx.toes, toes_end].concat();
         let mut motion = Self {
             ch,
             phases,
             channels,
             height: Channel::new(&heights),
-            heel: Channel::new(&heels),
+            heel: heels.map(|h| Channel::monotone(&h)),
             segments: spans,
             stage_times: stages,
             span: (t_start, t_end),
             start_x,
             idx,
             geo,
+            body: ch.extent.without(&feet),
+            body_joints: (0..n).filter(|i| !feet.contains(i)).collect(),
         };
         motion.resolve_air();
         motion
     }
 
-    /// Fills in the air phases' take-off and touch-down states from the ground poses around
-    /// them, so the flight starts and ends exactly where the body is.
+    /// Fills in each flight's ends from the ground phases around it: the centre of mass at
+    /// take-off and touch-down where the body is, the hips next to the flight moving so the
+    /// centre of mass keeps the flight's velocity, and the legs' angles and rates there, so
+    /// every joint moves on smoothly into and out of the air.
     fn resolve_air(&mut self) {
         for i in 0..self.phases.len() {
             let Phase::Air { t0, t1, .. } = self.phases[i] else { continue };
-            let before = self.ground_pose_at(t0, i.checked_sub(1));
-            let after = self.ground_pose_at(t1, Some(i + 1));
-            let com0 = self.ch.centre_of_mass(&before);
-            let com1 = self.ch.centre_of_mass(&after);
-            let legs_of = |p: &Pose| {
-                let mut out = [[0.0; 6]; 2];
-                out[0] = [
-                    p.angles[self.idx.upper_leg[0]],
-                    p.angles[self.idx.lower_leg[0]],
-                    p.angles[self.idx.foot[0]],
-                    p.angles[self.idx.upper_leg[1]],
-                    p.angles[self.idx.lower_leg[1]],
-                    p.angles[self.idx.foot[1]],
-                ];
-                out
-            };
-            let (l0, l1) = (legs_of(&before)[0], legs_of(&after)[0]);
-            if let Phase::Air { com, legs, .. } = &mut self.phases[i] {
+            let feet = (self.feet_of(i.checked_sub(1)), self.feet_of(Some(i + 1)));
+            let roots = (self.contact_root(t0, feet.0), self.contact_root(t1, feet.1));
+            let com0 = self.ch.centre_of_mass(&self.hips_at(t0, feet.0, roots.0));
+            let com1 = self.ch.centre_of_mass(&self.hips_at(t1, feet.1, roots.1));
+            let mut speeds = (DVec2::ZERO, DVec2::ZERO);
+            if let Phase::Air { t0, tp, t1, com, .. } = &mut self.phases[i] {
                 com[0] = com0;
                 com[2] = com1;
                 // The apex must be above both ends for a flight.
@@ -293,8 +384,70 @@ impl<'c> Motion<'c> {
                 if com[1].y < top {
                     com[1].y = top;
                 }
-                *legs = [l0, l1];
+                speeds = (flight_velocity(*t0, *t0, *tp, *t1, com), flight_velocity(*t1, *t0, *tp, *t1, com));
             }
+            let mut legs = [Legs::default(); 2];
+            if let Some(j) = i.checked_sub(1) {
+                self.resolve_blend(j, true, roots.0, speeds.0);
+                legs[0] = self.legs_at(t0, j, -1.0);
+            }
+            self.resolve_blend(i + 1, false, roots.1, speeds.1);
+            legs[1] = self.legs_at(t1, i + 1, 1.0);
+            if let Phase::Air { legs: l, .. } = &mut self.phases[i] {
+                **l = legs;
+            }
+        }
+    }
+
+    /// The hips at a take-off or touch-down at `t`: where the keys have them, but low enough
+    /// for the legs to bend.
+    fn contact_root(&self, t: f64, feet: [FootPath; 2]) -> DVec2 {
+        let root = self.ground_pose(t, feet).root;
+        let (foot_at, pitch) = self.feet_at(t, feet);
+        DVec2::new(root.x, root.y.min(self.reach_cap(root.x, foot_at, pitch, CONTACT_REACH)))
+    }
+
+    /// The legs at `t` in ground phase `j`, with their rates from the side `dir` (-1: before).
+    fn legs_at(&self, t: f64, j: usize, dir: f64) -> Legs {
+        let i = self.idx;
+        let nodes = [0, 1].map(|s| [i.upper_leg[s], i.lower_leg[s], i.foot[s], i.toes[s]]).concat();
+        let h = 0.25;
+        let (a, b) = (self.ground_pose_in(t, j), self.ground_pose_in(t + dir * h, j));
+        let mut out = Legs { dip: (-self.lowest(&a)).max(0.0), ..Legs::default() };
+        for (k, &n) in nodes.iter().enumerate() {
+            out.angles[k] = a.angles[n];
+            out.rates[k] = wrap(b.angles[n] - a.angles[n]) / (dir * h);
+        }
+        out
+    }
+
+    /// Sets the ends of ground phase `j`'s take-off (or touch-down) blend: the keyed hips at
+    /// its far end, and at the flight's end the hips at `contact`, moving so that the centre of
+    /// mass moves at `com_velocity` (px/ms).
+    fn resolve_blend(&mut self, j: usize, takeoff: bool, contact: DVec2, com_velocity: DVec2) {
+        let Some(Phase::Ground { feet, blends, .. }) = self.phases.get(j) else { return };
+        let feet = *feet;
+        let Some(k) = blends.iter().position(|b| b.takeoff == takeoff) else { return };
+        let b = blends[k];
+        let h = 0.5;
+        let root = |t: f64| self.ground_pose(t, feet).root;
+        let (t_keyed, t_flight) = if takeoff { (b.t0, b.t1) } else { (b.t1, b.t0) };
+        let keyed = (root(t_keyed), (root(t_keyed + h) - root(t_keyed - h)) / (2.0 * h));
+        // How the centre of mass moves with the hips held still (the keys turn the body), and
+        // how it follows the hips (the legs bend to keep the feet where they are).
+        let p = contact;
+        let com = |t: f64, r: DVec2| self.ch.centre_of_mass(&self.rooted(t, feet, r, None));
+        let c = com(t_flight, p);
+        let turning = if takeoff { (c - com(t_flight - h, p)) / h } else { (com(t_flight + h, p) - c) / h };
+        let e = 1e-3 * self.geo.leg;
+        let jx = (com(t_flight, p + DVec2::X * e) - c) / e;
+        let jy = (com(t_flight, p + DVec2::Y * e) - c) / e;
+        let want = com_velocity - turning;
+        let det = jx.perp_dot(jy);
+        let v = if det.abs() > 1e-6 { DVec2::new(want.perp_dot(jy), jx.perp_dot(want)) / det } else { want };
+        let ends = if takeoff { [keyed, (p, v)] } else { [(p, v), keyed] };
+        if let Some(Phase::Ground { blends, .. }) = self.phases.get_mut(j) {
+            blends[k].ends = Some(ends);
         }
     }
 
@@ -309,37 +462,68 @@ impl<'c> Motion<'c> {
         i.checked_sub(1).or(if self.phases.is_empty() { None } else { Some(0) })
     }
 
-    fn ground_pose_at(&self, t: f64, phase: Option<usize>) -> Pose {
-        let feet = match phase.and_then(|i| self.phases.get(i)) {
+    /// The feet of ground phase `i` (planted at the start where there is none).
+    fn feet_of(&self, i: Option<usize>) -> [FootPath; 2] {
+        match i.and_then(|i| self.phases.get(i)) {
             Some(Phase::Ground { feet, .. }) => *feet,
             _ => [FootPath::planted(0.0); 2],
+        }
+    }
+
+    /// The pose at `t` in ground phase `i`: keyed, or where a blend has the hips.
+    fn ground_pose_in(&self, t: f64, i: usize) -> Pose {
+        let Some(Phase::Ground { feet, blends, .. }) = self.phases.get(i) else {
+            return self.ground_pose(t, self.feet_of(None));
         };
-        self.ground_pose(t, feet)
+        match blends.iter().find_map(|b| b.at(t)) {
+            Some(root) => self.hips_at(t, *feet, root),
+            None => self.ground_pose(t, *feet),
+        }
+    }
+
+    /// The pose at `t` with the hips put at `root`, lifted if ink would go below the ground.
+    fn hips_at(&self, t: f64, feet: [FootPath; 2], root: DVec2) -> Pose {
+        let (foot_at, pitch) = self.feet_at(t, feet);
+        let cap = self.reach_cap(root.x, foot_at, pitch, LIFT_REACH);
+        self.rooted(t, feet, root, Some(cap))
+    }
+
+    /// Each foot's ankle x and lift, and heel raise, at `t`.
+    fn feet_at(&self, t: f64, feet: [FootPath; 2]) -> ([(f64, f64); 2], [f64; 2]) {
+        ([feet[0].at(t), feet[1].at(t)], [self.heel[0].at(t), self.heel[1].at(t)])
+    }
+
+    /// The highest the hips can be at `x` with both ankles within `reach` of the legs' length.
+    fn reach_cap(&self, x: f64, foot_at: [(f64, f64); 2], pitch: [f64; 2], reach: f64) -> f64 {
+        let g = self.geo;
+        let r = reach * (g.thigh + g.shin);
+        (0..2)
+            .map(|s| {
+                let ankle = self.ankle_target(foot_at[s], pitch[s]);
+                let dx = (ankle.x - x).abs().min(r);
+                ankle.y + (r * r - dx * dx).sqrt()
+            })
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// On the ground: hips between the feet at the keyed height, legs by IK, lifted if any
     /// vertex would go below the ground.
     fn ground_pose(&self, t: f64, feet: [FootPath; 2]) -> Pose {
         let g = self.geo;
-        let pose = self.keyed(t);
-        let foot_at = [feet[0].at(t), feet[1].at(t)];
-        let heel = self.heel.at(t);
+        let (foot_at, pitch) = self.feet_at(t, feet);
         let mid = (foot_at[0].0 + foot_at[1].0) / 2.0;
         let y = g.hip_y + self.height.at(t) * g.leg;
         // Low enough that both feet are in reach with the knees a little bent, so planted feet
         // never slide: a long stride lowers the hips.
-        let highest = |reach: f64| {
-            (0..2)
-                .map(|s| {
-                    let ankle = self.ankle_target(foot_at[s], heel);
-                    let dx = (ankle.x - mid).abs().min(reach);
-                    ankle.y + (reach * reach - dx * dx).sqrt()
-                })
-                .fold(f64::INFINITY, f64::min)
-        };
-        let legs = g.thigh + g.shin;
-        let y = y.min(highest(0.97 * legs));
-        self.place_legs(pose, DVec2::new(mid, y), foot_at, heel, highest(0.999 * legs))
+        let y = y.min(self.reach_cap(mid, foot_at, pitch, 0.97));
+        self.rooted(t, feet, DVec2::new(mid, y), Some(self.reach_cap(mid, foot_at, pitch, LIFT_REACH)))
+    }
+
+    /// The keyed pose at `t` with the hips at `root` and the legs solved for the feet; lifted
+    /// if any vertex would go below the ground, up to `max_y` at most (`None`: not lifted).
+    fn rooted(&self, t: f64, feet: [FootPath; 2], root: DVec2, max_y: Option<f64>) -> Pose {
+        let (foot_at, pitch) = self.feet_at(t, feet);
+        self.place_legs(self.keyed(t), root, foot_at, pitch, max_y.unwrap_or(root.y))
     }
 
     /// Puts the hips at `root`, solves the legs for the feet, and lifts the body if any vertex
@@ -350,37 +534,67 @@ impl<'c> Motion<'c> {
         mut pose: Pose,
         root: DVec2,
         foot_at: [(f64, f64); 2],
-        heel: f64,
+        pitch: [f64; 2],
         max_y: f64,
     ) -> Pose {
         let mut y = root.y;
-        for _ in 0..3 {
+        // The lowest point rises with the hips, though not always one for one (a bent knee
+        // rises by less): secant steps until it is on the ground.
+        let mut last: Option<(f64, f64)> = None;
+        for _ in 0..8 {
             pose.root = DVec2::new(root.x, y);
             for (s, &at) in foot_at.iter().enumerate() {
-                self.solve_leg(&mut pose, s, at, heel);
+                self.solve_leg(&mut pose, s, at, pitch[s]);
             }
-            let low = self.lowest(&pose);
-            if low >= -1e-9 || y >= max_y {
+            if y >= max_y {
                 break;
             }
-            y = (y - low).min(max_y.max(root.y));
+            // A hair below the ground is allowed: blended ink round a bent ankle dips a little,
+            // and lifting the whole body for it would straighten the legs with a jerk.
+            let low = self.lowest_above_feet(&pose) + GROUND_TOLERANCE * self.geo.leg;
+            if low >= -1e-9 {
+                break;
+            }
+            let rate = match last {
+                Some((y0, low0)) if y > y0 => (low - low0) / (y - y0),
+                _ => 1.0,
+            };
+            if rate < 0.1 {
+                // What touches the ground hardly rises with the hips (the end of a shin bent
+                // over a planted foot): lifting would only straighten the legs. Stay put.
+                if let Some((y0, _)) = last {
+                    pose.root.y = y0;
+                    for (s, &at) in foot_at.iter().enumerate() {
+                        self.solve_leg(&mut pose, s, at, pitch[s]);
+                    }
+                }
+                break;
+            }
+            last = Some((y, low));
+            y = (y - low / rate).min(max_y).min(root.y + MAX_LIFT * self.geo.leg);
         }
         pose
     }
 
-    /// Where the ankle goes for a foot at `(x, lift)` with the heel raised by `heel` radians:
-    /// the ball of the foot stays where it was and the foot turns toe-down about it.
-    fn ankle_target(&self, (x, lift): (f64, f64), heel: f64) -> DVec2 {
+    /// Where the ankle goes for a foot at `(x, lift)` (its ankle's place when flat) pitched by
+    /// `pitch` radians: heel up, the foot turning toe-down about the ball, which stays put; or
+    /// with a negative pitch toes up, the foot turning about the ground below its heel.
+    fn ankle_target(&self, (x, lift): (f64, f64), pitch: f64) -> DVec2 {
         let g = self.geo;
-        DVec2::new(x + g.ball * (1.0 - heel.cos()), g.ankle_y + lift + g.ball * heel.sin())
+        if pitch >= 0.0 {
+            DVec2::new(x + g.ball * (1.0 - pitch.cos()), g.ankle_y + lift + g.ball * pitch.sin())
+        } else {
+            let heel = DVec2::new(x + g.heel_back, lift);
+            heel + DVec2::from_angle(-pitch).rotate(DVec2::new(-g.heel_back, g.ankle_y))
+        }
     }
 
-    fn solve_leg(&self, pose: &mut Pose, s: usize, at: (f64, f64), heel: f64) {
+    fn solve_leg(&self, pose: &mut Pose, s: usize, at: (f64, f64), pitch: f64) {
         let g = self.geo;
         let i = &self.idx;
         let root_angle = pose.angles[i.hips];
         let hip = pose.root;
-        let ankle = self.ankle_target(at, heel);
+        let ankle = self.ankle_target(at, pitch);
         let (knee, ankle) = two_bone(hip, ankle, g.thigh, g.shin, DVec2::X);
         let down = -std::f64::consts::FRAC_PI_2;
         let thigh_world = (knee - hip).to_angle();
@@ -389,11 +603,12 @@ impl<'c> Motion<'c> {
         let ll = shin_world - thigh_world;
         pose.angles[i.upper_leg[s]] = wrap(ul);
         pose.angles[i.lower_leg[s]] = wrap(ll);
-        // The foot flat (or toe-down on tip-toe), the toes flat on the ground.
-        let foot_world = -heel;
+        // The foot flat or pitched; on the ball the toes stay flat on the ground, on the heel
+        // they rise with the foot.
+        let foot_world = -pitch;
         let before_foot = root_angle + ul + ll;
         pose.angles[i.foot[s]] = wrap(foot_world - before_foot);
-        pose.angles[i.toes[s]] = wrap(-foot_world);
+        pose.angles[i.toes[s]] = if pitch >= 0.0 { wrap(-foot_world) } else { 0.0 };
     }
 
     /// The lowest vertex or joint height of a pose.
@@ -404,13 +619,21 @@ impl<'c> Motion<'c> {
         joints.min(self.ch.bounds(pose).0.y)
     }
 
+    /// The lowest point of the ink and joints above the feet (whose own place the feet decide).
+    fn lowest_above_feet(&self, pose: &Pose) -> f64 {
+        let world = self.ch.skeleton.world(pose);
+        let joints = self.body_joints.iter().map(|&i| world[i].translation.y).fold(f64::INFINITY, f64::min);
+        let skin = self.ch.skeleton.skinning(pose);
+        joints.min(self.body.bounds(&skin).0.y)
+    }
+
     /// The pose at time `t` ms.
     #[must_use]
     pub fn pose_at(&self, t: f64) -> Pose {
         let t = t.clamp(self.span.0, self.span.1);
         let Some(pi) = self.phase_index(t) else { return self.ch.skeleton.rest_pose() };
         match &self.phases[pi] {
-            Phase::Ground { feet, .. } => self.ground_pose(t, *feet),
+            Phase::Ground { .. } => self.ground_pose_in(t, pi),
             Phase::Air { t0, tp, t1, com, spin, legs } => {
                 let mut pose = self.keyed(t);
                 let i = self.idx;
@@ -418,23 +641,41 @@ impl<'c> Motion<'c> {
                     let u = ((t - s0) / (s1 - s0).max(1e-9)).clamp(0.0, 1.0);
                     pose.angles[i.hips] = total * u * u * (3.0 - 2.0 * u);
                 }
-                // Ease the legs out of the take-off pose and into the touch-down pose.
+                // The legs leave the take-off as they were moving and arrive at the touch-down
+                // as the landing will move them, settling onto the keys in between.
                 let span = (t1 - t0).max(1e-9);
-                let w_out = (1.0 - (t - t0) / (0.25 * span)).clamp(0.0, 1.0);
-                let w_in = (1.0 - (t1 - t) / (0.25 * span)).clamp(0.0, 1.0);
-                for (s, _) in SIDES.iter().enumerate() {
-                    for (k, node) in [i.upper_leg[s], i.lower_leg[s], i.foot[s]].into_iter().enumerate() {
-                        let keyed = pose.angles[node];
-                        let a = keyed + (legs[0][3 * s + k] - keyed) * smooth(w_out);
-                        pose.angles[node] = a + (legs[1][3 * s + k] - a) * smooth(w_in);
+                let w = 0.25 * span;
+                let nodes = [0, 1].map(|s| [i.upper_leg[s], i.lower_leg[s], i.foot[s], i.toes[s]]).concat();
+                let h = 0.25;
+                for (k, &n) in nodes.iter().enumerate() {
+                    let keyed = |t: f64| self.channels[n].at(t);
+                    let rate = |t: f64| (keyed(t + h) - keyed(t - h)) / (2.0 * h);
+                    let mut off = 0.0;
+                    if t - t0 < w {
+                        let (d, v) = (wrap(legs[0].angles[k] - keyed(*t0)), legs[0].rates[k] - rate(*t0));
+                        off += ease_out((t - t0) / w, d, v * w);
                     }
+                    if t1 - t < w {
+                        let (d, v) = (wrap(legs[1].angles[k] - keyed(*t1)), legs[1].rates[k] - rate(*t1));
+                        off += ease_out((t1 - t) / w, d, -v * w);
+                    }
+                    pose.angles[n] += off;
                 }
                 let target = flight(t, *t0, *tp, *t1, com);
                 pose.root = DVec2::ZERO;
                 let c = self.ch.centre_of_mass(&pose);
                 pose.root = target - c;
-                // Never below the ground: lift the whole body if a low flip would touch it.
-                let low = self.lowest(&pose);
+                // Never below the ground: lift the whole body if a low flip would touch it — but
+                // next to take-off and touch-down the ink may be as low as the ground phases
+                // left it, so the body leaves and meets them where they are.
+                let ease = |u: f64| {
+                    let u = u.clamp(0.0, 1.0);
+                    u * u * (3.0 - 2.0 * u)
+                };
+                let allowed = GROUND_TOLERANCE * self.geo.leg
+                    + legs[0].dip * (1.0 - ease((t - t0) / w))
+                    + legs[1].dip * (1.0 - ease((t1 - t) / w));
+                let low = self.lowest(&pose) + allowed;
                 if low < 0.0 {
                     pose.root.y -= low;
                 }
@@ -516,8 +757,12 @@ impl<'c> Motion<'c> {
     }
 }
 
-fn smooth(u: f64) -> f64 {
-    u * u * (3.0 - 2.0 * u)
+/// A cubic that starts at `d` with slope `m` (per unit of `u`) and comes to rest at 0 at
+/// `u = 1`.
+fn ease_out(u: f64, d: f64, m: f64) -> f64 {
+    let u = u.clamp(0.0, 1.0);
+    let r = 1.0 - u;
+    d * r * r * (1.0 + 2.0 * u) + m * u * r * r
 }
 
 fn wrap(a: f64) -> f64 {
@@ -557,6 +802,26 @@ fn flight(t: f64, t0: f64, tp: f64, t1: f64, com: &[DVec2; 3]) -> DVec2 {
     DVec2::new(a.x * l0 + p.x * lp + b.x * l1, y)
 }
 
+/// The centre of mass's velocity (px/ms) at `t` on [`flight`]'s path.
+fn flight_velocity(t: f64, t0: f64, tp: f64, t1: f64, com: &[DVec2; 3]) -> DVec2 {
+    let [a, p, b] = *com;
+    let t = t.clamp(t0, t1);
+    let (d0, dp, d1) = ((tp - t0).max(1e-9), (t1 - tp).max(1e-9), (t1 - t0).max(1e-9));
+    let vy = if t <= tp {
+        2.0 * (p.y - a.y) * (tp - t) / (d0 * d0)
+    } else {
+        -2.0 * (p.y - b.y) * (t - tp) / (dp * dp)
+    };
+    let l0 = ((t - tp) + (t - t1)) / (d0 * d1);
+    let lp = -((t - t0) + (t - t1)) / (d0 * dp);
+    let l1 = ((t - t0) + (t - tp)) / (d1 * dp);
+    DVec2::new(a.x * l0 + p.x * lp + b.x * l1, vy)
+}
+
+/// A step that starts within this long (ms) of the last one's end starts with the front foot
+/// as it came down.
+const STRIKE_HOLD_MS: f64 = 150.0;
+
 struct Planner<'k> {
     kf: &'k Keyframes,
     geo: Geometry,
@@ -567,13 +832,15 @@ struct Planner<'k> {
     feet: [f64; 2],
     /// Which foot is behind and swings next.
     trailing: usize,
-    /// Whether the keys being added are tip-toe.
-    tiptoe: bool,
+    /// Whether the last segment was a step, so the front foot has just struck with its heel.
+    after_step: bool,
+    /// When the last step ended, and the heel raise its foot arrived with.
+    last_strike: (f64, f64),
 }
 
 impl Planner<'_> {
     fn key(&mut self, t: f64, pose: StagePose, swing: Option<usize>, extra_height: f64) {
-        self.keys.push(Key { t, pose, swing, far_offset: 0.0, extra_height, tiptoe: self.tiptoe });
+        self.keys.push(Key { t, pose, swing, far_offset: 0.0, extra_height });
     }
 
     fn planted(&self) -> [FootPath; 2] {
@@ -582,7 +849,7 @@ impl Planner<'_> {
 
     fn ground(&mut self, t0: f64, t1: f64) {
         let feet = self.planted();
-        self.phases.push(Phase::Ground { t0, t1, feet });
+        self.phases.push(Phase::Ground { t0, t1, feet, blends: Vec::new() });
     }
 
     /// Stage boundaries of `phase` over `[t0, t1]`.
@@ -609,15 +876,16 @@ impl Planner<'_> {
         let tr = self.trailing;
         let lift = if (self.feet[tr] - self.feet[front]).abs() > 1e-6 { 0.06 * self.geo.leg } else { 0.0 };
         feet[tr] = FootPath { from: (t0, self.feet[tr]), to: (gather_end, self.feet[front]), lift };
-        self.phases.push(Phase::Ground { t0, t1, feet });
+        self.phases.push(Phase::Ground { t0, t1, feet, blends: Vec::new() });
         let stand = self.kf.pose_or_stand("stand").clone();
         self.key(gather_end, stand.clone(), None, 0.0);
         self.key(t1, stand, None, 0.0);
         self.feet[tr] = self.feet[front];
         self.trailing = 0;
+        self.after_step = false;
     }
 
-    fn step(&mut self, t0: f64, t1: f64, landing_x: f64, peak_h: f64, style: Style) {
+    fn step(&mut self, t0: f64, t1: f64, landing_x: f64, peak_h: f64, style: Style, backward: bool) {
         let g = self.geo;
         let swing = self.trailing;
         let stance = 1 - swing;
@@ -629,20 +897,36 @@ impl Planner<'_> {
         let stages = self.stage_bounds("step", t0, t1);
         let lift_start = stages.first().map_or(t0, |s| s.2);
         let lift = (0.5 * peak_h).clamp(0.06 * g.leg, 0.3 * g.leg);
-        self.tiptoe = style == Style::Tiptoe;
         let mut feet = self.planted();
         feet[swing] = FootPath { from: (lift_start, self.feet[swing]), to: (t1, landing_x), lift };
-        self.phases.push(Phase::Ground { t0, t1, feet });
-        for (name, a, _) in &stages {
-            let pose = self.kf.pose_or_stand(&format!("{prefix}.{name}")).clone();
+        self.phases.push(Phase::Ground { t0, t1, feet, blends: Vec::new() });
+        for (k, (name, a, _)) in stages.iter().enumerate() {
+            let mut pose = self.kf.pose_or_stand(&format!("{prefix}.{name}")).clone();
+            // The front foot at contact is as the last step brought it down — on its heel after
+            // a stomp — or, when it has stood a while, at least flat.
+            if k == 0 {
+                let heel = &mut pose.angles[Ch::StanceHeel as usize];
+                let (end, strike) = self.last_strike;
+                if self.after_step && t0 - end < STRIKE_HOLD_MS {
+                    *heel = strike;
+                } else {
+                    *heel = heel.max(0.0);
+                }
+            }
             self.key(*a, pose, Some(swing), 0.0);
         }
-        let contact = self.kf.pose_or_stand(&format!("{prefix}.contact")).clone();
+        let mut contact = self.kf.pose_or_stand(&format!("{prefix}.contact")).clone();
+        // Stepping backward the foot comes down toes first: a heel strike turned round.
+        if backward {
+            let heel = &mut contact.angles[Ch::StanceHeel as usize];
+            *heel = heel.abs();
+        }
+        self.last_strike = (t1, contact.get(Ch::StanceHeel));
         // The next contact is keyed with the legs' roles swapped.
         self.key(t1, contact, Some(stance), 0.0);
         self.feet[swing] = landing_x;
         self.trailing = stance;
-        self.tiptoe = false;
+        self.after_step = true;
     }
 
     fn airborne(&mut self, s: &Segment, t0: f64, tp: f64, t1: f64, peak: DVec2, landing_x: f64) {
@@ -658,18 +942,24 @@ impl Planner<'_> {
         let descent = self.stage_bounds(down, tp, t1);
         // Leave the ground at the end of the launch, touch down at the end of the first
         // descent stage that is not in the air (the one before landing).
-        let launch_end = ascent.iter().find(|x| x.0 == "launch").map_or(t0, |x| x.2);
-        let touch = descent.iter().find(|x| x.0 == "landing").map_or(t1, |x| x.1);
+        let launch = ascent.iter().find(|x| x.0 == "launch").map_or((t0, t0), |x| (x.1, x.2));
+        let landing = descent.iter().find(|x| x.0 == "landing").map_or((t1, t1), |x| (x.1, x.2));
+        let (launch_end, touch) = (launch.1, landing.0);
         let fall = (peak.y - 0.0).max(0.0) / g.leg;
         let far_offset = self.kf.far_offset;
         for (name, _, b) in ascent.iter().chain(descent.iter()) {
             let pose = self.kf.pose_or_stand(&format!("{prefix}.{name}")).clone();
             let extra = -pose.crouch_per_leg * fall;
-            self.keys.push(Key { t: *b, pose, swing: None, far_offset, extra_height: extra, tiptoe: false });
+            self.keys.push(Key { t: *b, pose, swing: None, far_offset, extra_height: extra });
         }
         // Before: feet planted where they are.
         let before = self.planted();
-        self.phases.push(Phase::Ground { t0, t1: launch_end, feet: before });
+        self.phases.push(Phase::Ground {
+            t0,
+            t1: launch_end,
+            feet: before,
+            blends: vec![Blend::new(launch.0, launch.1, true)],
+        });
         // In the air.
         let spin = flip.then(|| {
             let start = ascent.iter().find(|x| x.0 == "curl").map_or(launch_end, |x| x.1);
@@ -685,7 +975,7 @@ impl Planner<'_> {
             t1: touch,
             com: [DVec2::ZERO, apex, DVec2::ZERO],
             spin,
-            legs: [[0.0; 6]; 2],
+            legs: Box::new([Legs::default(); 2]),
         });
         // After: both feet at the landing (a leap lands on the leading foot, the other behind).
         let dir = match s.direction {
@@ -703,6 +993,12 @@ impl Planner<'_> {
             self.trailing = 0;
         }
         let after = self.planted();
-        self.phases.push(Phase::Ground { t0: touch, t1, feet: after });
+        self.phases.push(Phase::Ground {
+            t0: touch,
+            t1,
+            feet: after,
+            blends: vec![Blend::new(landing.0, landing.1, false)],
+        });
+        self.after_step = false;
     }
 }
