@@ -253,15 +253,29 @@ pub fn canvas_to_character(facing: Facing) -> DAffine2 {
 
 /// The link a point is nearest, with the mean distance of `points` to each link's stroke.
 fn closest_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
-    let mut best = (f64::INFINITY, LinkRole::Torso);
-    for link in &rig.links {
-        let d =
-            points.iter().map(|&p| link.fit.distance_to_stroke(p)).sum::<f64>() / points.len().max(1) as f64;
-        if d < best.0 {
-            best = (d, link.role);
+    let n = points.len().max(1) as f64;
+    // Links in order of a lower bound on their mean distance (to their boxes, which hold their
+    // strokes); the exact mean is needed only while the bound is below the best so far.
+    let mut order: Vec<(f64, usize)> = rig
+        .links
+        .iter()
+        .enumerate()
+        .map(|(i, l)| (points.iter().map(|&p| l.fit.distance_to_box(p)).sum::<f64>() / n, i))
+        .collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let mut best = (f64::INFINITY, usize::MAX, LinkRole::Torso);
+    for (bound, i) in order {
+        if bound > best.0 {
+            break;
+        }
+        let link = &rig.links[i];
+        let d = points.iter().map(|&p| link.fit.distance_to_stroke(p)).sum::<f64>() / n;
+        // Ties go to the earlier link, as a plain scan in link order would have it.
+        if d < best.0 || (d == best.0 && i < best.1) {
+            best = (d, i, link.role);
         }
     }
-    best.1
+    best.2
 }
 
 /// Area and centroid of a drawn outline: the closed polygon's when the stroke closes on

@@ -53,6 +53,17 @@ impl OrientedBox {
         }
     }
 
+    /// Least distance from `p` to the box (0 inside): never more than the distance to the
+    /// stroke, whose samples the box holds.
+    #[must_use]
+    pub fn distance_to_box(&self, p: DVec2) -> f64 {
+        let d = p - self.centre;
+        let along = (d.dot(self.major).abs() - self.half_length).max(0.0);
+        let across = (d.dot(self.minor).abs() - self.half_width).max(0.0);
+        // Less a hair, for the rounding of the projections the box was made from.
+        (along.hypot(across) - 1e-9).max(0.0)
+    }
+
     /// Least distance from `p` to the stroke's resampled points.
     #[must_use]
     pub fn distance_to_stroke(&self, p: DVec2) -> f64 {
@@ -157,6 +168,23 @@ pub fn fit(points: &[DVec2]) -> OrientedBox {
 mod tests {
     use super::*;
     use crate::assert_approx_eq;
+
+    #[test]
+    fn box_distance_bounds_stroke_distance() {
+        let stroke: Vec<DVec2> =
+            (0..50).map(|k| DVec2::new(k as f64 * 2.0, (k as f64 * 0.3).sin() * 15.0 + k as f64)).collect();
+        let b = fit(&stroke);
+        for k in 0..400 {
+            let a = k as f64 * 0.7;
+            let p =
+                DVec2::new(50.0 + a.cos() * (k % 90) as f64 * 1.5, 30.0 + a.sin() * (k % 70) as f64 * 1.5);
+            let (lower, exact) = (b.distance_to_box(p), b.distance_to_stroke(p));
+            assert!(lower <= exact, "{lower} > {exact} at {p}");
+        }
+        // Far away the bound is close to the truth.
+        let far = DVec2::new(1000.0, 1000.0);
+        assert!(b.distance_to_box(far) > 0.9 * b.distance_to_stroke(far));
+    }
 
     #[test]
     fn eigen_matches_definition() {
