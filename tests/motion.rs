@@ -462,7 +462,18 @@ fn motion_quality_on_every_example() {
         let mut below = 0.0f64;
         let mut t = m.span.0;
         while t <= m.span.1 {
-            below = below.max(-m.lowest(&m.pose_at(t)) * metres * 100.0);
+            let pose = m.pose_at(t);
+            let low = m.lowest(&pose);
+            // The quick lowest point is the lowest of every joint and every posed vertex.
+            let joints =
+                ch.skeleton.world(&pose).iter().map(|w| w.translation.y).fold(f64::INFINITY, f64::min);
+            let ink = ch.posed_strokes(&pose).iter().flatten().map(|p| p.y).fold(f64::INFINITY, f64::min);
+            assert!(
+                (low - joints.min(ink)).abs() < 1e-9,
+                "{name} at {t} ms: lowest {low}, every point {}",
+                joints.min(ink)
+            );
+            below = below.max(-low * metres * 100.0);
             t += 10.0;
         }
         println!("{name}: stance slide {slide:.2} cm, lowest {below:.2} cm below the ground");

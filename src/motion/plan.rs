@@ -156,9 +156,66 @@ pub struct Motion<'c> {
     start_x: f64,
     idx: Indices,
     geo: Geometry,
-    /// The ink and joints above the feet: what lifting the hips can keep off the ground.
-    body: Extent,
-    body_joints: Vec<usize>,
+    /// All the ink and joints, and those above the feet: what lifting the hips can keep off
+    /// the ground.
+    all: LowPoints,
+    body: LowPoints,
+}
+
+/// Ink and joints to find the lowest of in a pose, quickly: a node's hull is looked at only
+/// when the node is close enough to the ground for its ink to reach below what is already
+/// found (no point is further from its node than the node's reach).
+#[derive(Clone, Debug)]
+struct LowPoints {
+    joints: Vec<usize>,
+    /// Node, reach, hull points relative to the node's rest position.
+    hulls: Vec<(usize, f64, Vec<DVec2>)>,
+    /// Blended points: per influence node, weight, and the point relative to the node's rest
+    /// position, with its distance from it.
+    blended: Vec<[(usize, f64, DVec2, f64); 2]>,
+}
+
+impl LowPoints {
+    fn new(sk: &crate::rig::Skeleton, extent: &Extent, joints: Vec<usize>) -> Self {
+        let rest = |n: usize| sk.nodes[n].rest;
+        let hulls = extent
+            .hulls
+            .iter()
+            .filter(|(_, h)| !h.is_empty())
+            .map(|(n, h)| {
+                let rel: Vec<DVec2> = h.iter().map(|p| *p - rest(*n)).collect();
+                let reach = rel.iter().map(|d| d.length()).fold(0.0, f64::max);
+                (*n, reach, rel)
+            })
+            .collect();
+        let blended = extent
+            .blended
+            .iter()
+            .map(|(w, p)| w.map(|(n, x)| (n, x, *p - rest(n), (*p - rest(n)).length())))
+            .collect();
+        Self { joints, hulls, blended }
+    }
+
+    /// The lowest height among them, given every node's world transform.
+    fn lowest(&self, world: &[glam::DAffine2]) -> f64 {
+        let mut low = self.joints.iter().map(|&i| world[i].translation.y).fold(f64::INFINITY, f64::min);
+        for (n, reach, pts) in &self.hulls {
+            let m = &world[*n];
+            if m.translation.y - reach < low {
+                for p in pts {
+                    low = low.min(m.transform_point2(*p).y);
+                }
+            }
+        }
+        for w in &self.blended {
+            let bound =
+                w.iter().map(|(n, _, _, d)| world[*n].translation.y - d).fold(f64::INFINITY, f64::min);
+            if bound < low {
+                low = low.min(w.iter().map(|(n, x, p, _)| world[*n].transform_point2(*p).y * x).sum());
+            }
+        }
+        low
+    }
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -357,8 +414,12 @@ impl<'c> Motion<'c> {
             start_x,
             idx,
             geo,
-            body: ch.extent.without(&feet),
-            body_joints: (0..n).filter(|i| !feet.contains(i)).collect(),
+            all: LowPoints::new(sk, &ch.extent, (0..n).collect()),
+            body: LowPoints::new(
+                sk,
+                &ch.extent.without(&feet),
+                (0..n).filter(|i| !feet.contains(i)).collect(),
+            ),
         };
         motion.resolve_air();
         motion
@@ -614,17 +675,12 @@ impl<'c> Motion<'c> {
     /// The lowest vertex or joint height of a pose.
     #[must_use]
     pub fn lowest(&self, pose: &Pose) -> f64 {
-        let joints =
-            self.ch.skeleton.world(pose).iter().map(|m| m.translation.y).fold(f64::INFINITY, f64::min);
-        joints.min(self.ch.bounds(pose).0.y)
+        self.all.lowest(&self.ch.skeleton.world(pose))
     }
 
     /// The lowest point of the ink and joints above the feet (whose own place the feet decide).
     fn lowest_above_feet(&self, pose: &Pose) -> f64 {
-        let world = self.ch.skeleton.world(pose);
-        let joints = self.body_joints.iter().map(|&i| world[i].translation.y).fold(f64::INFINITY, f64::min);
-        let skin = self.ch.skeleton.skinning(pose);
-        joints.min(self.body.bounds(&skin).0.y)
+        self.body.lowest(&self.ch.skeleton.world(pose))
     }
 
     /// The pose at time `t` ms.
