@@ -2,7 +2,7 @@
 //! body — on the ground (feet planted or swinging, hips between them, legs by IK) or in the
 //! air (centre of mass on half-parabolas, turning for flips).
 
-use super::catmull::Channel;
+use super::catmull::Channels;
 use super::ik::two_bone;
 use super::keyframes::{Ch, Keyframes, StagePose};
 use super::{Clip, MotionOptions, SegmentSpan};
@@ -80,10 +80,12 @@ impl Blend {
     }
 }
 
-/// Both legs' joint angles (hip, knee, ankle, toes; near side first) and their rates (per ms).
+/// Both legs' joint angles (hip, knee, ankle, toes; near side first) at one end of a flight,
+/// as the keys' air pose there plus these offsets, and their rates (per ms) as the keys' plus
+/// these.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Legs {
-    angles: [f64; 8],
+    offsets: [f64; 8],
     rates: [f64; 8],
     /// How far the ink is below the ground there (px, not negative): the feet may be as low
     /// in the air next to it without the body being lifted off its arc.
@@ -142,11 +144,10 @@ pub struct Motion<'c> {
     ch: &'c Character,
     /// Body placement phases in time order.
     pub phases: Vec<Phase>,
-    channels: Vec<Channel>,
-    height: Channel,
-    /// Near and far foot's heel raise on the ground (radians; negative: the toes raised, the
-    /// foot on its heel), keyed, never overshooting so a flat foot stays flat.
-    heel: [Channel; 2],
+    /// Every node's keyed angle, then the hip height (a fraction of the leg), then the near
+    /// and far foot's heel raise on the ground (radians; negative: the toes raised, the foot
+    /// on its heel), never overshooting so a flat foot stays flat.
+    channels: Channels,
     /// Recognized segments with their times (ms).
     segments: Vec<(Segment, f64, f64)>,
     /// Stage boundaries, ms.
@@ -356,14 +357,14 @@ impl<'c> Motion<'c> {
             }
         }
 
-        // Per node angle channels from the keys.
+        // Channels from the keys: every node's angle (0 for the unkeyed), the hip height and
+        // both heels.
         let n = sk.nodes.len();
-        let mut per_node: Vec<Vec<(f64, f64)>> = vec![Vec::new(); n];
-        let mut heights = Vec::new();
-        let mut heels = [Vec::new(), Vec::new()];
+        let mut rows: Vec<(f64, Vec<f64>)> = Vec::with_capacity(keys.len());
         for k in &keys {
             let a = |c: Ch| k.pose.get(c).to_radians();
-            let mut set = |i: usize, v: f64| per_node[i].push((k.t, v));
+            let mut row = vec![0.0; n + 3];
+            let mut set = |i: usize, v: f64| row[i] = v;
             set(idx.spine, -a(Ch::Spine));
             set(idx.chest, -a(Ch::Chest));
             set(idx.neck, -a(Ch::Neck));
@@ -390,24 +391,25 @@ impl<'c> Motion<'c> {
                         Ch::StanceHeel,
                     )
                 };
-                heels[s].push((k.t, a(he)));
+                set(n + 1 + s, a(he));
                 set(idx.upper_arm[s], a(sh) + off);
                 set(idx.lower_arm[s], a(el));
                 set(idx.upper_leg[s], a(hp) + off);
                 set(idx.lower_leg[s], -a(kn));
                 set(idx.foot[s], a(an));
             }
-            heights.push((k.t, k.pose.height + k.extra_height));
+            set(n, k.pose.height + k.extra_height);
+            rows.push((k.t, row));
         }
-        let channels = per_node.iter().map(|keys| Channel::new(keys)).collect();
+        let mut monotone = vec![false; n + 3];
+        monotone[n + 1] = true;
+        monotone[n + 2] = true;
         let toes_end = l(Part::ToesEnd);
         let feet = [idx.foot, idx.toes, toes_end].concat();
         let mut motion = Self {
             ch,
             phases,
-            channels,
-            height: Channel::new(&heights),
-            heel: heels.map(|h| Channel::monotone(&h)),
+            channels: Channels::new(&rows, &monotone),
             segments: spans,
             stage_times: stages,
             span: (t_start, t_end),
@@ -476,8 +478,10 @@ impl<'c> Motion<'c> {
         let (a, b) = (self.ground_pose_in(t, j), self.ground_pose_in(t + dir * h, j));
         let mut out = Legs { dip: (-self.lowest(&a)).max(0.0), ..Legs::default() };
         for (k, &n) in nodes.iter().enumerate() {
-            out.angles[k] = a.angles[n];
-            out.rates[k] = wrap(b.angles[n] - a.angles[n]) / (dir * h);
+            let keyed = |t: f64| self.channels.at(t, n);
+            let keyed_rate = (keyed(t + h) - keyed(t - h)) / (2.0 * h);
+            out.offsets[k] = wrap(a.angles[n] - keyed(t));
+            out.rates[k] = wrap(b.angles[n] - a.angles[n]) / (dir * h) - keyed_rate;
         }
         out
     }
@@ -513,7 +517,10 @@ impl<'c> Motion<'c> {
     }
 
     fn keyed(&self, t: f64) -> Pose {
-        let angles = self.channels.iter().map(|c| c.at(t)).collect();
+        let n = self.ch.skeleton.nodes.len();
+        let mut angles = vec![0.0; n + 3];
+        self.channels.all_at(t, &mut angles);
+        angles.truncate(n);
         Pose { root: DVec2::ZERO, angles }
     }
 
@@ -551,7 +558,8 @@ impl<'c> Motion<'c> {
 
     /// Each foot's ankle x and lift, and heel raise, at `t`.
     fn feet_at(&self, t: f64, feet: [FootPath; 2]) -> ([(f64, f64); 2], [f64; 2]) {
-        ([feet[0].at(t), feet[1].at(t)], [self.heel[0].at(t), self.heel[1].at(t)])
+        let n = self.ch.skeleton.nodes.len();
+        ([feet[0].at(t), feet[1].at(t)], [self.channels.at(t, n + 1), self.channels.at(t, n + 2)])
     }
 
     /// The highest the hips can be at `x` with both ankles within `reach` of the legs' length.
@@ -573,7 +581,7 @@ impl<'c> Motion<'c> {
         let g = self.geo;
         let (foot_at, pitch) = self.feet_at(t, feet);
         let mid = (foot_at[0].0 + foot_at[1].0) / 2.0;
-        let y = g.hip_y + self.height.at(t) * g.leg;
+        let y = g.hip_y + self.channels.at(t, self.ch.skeleton.nodes.len()) * g.leg;
         // Low enough that both feet are in reach with the knees a little bent, so planted feet
         // never slide: a long stride lowers the hips.
         let y = y.min(self.reach_cap(mid, foot_at, pitch, 0.97));
@@ -702,25 +710,22 @@ impl<'c> Motion<'c> {
                 let span = (t1 - t0).max(1e-9);
                 let w = 0.25 * span;
                 let nodes = [0, 1].map(|s| [i.upper_leg[s], i.lower_leg[s], i.foot[s], i.toes[s]]).concat();
-                let h = 0.25;
                 for (k, &n) in nodes.iter().enumerate() {
-                    let keyed = |t: f64| self.channels[n].at(t);
-                    let rate = |t: f64| (keyed(t + h) - keyed(t - h)) / (2.0 * h);
                     let mut off = 0.0;
                     if t - t0 < w {
-                        let (d, v) = (wrap(legs[0].angles[k] - keyed(*t0)), legs[0].rates[k] - rate(*t0));
-                        off += ease_out((t - t0) / w, d, v * w);
+                        off += ease_out((t - t0) / w, legs[0].offsets[k], legs[0].rates[k] * w);
                     }
                     if t1 - t < w {
-                        let (d, v) = (wrap(legs[1].angles[k] - keyed(*t1)), legs[1].rates[k] - rate(*t1));
-                        off += ease_out((t1 - t) / w, d, -v * w);
+                        off += ease_out((t1 - t) / w, legs[1].offsets[k], -legs[1].rates[k] * w);
                     }
                     pose.angles[n] += off;
                 }
                 let target = flight(t, *t0, *tp, *t1, com);
+                // One pass of forward kinematics with the hips at the origin serves both the
+                // centre of mass and the lowest point: moving the hips moves them alike.
                 pose.root = DVec2::ZERO;
-                let c = self.ch.centre_of_mass(&pose);
-                pose.root = target - c;
+                let world = self.ch.skeleton.world(&pose);
+                pose.root = target - self.ch.centre_of_mass_in(&world);
                 // Never below the ground: lift the whole body if a low flip would touch it — but
                 // next to take-off and touch-down the ink may be as low as the ground phases
                 // left it, so the body leaves and meets them where they are.
@@ -731,7 +736,7 @@ impl<'c> Motion<'c> {
                 let allowed = GROUND_TOLERANCE * self.geo.leg
                     + legs[0].dip * (1.0 - ease((t - t0) / w))
                     + legs[1].dip * (1.0 - ease((t1 - t) / w));
-                let low = self.lowest(&pose) + allowed;
+                let low = self.all.lowest(&world) + pose.root.y + allowed;
                 if low < 0.0 {
                     pose.root.y -= low;
                 }

@@ -625,9 +625,20 @@ impl Character {
     /// The centre of mass in a pose.
     #[must_use]
     pub fn centre_of_mass(&self, pose: &Pose) -> DVec2 {
-        let skin = self.skeleton.skinning(pose);
+        self.centre_of_mass_in(&self.skeleton.world(pose))
+    }
+
+    /// The centre of mass with every node's world transform `world` (from
+    /// [`Skeleton::world`]) already at hand.
+    #[must_use]
+    pub fn centre_of_mass_in(&self, world: &[DAffine2]) -> DVec2 {
         let total = self.mass().max(1e-12);
-        self.masses.iter().map(|m| skin[m.node].transform_point2(m.rest) * m.mass).sum::<DVec2>() / total
+        let rest = |n: usize| self.skeleton.nodes[n].rest;
+        self.masses
+            .iter()
+            .map(|m| world[m.node].transform_point2(m.rest - rest(m.node)) * m.mass)
+            .sum::<DVec2>()
+            / total
     }
 
     /// The lowest and highest corners of the posed ink, exact (extremes of an affine image of

@@ -179,7 +179,9 @@ impl Skeleton {
     pub fn world(&self, pose: &Pose) -> Vec<DAffine2> {
         let mut out: Vec<DAffine2> = Vec::with_capacity(self.nodes.len());
         for (i, n) in self.nodes.iter().enumerate() {
-            let local = DAffine2::from_angle(pose.angles[i]);
+            // Many nodes are never turned (hands, ends, a hip that does not flip).
+            let a = pose.angles[i];
+            let local = if a == 0.0 { DAffine2::IDENTITY } else { DAffine2::from_angle(a) };
             let m = match n.parent {
                 None => DAffine2::from_translation(pose.root) * local,
                 Some(p) => out[p] * DAffine2::from_translation(n.rest - self.nodes[p].rest) * local,
