@@ -164,28 +164,48 @@ pub fn label(boxes: &[OrientedBox], w: &Weights) -> Labelling {
     for t in 0..7 {
         for bottom in 0..2 {
             let top = 1 - bottom;
+            // The best way round for every arm pair and leg triple on this torso, worked out
+            // once: they do not depend on which stroke is the head.
+            let mut arms = [[(f64::INFINITY, (0, 0)); 7]; 7];
+            let mut legs = [[[(f64::INFINITY, (0, 0, 0)); 7]; 7]; 7];
+            for a in (0..7).filter(|&a| a != t) {
+                for b in (0..7).filter(|&b| b != t && b != a) {
+                    arms[a][b] = best_arm(&tb, w, t, bottom, a, b);
+                    for c in (0..7).filter(|&c| c != t && c != a && c != b) {
+                        legs[a][b][c] = best_leg(&tb, w, t, bottom, a, b, c);
+                    }
+                }
+            }
             for h in (0..7).filter(|&h| h != t) {
                 // The head hangs off the torso's top; its own axis is unreliable (circles).
                 let head = tb.end_stroke[t][top][h] + w.head_round * (1.0 - boxes[h].roundness());
-                let rest: Vec<usize> = (0..7).filter(|&i| i != t && i != h).collect();
-                for ua in rest.iter().copied() {
-                    for la in rest.iter().copied().filter(|&i| i != ua) {
-                        let legs: Vec<usize> = rest.iter().copied().filter(|&i| i != ua && i != la).collect();
-                        let (arm_cost, arm_o) = best_arm(&tb, w, t, bottom, ua, la);
+                let mut rest = [0usize; 5];
+                for (slot, i) in rest.iter_mut().zip((0..7).filter(|&i| i != t && i != h)) {
+                    *slot = i;
+                }
+                for ua in rest {
+                    for la in rest.into_iter().filter(|&i| i != ua) {
+                        let mut legs3 = [0usize; 3];
+                        for (slot, i) in
+                            legs3.iter_mut().zip(rest.into_iter().filter(|&i| i != ua && i != la))
+                        {
+                            *slot = i;
+                        }
+                        let (arm_cost, arm_o) = arms[ua][la];
                         for perm in PERMS3 {
-                            let (ul, ll, f) = (legs[perm[0]], legs[perm[1]], legs[perm[2]]);
-                            let (leg_cost, leg_o) = best_leg(&tb, w, t, bottom, ul, ll, f);
+                            let (ul, ll, f) = (legs3[perm[0]], legs3[perm[1]], legs3[perm[2]]);
+                            let (leg_cost, leg_o) = legs[ul][ll][f];
                             let cost = head + arm_cost + leg_cost;
-                            let links = [
-                                Placed { stroke: h, proximal: 0 },
-                                Placed { stroke: t, proximal: bottom },
-                                Placed { stroke: ua, proximal: arm_o.0 },
-                                Placed { stroke: la, proximal: arm_o.1 },
-                                Placed { stroke: ul, proximal: leg_o.0 },
-                                Placed { stroke: ll, proximal: leg_o.1 },
-                                Placed { stroke: f, proximal: leg_o.2 },
-                            ];
                             if cheapest.len() < 3 || cost < cheapest[2].1 {
+                                let links = [
+                                    Placed { stroke: h, proximal: 0 },
+                                    Placed { stroke: t, proximal: bottom },
+                                    Placed { stroke: ua, proximal: arm_o.0 },
+                                    Placed { stroke: la, proximal: arm_o.1 },
+                                    Placed { stroke: ul, proximal: leg_o.0 },
+                                    Placed { stroke: ll, proximal: leg_o.1 },
+                                    Placed { stroke: f, proximal: leg_o.2 },
+                                ];
                                 let at = cheapest.partition_point(|x| x.1 <= cost);
                                 cheapest.insert(at, (links, cost));
                                 cheapest.truncate(3);
