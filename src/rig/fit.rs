@@ -22,7 +22,13 @@ pub struct OrientedBox {
     pub variances: [f64; 2],
     /// The resampled points the box was fitted to.
     pub samples: Vec<DVec2>,
+    /// Runs of [`CHUNK`] segments of the samples, each as a circle (centre, radius) holding
+    /// it: a run whose circle is further than the nearest segment found so far is skipped.
+    chunks: Vec<(DVec2, f64)>,
 }
+
+/// Segments per run in [`OrientedBox::chunks`].
+const CHUNK: usize = 16;
 
 impl OrientedBox {
     /// The two ends of the major axis: the link's end points.
@@ -67,24 +73,38 @@ impl OrientedBox {
     /// Least distance from `p` to the stroke's resampled points.
     #[must_use]
     pub fn distance_to_stroke(&self, p: DVec2) -> f64 {
-        let mut best = f64::INFINITY;
-        for w in self.samples.windows(2) {
-            best = best.min(segment_distance(p, w[0], w[1]));
-        }
         if self.samples.len() == 1 {
-            best = p.distance(self.samples[0]);
+            return p.distance(self.samples[0]);
         }
-        best
+        let mut best = f64::INFINITY;
+        for (k, &(c, r)) in self.chunks.iter().enumerate() {
+            let gap = (p.distance(c) - r).max(0.0);
+            if gap * gap >= best {
+                continue;
+            }
+            let start = k * CHUNK;
+            let end = (start + CHUNK + 1).min(self.samples.len());
+            for w in self.samples[start..end].windows(2) {
+                best = best.min(segment_distance_squared(p, w[0], w[1]));
+            }
+        }
+        best.sqrt()
     }
 }
 
 /// Distance from `p` to the segment `a`–`b`.
 #[must_use]
 pub fn segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    segment_distance_squared(p, a, b).sqrt()
+}
+
+/// The square of [`segment_distance`].
+#[must_use]
+pub fn segment_distance_squared(p: DVec2, a: DVec2, b: DVec2) -> f64 {
     let ab = b - a;
     let len2 = ab.length_squared();
     let t = if len2 > 0.0 { ((p - a).dot(ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
-    p.distance(a + ab * t)
+    p.distance_squared(a + ab * t)
 }
 
 /// Resamples a polyline at (about) `spacing` px along its length, keeping both ends.
@@ -160,8 +180,25 @@ pub fn fit(points: &[DVec2]) -> OrientedBox {
         half_length: (hi.x - lo.x) / 2.0,
         half_width: (hi.y - lo.y) / 2.0,
         variances,
+        chunks: chunks_of(&samples),
         samples,
     }
+}
+
+/// Circles round each run of [`CHUNK`] segments.
+fn chunks_of(samples: &[DVec2]) -> Vec<(DVec2, f64)> {
+    if samples.len() < 2 {
+        return Vec::new();
+    }
+    (0..samples.len() - 1)
+        .step_by(CHUNK)
+        .map(|start| {
+            let run = &samples[start..(start + CHUNK + 1).min(samples.len())];
+            let c = run.iter().copied().sum::<DVec2>() / run.len() as f64;
+            let r = run.iter().map(|p| p.distance(c)).fold(0.0, f64::max);
+            (c, r * (1.0 + 1e-12) + 1e-9)
+        })
+        .collect()
 }
 
 #[cfg(test)]
