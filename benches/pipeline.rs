@@ -1,8 +1,11 @@
 //! What a conversion costs against parsing its input: `cargo bench --bench pipeline`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use motion_doodles::doodle::{pen_path, read};
 use motion_doodles::import::{from_bytes, Options};
+use motion_doodles::motion::Motion;
 use motion_doodles::pipeline::{convert, ConvertOptions};
+use motion_doodles::rig::{build, infer};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
@@ -18,7 +21,28 @@ fn bench(c: &mut Criterion) {
         c.bench_function(&format!("{name}: rig + doodle + motion + scene"), |b| {
             b.iter(|| convert(black_box(&sketch), &conv).unwrap())
         });
-        let scene = convert(&sketch, &conv).unwrap().scene;
+        // The stages, one by one.
+        let rig = infer(&sketch, &conv.rig).unwrap();
+        c.bench_function(&format!("{name}: rig inference"), |b| {
+            b.iter(|| infer(black_box(&sketch), &conv.rig))
+        });
+        c.bench_function(&format!("{name}: character"), |b| {
+            b.iter(|| build(black_box(&sketch), &rig, &conv.character))
+        });
+        let done = convert(&sketch, &conv).unwrap();
+        let ch = &done.character;
+        let path = pen_path(&sketch);
+        let params = conv.thresholds.params(ch.leg_length, done.ground_y);
+        c.bench_function(&format!("{name}: doodle reading"), |b| {
+            b.iter(|| read(black_box(&path), params.clone()))
+        });
+        let d = read(&path, params.clone());
+        c.bench_function(&format!("{name}: motion planning"), |b| {
+            b.iter(|| Motion::new(ch, black_box(&d), done.start_x, &conv.motion))
+        });
+        let m = Motion::new(ch, &d, done.start_x, &conv.motion);
+        c.bench_function(&format!("{name}: motion baking"), |b| b.iter(|| black_box(&m).bake(30.0)));
+        let scene = done.scene;
         c.bench_function(&format!("{name}: glb bytes"), |b| {
             b.iter(|| doodle_export::to_glb(black_box(&scene)))
         });
