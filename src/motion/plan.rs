@@ -250,6 +250,7 @@ struct Geometry {
 
 const SIDES: [Side; 2] = [Side::Near, Side::Far];
 
+#[derive(Clone)]
 struct Key {
     t: f64,
     pose: StagePose,
@@ -337,12 +338,15 @@ impl<'c> Motion<'c> {
             spans.push((s.clone(), t0, t1));
             cursor = t1;
         }
-        planner.key(
-            t_end,
-            planner.keys.last().map_or_else(|| kf.pose_or_stand("stand").clone(), |k| k.pose.clone()),
-            None,
-            0.0,
-        );
+        // The clip ends holding the last key as it was, roles and all (the foot that came down
+        // last stays on its heel or ball).
+        match planner.keys.last() {
+            Some(last) => {
+                let end = Key { t: t_end, ..last.clone() };
+                planner.keys.push(end);
+            }
+            None => planner.key(t_end, kf.pose_or_stand("stand").clone(), None, 0.0),
+        }
         let Planner { keys: raw_keys, phases, stages, .. } = planner;
         // Keys closer than this are merged into the later one: two poses a few ms apart would
         // make the body snap from one to the other.
