@@ -18,7 +18,7 @@ fn examples_are_current_with_the_generator() {
 
 #[test]
 fn examples_import_with_their_layers_and_timing() {
-    let cases: [(&str, Format, usize, Timing, Option<Layer>); 7] = [
+    let cases: [(&str, Format, usize, Timing, Option<Layer>); 8] = [
         ("walker.json", Format::Json, 14, Timing::Recorded, Some(Layer::Background)),
         ("walker.svg", Format::Svg, 14, Timing::DataT, Some(Layer::Background)),
         ("leaper.json", Format::Json, 14, Timing::Recorded, Some(Layer::Water)),
@@ -26,6 +26,7 @@ fn examples_import_with_their_layers_and_timing() {
         ("flipper.svg", Format::Svg, 8, Timing::Synthetic, None),
         ("flipper.quickdraw.ndjson", Format::QuickDraw, 8, Timing::Recorded, None),
         ("stick.quickdraw.ndjson", Format::QuickDraw, 7, Timing::Recorded, None),
+        ("stomper.json", Format::Json, 14, Timing::Recorded, Some(Layer::Background)),
     ];
     for (name, format, n, timing, world) in cases {
         let s = from_file(&examples_dir().join(name), &Options::default()).unwrap_or_else(|e| panic!("{e}"));
@@ -59,10 +60,11 @@ fn twins_agree() {
 fn example_doodles_read_as_they_were_scripted() {
     use motion_doodles::doodle::{ground_y, pen_path, read, Thresholds};
     use motion_doodles::rig::{build, infer, CharacterOptions, RigOptions};
-    let cases: [(&str, &str); 3] = [
+    let cases: [(&str, &str); 4] = [
         ("walker.json", "step step step stand jump stand front_flip step"),
         ("leaper.json", "step step leap step stand"),
         ("flipper.quickdraw.ndjson", "stomp_in_place jump stand back_flip stand step"),
+        ("stomper.json", "step step step step stand stomp_in_place step step"),
     ];
     for (name, want) in cases {
         let s = from_file(&examples_dir().join(name), &Options::default()).unwrap();

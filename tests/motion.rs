@@ -114,70 +114,16 @@ fn contact_slide(m: &Motion, metres: f64) -> f64 {
     worst
 }
 
-fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
-    let script = random_script(3 + rng.below(5), rng);
-    let spec =
-        DoodleSpec { start_x: 150.0, ground_y: GROUND, leg: ch.leg_length, slowness: 1.0, overshoot: false };
-    let d = doodle(&script, &spec, &Hand::default(), rng);
-    let read = read(&d.samples, Thresholds::default().params(ch.leg_length, GROUND));
-    let m = Motion::new(ch, &read, d.samples[0].0.x, &MotionOptions::default());
-    let metres = 1.75 / ch.height;
-    let leg = ch.leg_length;
+/// Heel strikes: a stomp step forward arrives toes up on its heel, which is on the ground, and
+/// the foot then rolls down flat; stepping backward it arrives on its ball, heel up.
+fn strikes(m: &Motion, read: &motion_doodles::doodle::Doodle, metres: f64, f: &mut Figures) {
+    let ch = m.character();
     let sk = &ch.skeleton;
-    let fps = 30.0;
-    let frame_ms = 1000.0 / fps;
     let foot = [Side::Near, Side::Far].map(|s| sk.index(NodeId::limb(Part::Foot, s)));
     let ball = [Side::Near, Side::Far].map(|s| sk.index(NodeId::limb(Part::Toes, s)));
-    // Bone lengths and ground, every 10 ms.
-    let rest = sk.world(&sk.rest_pose());
-    let mut t = m.span.0;
-    while t <= m.span.1 {
-        let pose = m.pose_at(t);
-        let w = sk.world(&pose);
-        for (i, n) in sk.nodes.iter().enumerate() {
-            if let Some(p) = n.parent {
-                let a = rest[i].translation.distance(rest[p].translation);
-                let b = w[i].translation.distance(w[p].translation);
-                f.bone_err = f.bone_err.max((a - b).abs() * metres);
-            }
-        }
-        let below = -m.lowest(&pose) * metres * 100.0;
-        if below > f.below_cm && std::env::var("DEBUG_BELOW").is_ok() {
-            let kinds: Vec<&str> = read
-                .segments
-                .iter()
-                .filter(|x| x.start_ms <= t && x.end_ms >= t)
-                .map(|x| x.kind.as_str())
-                .collect();
-            let lowest_joint = sk
-                .world(&pose)
-                .iter()
-                .enumerate()
-                .min_by(|a, b| a.1.translation.y.total_cmp(&b.1.translation.y))
-                .map(|(i, w)| format!("{} at {:.2}", sk.nodes[i].id, w.translation.y))
-                .unwrap();
-            let posed = ch.posed_strokes(&pose);
-            let (si, vi, y) = posed
-                .iter()
-                .enumerate()
-                .flat_map(|(si, st)| st.iter().enumerate().map(move |(vi, p)| (si, vi, p.y)))
-                .min_by(|a, b| a.2.total_cmp(&b.2))
-                .unwrap();
-            let st = &ch.strokes[si];
-            let names: Vec<String> =
-                st.weights[vi].iter().map(|(n, w)| format!("{}:{w:.2}", sk.nodes[*n].id)).collect();
-            println!("below {below:.2} cm at {t:.0} ms in {kinds:?}; lowest joint {lowest_joint}; vertex {vi} of stroke {si} ({:?}) at {y:.2} rest {:.2} {names:?}", st.kind, st.rest[vi]);
-        }
-        f.below_cm = f.below_cm.max(below);
-        t += 10.0;
-    }
-    // Planted feet: the point a foot stands on stays put.
-    f.slide_cm = f.slide_cm.max(contact_slide(&m, metres));
-    // Heel strikes: a stomp step forward arrives toes up on its heel, which is on the ground,
-    // and the foot then rolls down flat; stepping backward it arrives on its ball, heel up.
     for seg in read.segments.iter().filter(|x| x.kind == Kind::Step && x.style == DoodleStyle::Stomp) {
         let t = seg.end_ms - 0.5;
-        if t >= m.span.1 - 1.0 {
+        if t <= m.span.0 {
             continue;
         }
         let back = seg.direction == Direction::Backward;
@@ -253,6 +199,67 @@ fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
             f.strikes_not_flat += 1;
         }
     }
+}
+
+fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
+    let script = random_script(3 + rng.below(5), rng);
+    let spec =
+        DoodleSpec { start_x: 150.0, ground_y: GROUND, leg: ch.leg_length, slowness: 1.0, overshoot: false };
+    let d = doodle(&script, &spec, &Hand::default(), rng);
+    let read = read(&d.samples, Thresholds::default().params(ch.leg_length, GROUND));
+    let m = Motion::new(ch, &read, d.samples[0].0.x, &MotionOptions::default());
+    let metres = 1.75 / ch.height;
+    let leg = ch.leg_length;
+    let sk = &ch.skeleton;
+    let fps = 30.0;
+    let frame_ms = 1000.0 / fps;
+    let foot = [Side::Near, Side::Far].map(|s| sk.index(NodeId::limb(Part::Foot, s)));
+    // Bone lengths and ground, every 10 ms.
+    let rest = sk.world(&sk.rest_pose());
+    let mut t = m.span.0;
+    while t <= m.span.1 {
+        let pose = m.pose_at(t);
+        let w = sk.world(&pose);
+        for (i, n) in sk.nodes.iter().enumerate() {
+            if let Some(p) = n.parent {
+                let a = rest[i].translation.distance(rest[p].translation);
+                let b = w[i].translation.distance(w[p].translation);
+                f.bone_err = f.bone_err.max((a - b).abs() * metres);
+            }
+        }
+        let below = -m.lowest(&pose) * metres * 100.0;
+        if below > f.below_cm && std::env::var("DEBUG_BELOW").is_ok() {
+            let kinds: Vec<&str> = read
+                .segments
+                .iter()
+                .filter(|x| x.start_ms <= t && x.end_ms >= t)
+                .map(|x| x.kind.as_str())
+                .collect();
+            let lowest_joint = sk
+                .world(&pose)
+                .iter()
+                .enumerate()
+                .min_by(|a, b| a.1.translation.y.total_cmp(&b.1.translation.y))
+                .map(|(i, w)| format!("{} at {:.2}", sk.nodes[i].id, w.translation.y))
+                .unwrap();
+            let posed = ch.posed_strokes(&pose);
+            let (si, vi, y) = posed
+                .iter()
+                .enumerate()
+                .flat_map(|(si, st)| st.iter().enumerate().map(move |(vi, p)| (si, vi, p.y)))
+                .min_by(|a, b| a.2.total_cmp(&b.2))
+                .unwrap();
+            let st = &ch.strokes[si];
+            let names: Vec<String> =
+                st.weights[vi].iter().map(|(n, w)| format!("{}:{w:.2}", sk.nodes[*n].id)).collect();
+            println!("below {below:.2} cm at {t:.0} ms in {kinds:?}; lowest joint {lowest_joint}; vertex {vi} of stroke {si} ({:?}) at {y:.2} rest {:.2} {names:?}", st.kind, st.rest[vi]);
+        }
+        f.below_cm = f.below_cm.max(below);
+        t += 10.0;
+    }
+    // Planted feet: the point a foot stands on stays put.
+    f.slide_cm = f.slide_cm.max(contact_slide(&m, metres));
+    strikes(&m, &read, metres, f);
     // Jumps: the centre-of-mass apex against the drawn peak lifted by the standing COM.
     let com_rest = ch.centre_of_mass(&sk.rest_pose()).y;
     for s in &read.segments {
@@ -447,9 +454,17 @@ fn motion_quality_on_every_example() {
     use motion_doodles::doodle::{ground_y, pen_path};
     use motion_doodles::import::{from_file, Options};
     let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples");
-    for name in
-        ["walker.json", "walker.svg", "leaper.json", "leaper.svg", "flipper.svg", "flipper.quickdraw.ndjson"]
-    {
+    let mut f =
+        Figures { strike_pitch_min: f64::INFINITY, toe_pitch_min: f64::INFINITY, ..Figures::default() };
+    for name in [
+        "walker.json",
+        "walker.svg",
+        "leaper.json",
+        "leaper.svg",
+        "flipper.svg",
+        "flipper.quickdraw.ndjson",
+        "stomper.json",
+    ] {
         let sketch = from_file(&dir.join(name), &Options::default()).unwrap();
         let rig = infer(&sketch, &RigOptions::default()).unwrap();
         let ch = build(&sketch, &rig, &CharacterOptions::default());
@@ -476,8 +491,29 @@ fn motion_quality_on_every_example() {
             below = below.max(-low * metres * 100.0);
             t += 10.0;
         }
-        println!("{name}: stance slide {slide:.2} cm, lowest {below:.2} cm below the ground");
+        let before = (f.heel_strikes, f.toe_strikes);
+        strikes(&m, &read, metres, &mut f);
+        println!(
+            "{name}: stance slide {slide:.2} cm, lowest {below:.2} cm below the ground, {} heel and {} toe strikes",
+            f.heel_strikes - before.0,
+            f.toe_strikes - before.1
+        );
         assert!(slide < 1.0, "{name}: stance foot slides {slide:.2} cm");
         assert!(below <= 1.0, "{name}: {below:.2} cm below the ground");
     }
+    println!(
+        "strikes: toes up at least {:.1}°, heel within {:.2} cm of the ground; heel up at least {:.1}°, \
+         ball within {:.2} cm; {} not rolled flat",
+        f.strike_pitch_min, f.strike_heel_cm, f.toe_pitch_min, f.toe_off_cm, f.strikes_not_flat
+    );
+    // The stomper stamps forward three times and back twice, the walker back once.
+    assert!(
+        f.heel_strikes >= 3 && f.toe_strikes >= 2,
+        "{} heel, {} toe strikes",
+        f.heel_strikes,
+        f.toe_strikes
+    );
+    assert!(f.strike_pitch_min >= 10.0 && f.toe_pitch_min >= 10.0);
+    assert!(f.strike_heel_cm <= 1.0 && f.toe_off_cm <= 1.0);
+    assert_eq!(f.strikes_not_flat, 0);
 }

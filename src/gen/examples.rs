@@ -136,6 +136,29 @@ pub fn files() -> Vec<(&'static str, String)> {
     // Quick, Draw! has no layers: 7 link strokes, then the doodle last (the order rule).
     files.push(("flipper.quickdraw.ndjson", to_quickdraw(&sketch, "stick figure")));
 
+    // Short legs, stamping: heel strikes forward, toe strikes back.
+    let short_legs = Proportions { upper_leg: 34.0, lower_leg: 32.0, ..Proportions::typical(85.0) };
+    let stomper = Example {
+        seed: 41,
+        props: short_legs,
+        pose: Pose::sketchy(),
+        mirror: false,
+        script: vec![
+            Step(Stomp, Forward),
+            Step(Stomp, Forward),
+            Step(Normal, Forward),
+            Step(Stomp, Forward),
+            Stand,
+            StompInPlace,
+            Step(Stomp, Backward),
+            Step(Stomp, Backward),
+        ],
+        world: Some(Layer::Background),
+        annotations: true,
+        explicit_ground: true,
+    };
+    files.push(("stomper.json", to_json(&build(&stomper))));
+
     let stick = Example {
         seed: 99,
         props: Proportions { upper_leg: 40.0, lower_leg: 38.0, ..Proportions::typical(85.0) },
