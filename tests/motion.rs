@@ -491,6 +491,16 @@ fn motion_quality_on_every_example() {
             below = below.max(-low * metres * 100.0);
             t += 10.0;
         }
+        // The clip starts standing in the reference pose, the feet at the doodle's first point.
+        let sk = &ch.skeleton;
+        let first = sk.world(&m.pose_at(m.span.0));
+        let mut rest_pose = sk.rest_pose();
+        rest_pose.root.x -= sk.nodes[sk.index(NodeId::limb(Part::Foot, Side::Near))].rest.x;
+        let rest = sk.world(&rest_pose);
+        let off =
+            first.iter().zip(&rest).map(|(a, b)| a.translation.distance(b.translation)).fold(0.0, f64::max);
+        println!("{name}: first frame {:.2} cm from the reference pose", off * metres * 100.0);
+        assert!(off * metres * 100.0 < 0.1, "{name}: the clip does not start in the reference pose");
         let before = (f.heel_strikes, f.toe_strikes);
         strikes(&m, &read, metres, &mut f);
         println!(

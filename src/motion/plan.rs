@@ -96,6 +96,9 @@ pub struct Legs {
 /// leg can neither push off nor absorb a landing, its knee would have to turn infinitely fast.
 const CONTACT_REACH: f64 = 0.9;
 
+/// How far the legs extend (a fraction of their length) at most on the ground.
+const STAND_REACH: f64 = 0.97;
+
 /// The furthest the legs extend (a fraction of their length) when the body is lifted off the
 /// ground: short of straight, where the knees would snap.
 const LIFT_REACH: f64 = 0.985;
@@ -154,6 +157,9 @@ pub struct Motion<'c> {
     stage_times: Vec<f64>,
     /// Clip start and end, ms.
     pub span: (f64, f64),
+    /// The clip's start and its second key: the straight legs of the reference pose bend
+    /// between them.
+    unbend: (f64, f64),
     start_x: f64,
     idx: Indices,
     geo: Geometry,
@@ -312,7 +318,9 @@ impl<'c> Motion<'c> {
         let segs = &doodle.segments;
         let t_start = segs.first().map_or(0.0, |s| s.start_ms);
         let t_end = segs.last().map_or(0.0, |s| s.end_ms).max(t_start);
-        planner.key(t_start, kf.pose_or_stand("stand").clone(), None, 0.0);
+        // The clip starts standing in the reference pose, as drawn.
+        let reference = StagePose { height: 0.0, crouch_per_leg: 0.0, angles: [0.0; 16] };
+        planner.key(t_start, reference, None, 0.0);
         let mut spans = Vec::new();
         let mut cursor = t_start;
         for s in segs {
@@ -359,6 +367,14 @@ impl<'c> Motion<'c> {
                 }
                 _ => keys.push(k),
             }
+        }
+        // The first key (the reference pose) is kept: a segment starting with the clip keys
+        // its first pose a little later.
+        if keys.len() > 1 && keys[1].t < keys[0].t + MIN_KEY_GAP_MS {
+            keys[1].t = keys[0].t + MIN_KEY_GAP_MS;
+            let t1 = keys[1].t;
+            let later = keys.split_off(2);
+            keys.extend(later.into_iter().filter(|k| k.t > t1));
         }
 
         // Channels from the keys: every node's angle (0 for the unkeyed), the hip height and
@@ -417,6 +433,7 @@ impl<'c> Motion<'c> {
             segments: spans,
             stage_times: stages,
             span: (t_start, t_end),
+            unbend: (t_start, keys.get(1).map_or(t_start + MIN_KEY_GAP_MS, |k| k.t)),
             start_x,
             idx,
             geo,
@@ -587,8 +604,12 @@ impl<'c> Motion<'c> {
         let mid = (foot_at[0].0 + foot_at[1].0) / 2.0;
         let y = g.hip_y + self.channels.at(t, self.ch.skeleton.nodes.len()) * g.leg;
         // Low enough that both feet are in reach with the knees a little bent, so planted feet
-        // never slide: a long stride lowers the hips.
-        let y = y.min(self.reach_cap(mid, foot_at, pitch, 0.97));
+        // never slide: a long stride lowers the hips. Out of the reference pose the knees
+        // bend so far by the first key after it.
+        let (a, b) = self.unbend;
+        let u = ((t - a) / (b - a).max(1e-9)).clamp(0.0, 1.0);
+        let reach = STAND_REACH + (1.0 - STAND_REACH) * (1.0 - u * u * (3.0 - 2.0 * u));
+        let y = y.min(self.reach_cap(mid, foot_at, pitch, reach));
         self.rooted(t, feet, DVec2::new(mid, y), Some(self.reach_cap(mid, foot_at, pitch, LIFT_REACH)))
     }
 
