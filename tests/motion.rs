@@ -33,6 +33,7 @@ struct Figures {
     toe_pitch_min: f64,
     toe_off_cm: f64,
     strikes_not_flat: usize,
+    start_cm: f64,
     cases: usize,
 }
 
@@ -214,6 +215,16 @@ fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
     let fps = 30.0;
     let frame_ms = 1000.0 / fps;
     let foot = [Side::Near, Side::Far].map(|s| sk.index(NodeId::limb(Part::Foot, s)));
+    // The clip starts in the reference pose at the doodle's first point.
+    let first = sk.world(&m.pose_at(m.span.0));
+    let mut rest_pose = sk.rest_pose();
+    rest_pose.root.x -= sk.nodes[foot[0]].rest.x;
+    let start_off = first
+        .iter()
+        .zip(sk.world(&rest_pose))
+        .map(|(a, b)| a.translation.distance(b.translation))
+        .fold(0.0, f64::max);
+    f.start_cm = f.start_cm.max(start_off * metres * 100.0);
     // Bone lengths and ground, every 10 ms.
     let rest = sk.world(&sk.rest_pose());
     let mut t = m.span.0;
@@ -405,7 +416,8 @@ fn motion_quality_on_generated_cases() {
          largest joint speed change at a stage boundary, take-off or touch-down {:.2} m/s; centre of mass \
          velocity change through a take-off or touch-down {:.2} m/s at speeds up to {:.2} m/s; stomps forward: {} heel \
          strikes, toes up at least {:.1}°, heel within {:.2} cm of the ground; stomps backward: {} toe strikes, heel up \
-         at least {:.1}°, ball within {:.2} cm of the ground; {} not rolled flat",
+         at least {:.1}°, ball within {:.2} cm of the ground; {} not rolled flat; first frame {:.2} cm from the \
+         reference pose",
         f.slide_cm,
         f.below_cm,
         100.0 * f.apex_err,
@@ -424,8 +436,10 @@ fn motion_quality_on_generated_cases() {
         f.toe_pitch_min,
         f.toe_off_cm,
         f.strikes_not_flat,
+        f.start_cm,
     );
     assert!(f.cases >= 300);
+    assert!(f.start_cm < 0.1, "the clip starts {:.2} cm from the reference pose", f.start_cm);
     assert!(f.slide_cm < 1.0, "stance foot slides {:.2} cm", f.slide_cm);
     assert!(f.below_cm <= 1.0, "{:.2} cm below the ground", f.below_cm);
     assert!(f.apex_err <= 0.02, "apex {:.2}% of the leg off", 100.0 * f.apex_err);
