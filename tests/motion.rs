@@ -448,10 +448,11 @@ fn motion_quality_on_generated_cases() {
     assert!(f.flip_upright_deg <= 15.0);
     assert!(f.landing_err <= 0.05, "landing {:.2}% of the leg off", 100.0 * f.landing_err);
     assert!(f.bone_err <= 1e-5);
-    // Stated bound: no joint's velocity changes by more than 5 m/s across a stage boundary, a
-    // take-off or a touch-down (measured over 0.5 ms either side, so the sharpest pushes count
-    // a little), while the flights themselves run at up to the speed printed.
-    assert!(f.speed_jump <= 5.0, "{:.2} m/s at a stage boundary", f.speed_jump);
+    // Stated bound: no joint's velocity changes by more than 2.5 m/s across a stage boundary,
+    // a take-off or a touch-down (measured over 0.5 ms either side, so the sharpest pushes
+    // count a little, as does a toe coming to rest), while the flights themselves run at up
+    // to the speed printed.
+    assert!(f.speed_jump <= 2.5, "{:.2} m/s at a stage boundary", f.speed_jump);
     // No pop: the centre of mass keeps its velocity into and out of the air.
     assert!(f.com_jump <= 1.0, "centre of mass velocity changes {:.2} m/s", f.com_jump);
     assert!(f.heel_strikes >= 20, "only {} stomp steps", f.heel_strikes);

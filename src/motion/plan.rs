@@ -99,6 +99,9 @@ const CONTACT_REACH: f64 = 0.9;
 /// How far the legs extend (a fraction of their length) at most on the ground.
 const STAND_REACH: f64 = 0.97;
 
+/// How gently (a fraction of the leg) the keyed hip height gives way to the legs' reach.
+const SOFT_CAP: f64 = 0.02;
+
 /// The furthest the legs extend (a fraction of their length) when the body is lifted off the
 /// ground: short of straight, where the knees would snap.
 const LIFT_REACH: f64 = 0.985;
@@ -608,8 +611,11 @@ impl<'c> Motion<'c> {
         // bend so far by the first key after it.
         let (a, b) = self.unbend;
         let u = ((t - a) / (b - a).max(1e-9)).clamp(0.0, 1.0);
-        let reach = STAND_REACH + (1.0 - STAND_REACH) * (1.0 - u * u * (3.0 - 2.0 * u));
-        let y = y.min(self.reach_cap(mid, foot_at, pitch, reach));
+        let bent = u * u * (3.0 - 2.0 * u);
+        let reach = STAND_REACH + (1.0 - STAND_REACH) * (1.0 - bent);
+        // A smooth minimum: where the keyed height meets the cap the hips do not stop dead
+        // (exact at the start, where both are the reference pose's).
+        let y = soft_min(y, self.reach_cap(mid, foot_at, pitch, reach), SOFT_CAP * g.leg * bent);
         self.rooted(t, feet, DVec2::new(mid, y), Some(self.reach_cap(mid, foot_at, pitch, LIFT_REACH)))
     }
 
@@ -841,6 +847,11 @@ impl<'c> Motion<'c> {
     pub fn character(&self) -> &Character {
         self.ch
     }
+}
+
+/// Below both `a` and `b`, and within `k / 2` of the lesser, with no kink where they cross.
+fn soft_min(a: f64, b: f64, k: f64) -> f64 {
+    (a + b - ((a - b) * (a - b) + k * k).sqrt()) / 2.0
 }
 
 /// A cubic that starts at `d` with slope `m` (per unit of `u`) and comes to rest at 0 at
