@@ -34,6 +34,7 @@ struct Figures {
     toe_off_cm: f64,
     strikes_not_flat: usize,
     start_cm: f64,
+    pop: f64,
     cases: usize,
 }
 
@@ -385,6 +386,27 @@ fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
             f.speed_jump = f.speed_jump.max(jump);
         }
     }
+    // Pops anywhere, not only at stage boundaries: every 3 ms on every fifth case, how much a
+    // joint's velocity changes across 0.5 ms more than it does just before and after (a kink
+    // stands out; steady acceleration, however hard, does not).
+    if f.cases % 5 == 0 {
+        let h = 0.5;
+        let mut t = m.span.0 + 2.0 * h;
+        while t < m.span.1 - 2.0 * h {
+            let w = [-2.0, -1.0, 0.0, 1.0, 2.0].map(|k| sk.world(&m.pose_at(t + k * h)));
+            for (i, node) in sk.nodes.iter().enumerate() {
+                let v: Vec<DVec2> =
+                    w.windows(2).map(|p| (p[1][i].translation - p[0][i].translation) / h).collect();
+                let (before, here, after) = (v[1] - v[0], v[2] - v[1], v[3] - v[2]);
+                let kink = (here - (before + after) / 2.0).length() * metres * 1000.0;
+                if kink > f.pop && std::env::var("DEBUG_POP").is_ok() {
+                    println!("kink {kink:.2} m/s at {t:.1} ms, node {}", node.id);
+                }
+                f.pop = f.pop.max(kink);
+            }
+            t += 3.0;
+        }
+    }
     f.cases += 1;
 }
 
@@ -438,6 +460,8 @@ fn motion_quality_on_generated_cases() {
         f.strikes_not_flat,
         f.start_cm,
     );
+    println!("largest kink in a joint's velocity anywhere {:.2} m/s", f.pop);
+    assert!(f.pop <= 2.5, "a joint's velocity kinks by {:.2} m/s", f.pop);
     assert!(f.cases >= 300);
     assert!(f.start_cm < 0.1, "the clip starts {:.2} cm from the reference pose", f.start_cm);
     assert!(f.slide_cm < 1.0, "stance foot slides {:.2} cm", f.slide_cm);

@@ -40,10 +40,11 @@ impl Channels {
         c
     }
 
-    /// The tangent of channel `k` at key `i`: centred difference, one-sided at the ends.
+    /// The tangent of channel `k` at key `i`: centred difference; zero at the ends, so the
+    /// channels start and end at rest.
     fn tangent(&self, i: usize, k: usize, monotone: bool) -> f64 {
         let n = self.times.len();
-        if n < 2 {
+        if n < 2 || i == 0 || i == n - 1 {
             return 0.0;
         }
         let v = |j: usize| self.values[j][k];
@@ -200,12 +201,17 @@ mod tests {
     }
 
     #[test]
-    fn reproduces_a_straight_line() {
-        let c = Channel::new(&[(0.0, 0.0), (1.0, 2.0), (3.0, 6.0)]);
-        for k in 0..30 {
+    fn reproduces_a_straight_line_between_its_ends() {
+        // The first and last keys start and end at rest; between the inner keys a line stays
+        // a line.
+        let c = Channel::new(&[(0.0, 0.0), (1.0, 2.0), (3.0, 6.0), (4.0, 8.0)]);
+        for k in 10..=30 {
             let t = k as f64 * 0.1;
             assert_approx_eq!(c.at(t), 2.0 * t, 1e-12);
         }
+        let h = 1e-6;
+        assert_approx_eq!((c.at(h) - c.at(0.0)) / h, 0.0, 1e-4);
+        assert_approx_eq!((c.at(4.0) - c.at(4.0 - h)) / h, 0.0, 1e-4);
     }
 
     #[test]

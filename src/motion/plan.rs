@@ -2,7 +2,7 @@
 //! body — on the ground (feet planted or swinging, hips between them, legs by IK) or in the
 //! air (centre of mass on half-parabolas, turning for flips).
 
-use super::catmull::Channels;
+use super::catmull::{Channel, Channels};
 use super::ik::two_bone;
 use super::keyframes::{Ch, Keyframes, StagePose};
 use super::{Clip, MotionOptions, SegmentSpan};
@@ -110,7 +110,11 @@ const LIFT_REACH: f64 = 0.985;
 const MAX_LIFT: f64 = 0.2;
 
 /// How far below the ground (a fraction of the leg) ink may dip before the body is lifted.
-const GROUND_TOLERANCE: f64 = 0.003;
+const GROUND_TOLERANCE: f64 = 0.002;
+
+/// Over how much more (a fraction of the leg) the lift eases in: ink may sink at most
+/// `GROUND_TOLERANCE + LIFT_SOFTNESS / 2` below the ground where lifting helps.
+const LIFT_SOFTNESS: f64 = 0.004;
 
 /// How the body is placed during a span of time.
 #[derive(Clone, Debug, PartialEq)]
@@ -150,10 +154,11 @@ pub struct Motion<'c> {
     ch: &'c Character,
     /// Body placement phases in time order.
     pub phases: Vec<Phase>,
-    /// Every node's keyed angle, then the hip height (a fraction of the leg), then the near
-    /// and far foot's heel raise on the ground (radians; negative: the toes raised, the foot
-    /// on its heel), never overshooting so a flat foot stays flat.
+    /// Every node's keyed angle, then the hip height (a fraction of the leg).
     channels: Channels,
+    /// The near and far foot's heel raise on the ground (radians; negative: the toes raised,
+    /// the foot on its heel).
+    heels: [Channel; 2],
     /// Recognized segments with their times (ms).
     segments: Vec<(Segment, f64, f64)>,
     /// Stage boundaries, ms.
@@ -380,13 +385,14 @@ impl<'c> Motion<'c> {
             keys.extend(later.into_iter().filter(|k| k.t > t1));
         }
 
-        // Channels from the keys: every node's angle (0 for the unkeyed), the hip height and
-        // both heels.
+        // Channels from the keys: every node's angle (0 for the unkeyed) and the hip height;
+        // both heels on their own.
         let n = sk.nodes.len();
         let mut rows: Vec<(f64, Vec<f64>)> = Vec::with_capacity(keys.len());
+        let mut heel_keys: [Vec<(f64, f64)>; 2] = [Vec::new(), Vec::new()];
         for k in &keys {
             let a = |c: Ch| k.pose.get(c).to_radians();
-            let mut row = vec![0.0; n + 3];
+            let mut row = vec![0.0; n + 1];
             let mut set = |i: usize, v: f64| row[i] = v;
             set(idx.spine, -a(Ch::Spine));
             set(idx.chest, -a(Ch::Chest));
@@ -414,7 +420,7 @@ impl<'c> Motion<'c> {
                         Ch::StanceHeel,
                     )
                 };
-                set(n + 1 + s, a(he));
+                heel_keys[s].push((k.t, a(he)));
                 set(idx.upper_arm[s], a(sh) + off);
                 set(idx.lower_arm[s], a(el));
                 set(idx.upper_leg[s], a(hp) + off);
@@ -424,15 +430,27 @@ impl<'c> Motion<'c> {
             set(n, k.pose.height + k.extra_height);
             rows.push((k.t, row));
         }
-        let mut monotone = vec![false; n + 3];
-        monotone[n + 1] = true;
-        monotone[n + 2] = true;
+        // Each heel never overshooting its keys, and resting flat wherever it passes from heel
+        // to ball or back: the foot then changes the point it turns about while it is still.
+        let heels = heel_keys.map(|raw| {
+            let mut keys: Vec<(f64, f64)> = Vec::with_capacity(raw.len());
+            for (t, v) in raw {
+                if let Some(&(t0, v0)) = keys.last() {
+                    if v0 * v < 0.0 {
+                        keys.push((t0 + (t - t0) * v0 / (v0 - v), 0.0));
+                    }
+                }
+                keys.push((t, v));
+            }
+            Channel::monotone(&keys)
+        });
         let toes_end = l(Part::ToesEnd);
         let feet = [idx.foot, idx.toes, toes_end].concat();
         let mut motion = Self {
             ch,
             phases,
-            channels: Channels::new(&rows, &monotone),
+            channels: Channels::new(&rows, &[]),
+            heels,
             segments: spans,
             stage_times: stages,
             span: (t_start, t_end),
@@ -489,7 +507,7 @@ impl<'c> Motion<'c> {
     /// The hips at a take-off or touch-down at `t`: where the keys have them, but low enough
     /// for the legs to bend.
     fn contact_root(&self, t: f64, feet: [FootPath; 2]) -> DVec2 {
-        let root = self.ground_pose(t, feet).root;
+        let root = self.keyed_root(t, feet);
         let (foot_at, pitch) = self.feet_at(t, feet);
         DVec2::new(root.x, root.y.min(self.reach_cap(root.x, foot_at, pitch, CONTACT_REACH)))
     }
@@ -519,7 +537,7 @@ impl<'c> Motion<'c> {
         let Some(k) = blends.iter().position(|b| b.takeoff == takeoff) else { return };
         let b = blends[k];
         let h = 0.5;
-        let root = |t: f64| self.ground_pose(t, feet).root;
+        let root = |t: f64| self.keyed_root(t, feet);
         let (t_keyed, t_flight) = if takeoff { (b.t0, b.t1) } else { (b.t1, b.t0) };
         let keyed = (root(t_keyed), (root(t_keyed + h) - root(t_keyed - h)) / (2.0 * h));
         // How the centre of mass moves with the hips held still (the keys turn the body), and
@@ -542,7 +560,7 @@ impl<'c> Motion<'c> {
 
     fn keyed(&self, t: f64) -> Pose {
         let n = self.ch.skeleton.nodes.len();
-        let mut angles = vec![0.0; n + 3];
+        let mut angles = vec![0.0; n + 1];
         self.channels.all_at(t, &mut angles);
         angles.truncate(n);
         Pose { root: DVec2::ZERO, angles }
@@ -582,26 +600,44 @@ impl<'c> Motion<'c> {
 
     /// Each foot's ankle x and lift, and heel raise, at `t`.
     fn feet_at(&self, t: f64, feet: [FootPath; 2]) -> ([(f64, f64); 2], [f64; 2]) {
-        let n = self.ch.skeleton.nodes.len();
-        ([feet[0].at(t), feet[1].at(t)], [self.channels.at(t, n + 1), self.channels.at(t, n + 2)])
+        ([feet[0].at(t), feet[1].at(t)], [self.heels[0].at(t), self.heels[1].at(t)])
     }
 
     /// The highest the hips can be at `x` with both ankles within `reach` of the legs' length.
     fn reach_cap(&self, x: f64, foot_at: [(f64, f64); 2], pitch: [f64; 2], reach: f64) -> f64 {
+        self.soft_reach_cap(x, foot_at, pitch, reach, SOFT_CAP * self.geo.leg)
+    }
+
+    /// [`Self::reach_cap`] with the passing from one foot to the other softened over `soft` px.
+    fn soft_reach_cap(
+        &self,
+        x: f64,
+        foot_at: [(f64, f64); 2],
+        pitch: [f64; 2],
+        reach: f64,
+        soft: f64,
+    ) -> f64 {
         let g = self.geo;
         let r = reach * (g.thigh + g.shin);
-        (0..2)
-            .map(|s| {
-                let ankle = self.ankle_target(foot_at[s], pitch[s]);
-                let dx = (ankle.x - x).abs().min(r);
-                ankle.y + (r * r - dx * dx).sqrt()
-            })
-            .fold(f64::INFINITY, f64::min)
+        let [a, b] = [0, 1].map(|s| {
+            let ankle = self.ankle_target(foot_at[s], pitch[s]);
+            let dx = (ankle.x - x).abs().min(r);
+            ankle.y + (r * r - dx * dx).sqrt()
+        });
+        // Whichever foot is further is the limit; where that passes from one foot to the
+        // other the hips do not jolt.
+        soft_min(a, b, soft)
     }
 
     /// On the ground: hips between the feet at the keyed height, legs by IK, lifted if any
     /// vertex would go below the ground.
     fn ground_pose(&self, t: f64, feet: [FootPath; 2]) -> Pose {
+        self.hips_at(t, feet, self.keyed_root(t, feet))
+    }
+
+    /// Where the keys put the hips on the ground, before any lifting: between the feet at the
+    /// keyed height, but low enough for both feet to be in reach.
+    fn keyed_root(&self, t: f64, feet: [FootPath; 2]) -> DVec2 {
         let g = self.geo;
         let (foot_at, pitch) = self.feet_at(t, feet);
         let mid = (foot_at[0].0 + foot_at[1].0) / 2.0;
@@ -612,11 +648,13 @@ impl<'c> Motion<'c> {
         let (a, b) = self.unbend;
         let u = ((t - a) / (b - a).max(1e-9)).clamp(0.0, 1.0);
         let bent = u * u * (3.0 - 2.0 * u);
-        let reach = STAND_REACH + (1.0 - STAND_REACH) * (1.0 - bent);
+        // Squared, so the knees start bending from rest: their offset grows as the square
+        // root of how much the legs shorten.
+        let reach = STAND_REACH + (1.0 - STAND_REACH) * (1.0 - bent * bent);
         // A smooth minimum: where the keyed height meets the cap the hips do not stop dead
         // (exact at the start, where both are the reference pose's).
-        let y = soft_min(y, self.reach_cap(mid, foot_at, pitch, reach), SOFT_CAP * g.leg * bent);
-        self.rooted(t, feet, DVec2::new(mid, y), Some(self.reach_cap(mid, foot_at, pitch, LIFT_REACH)))
+        let soft = SOFT_CAP * g.leg * bent;
+        DVec2::new(mid, soft_min(y, self.soft_reach_cap(mid, foot_at, pitch, reach, soft), soft))
     }
 
     /// The keyed pose at `t` with the hips at `root` and the legs solved for the feet; lifted
@@ -637,41 +675,57 @@ impl<'c> Motion<'c> {
         pitch: [f64; 2],
         max_y: f64,
     ) -> Pose {
-        let mut y = root.y;
-        // The lowest point rises with the hips, though not always one for one (a bent knee
-        // rises by less): secant steps until it is on the ground.
-        let mut last: Option<(f64, f64)> = None;
-        for _ in 0..8 {
+        let solve = |pose: &mut Pose, y: f64| {
             pose.root = DVec2::new(root.x, y);
             for (s, &at) in foot_at.iter().enumerate() {
-                self.solve_leg(&mut pose, s, at, pitch[s]);
+                self.solve_leg(pose, s, at, pitch[s]);
             }
-            if y >= max_y {
+        };
+        solve(&mut pose, root.y);
+        if root.y >= max_y {
+            return pose;
+        }
+        // How far to lift: nothing for a hair below the ground (blended ink round a bent ankle
+        // dips a little), then easing in, so the hips never stop dead on the ground.
+        let leg = self.geo.leg;
+        let sunk = -self.lowest_above_feet(&pose);
+        let want = soft_lift(sunk - GROUND_TOLERANCE * leg, LIFT_SOFTNESS * leg);
+        if want <= 0.0 {
+            return pose;
+        }
+        // The lowest point rises with the hips, though not always one for one (a bent knee
+        // rises by less, and less as it straightens): secant steps find the lift.
+        let cap = max_y.min(root.y + MAX_LIFT * leg);
+        let target = sunk - want;
+        let (mut y0, mut s0) = (root.y, sunk);
+        let mut y1 = (root.y + want).min(cap);
+        solve(&mut pose, y1);
+        let mut s1 = -self.lowest_above_feet(&pose);
+        // What touches the ground hardly rising with the hips (the end of a shin bent over a
+        // planted foot), lifting would only straighten the legs: then, easing out, stay put.
+        let rate = (sunk - s1) / (y1 - root.y).max(1e-12);
+        let worth = ((rate - 0.05) / 0.1).clamp(0.0, 1.0);
+        let worth = worth * worth * (3.0 - 2.0 * worth);
+        if worth <= 0.0 {
+            solve(&mut pose, root.y);
+            return pose;
+        }
+        for _ in 0..6 {
+            if (s1 - target).abs() < 1e-3 * leg * LIFT_SOFTNESS || y1 >= cap {
                 break;
             }
-            // A hair below the ground is allowed: blended ink round a bent ankle dips a little,
-            // and lifting the whole body for it would straighten the legs with a jerk.
-            let low = self.lowest_above_feet(&pose) + GROUND_TOLERANCE * self.geo.leg;
-            if low >= -1e-9 {
+            let slope = (s0 - s1) / (y1 - y0);
+            if slope.abs() < 1e-9 {
                 break;
             }
-            let rate = match last {
-                Some((y0, low0)) if y > y0 => (low - low0) / (y - y0),
-                _ => 1.0,
-            };
-            if rate < 0.1 {
-                // What touches the ground hardly rises with the hips (the end of a shin bent
-                // over a planted foot): lifting would only straighten the legs. Stay put.
-                if let Some((y0, _)) = last {
-                    pose.root.y = y0;
-                    for (s, &at) in foot_at.iter().enumerate() {
-                        self.solve_leg(&mut pose, s, at, pitch[s]);
-                    }
-                }
-                break;
-            }
-            last = Some((y, low));
-            y = (y - low / rate).min(max_y).min(root.y + MAX_LIFT * self.geo.leg);
+            let y2 = (y1 + (s1 - target) / slope).clamp(root.y, cap);
+            (y0, s0) = (y1, s1);
+            y1 = y2;
+            solve(&mut pose, y1);
+            s1 = -self.lowest_above_feet(&pose);
+        }
+        if worth < 1.0 {
+            solve(&mut pose, root.y + (y1 - root.y) * worth);
         }
         pose
     }
@@ -767,10 +821,8 @@ impl<'c> Motion<'c> {
                 let allowed = GROUND_TOLERANCE * self.geo.leg
                     + legs[0].dip * (1.0 - ease((t - t0) / w))
                     + legs[1].dip * (1.0 - ease((t1 - t) / w));
-                let low = self.all.lowest(&world) + pose.root.y + allowed;
-                if low < 0.0 {
-                    pose.root.y -= low;
-                }
+                let sunk = -(self.all.lowest(&world) + pose.root.y);
+                pose.root.y += soft_lift(sunk - allowed, LIFT_SOFTNESS * self.geo.leg);
                 pose
             }
         }
@@ -846,6 +898,18 @@ impl<'c> Motion<'c> {
     #[must_use]
     pub fn character(&self) -> &Character {
         self.ch
+    }
+}
+
+/// How far to lift for ink `x` below where it may be: nothing for `x <= 0`, then a parabola
+/// over `k` easing into `x - k / 2`, so the lift has no kink.
+fn soft_lift(x: f64, k: f64) -> f64 {
+    if x <= 0.0 {
+        0.0
+    } else if x < k {
+        x * x / (2.0 * k)
+    } else {
+        x - k / 2.0
     }
 }
 
