@@ -53,6 +53,15 @@ fn character(rng: &mut Rng, props: Proportions) -> Character {
     build(&sketch, &rig, &CharacterOptions::default())
 }
 
+/// The kinds of the segments going on at `t` ms, for the figures' debugging lines.
+fn kinds_at(read: &motion_doodles::doodle::Doodle, t: f64) -> Vec<&'static str> {
+    read.segments
+        .iter()
+        .filter(|s| s.start_ms <= t + 1.0 && s.end_ms >= t - 1.0)
+        .map(|s| s.kind.as_str())
+        .collect()
+}
+
 fn dir(seg: &motion_doodles::doodle::Segment) -> f64 {
     if seg.direction == Direction::Backward {
         -1.0
@@ -241,12 +250,7 @@ fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
         }
         let below = -m.lowest(&pose) * metres * 100.0;
         if below > f.below_cm && std::env::var("DEBUG_BELOW").is_ok() {
-            let kinds: Vec<&str> = read
-                .segments
-                .iter()
-                .filter(|x| x.start_ms <= t && x.end_ms >= t)
-                .map(|x| x.kind.as_str())
-                .collect();
+            let kinds = kinds_at(&read, t);
             let lowest_joint = sk
                 .world(&pose)
                 .iter()
@@ -341,24 +345,10 @@ fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
             let c = poses.each_ref().map(|p| ch.centre_of_mass(p));
             let jump = ((c[2] - c[1]) - (c[1] - c[0])).length() / h * ms;
             if jump > f.com_jump && std::env::var("DEBUG_COM").is_ok() {
-                let takeoff = flight_ends.iter().step_by(2).any(|e| (e - t).abs() < 1e-6);
-                let kinds: Vec<&str> = read
-                    .segments
-                    .iter()
-                    .filter(|s| s.start_ms <= t + 1.0 && s.end_ms >= t - 1.0)
-                    .map(|s| s.kind.as_str())
-                    .collect();
-                let v: Vec<String> = [-2.0, -1.0, -0.5, -0.25, 0.25, 0.5, 1.0, 2.0]
-                    .iter()
-                    .map(|&d: &f64| {
-                        let (x, y) = if d < 0.0 { (t + d, t) } else { (t, t + d) };
-                        let v = (ch.centre_of_mass(&m.pose_at(y)) - ch.centre_of_mass(&m.pose_at(x)))
-                            / (y - x)
-                            * ms;
-                        format!("{d}:{:.2},{:.2}", v.x, v.y)
-                    })
-                    .collect();
-                println!("com jump {jump:.2} at {t:.1} take-off {takeoff} {kinds:?} {v:?}");
+                println!(
+                    "centre of mass velocity change {jump:.2} m/s at {t:.1} ms in {:?}",
+                    kinds_at(&read, t)
+                );
             }
             f.com_jump = f.com_jump.max(jump);
             let v = (c[1] - c[0]).length() / h * ms;
@@ -370,12 +360,7 @@ fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
             let v1 = (c[i].translation - b[i].translation) / h;
             let jump = (v1 - v0).length() * ms;
             if jump > f.speed_jump && std::env::var("DEBUG_SPEED").is_ok() {
-                let kinds: Vec<&str> = read
-                    .segments
-                    .iter()
-                    .filter(|s| s.start_ms <= t + 1.0 && s.end_ms >= t - 1.0)
-                    .map(|s| s.kind.as_str())
-                    .collect();
+                let kinds = kinds_at(&read, t);
                 println!(
                     "speed jump {jump:.1} m/s at {t:.1} ms (flight end: {at_flight_end}) node {} in {kinds:?}; v {:.2} -> {:.2}",
                     sk.nodes[i].id,
