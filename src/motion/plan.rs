@@ -35,8 +35,7 @@ impl FootPath {
             return (x1, 0.0);
         }
         let u = (t - t0) / (t1 - t0);
-        let s = u * u * (3.0 - 2.0 * u);
-        (x0 + (x1 - x0) * s, self.lift * (std::f64::consts::PI * u).sin().powi(2))
+        (x0 + (x1 - x0) * smooth(u), self.lift * (std::f64::consts::PI * u).sin().powi(2))
     }
 }
 
@@ -263,6 +262,14 @@ struct Geometry {
 }
 
 const SIDES: [Side; 2] = [Side::Near, Side::Far];
+
+impl Indices {
+    /// Both legs' hip, knee, ankle and toes nodes, near side first: the order of [`Legs`].
+    fn legs(&self) -> [usize; 8] {
+        let [a, b] = [0, 1].map(|s| [self.upper_leg[s], self.lower_leg[s], self.foot[s], self.toes[s]]);
+        [a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]]
+    }
+}
 
 #[derive(Clone)]
 struct Key {
@@ -515,11 +522,10 @@ impl<'c> Motion<'c> {
     /// The legs at `t` in ground phase `j`, with their rates from the side `dir` (-1: before).
     fn legs_at(&self, t: f64, j: usize, dir: f64) -> Legs {
         let i = self.idx;
-        let nodes = [0, 1].map(|s| [i.upper_leg[s], i.lower_leg[s], i.foot[s], i.toes[s]]).concat();
         let h = 0.25;
         let (a, b) = (self.ground_pose_in(t, j), self.ground_pose_in(t + dir * h, j));
         let mut out = Legs { dip: (-self.lowest(&a)).max(0.0), ..Legs::default() };
-        for (k, &n) in nodes.iter().enumerate() {
+        for (k, n) in i.legs().into_iter().enumerate() {
             let keyed = |t: f64| self.channels.at(t, n);
             let keyed_rate = (keyed(t + h) - keyed(t - h)) / (2.0 * h);
             out.offsets[k] = wrap(a.angles[n] - keyed(t));
@@ -646,8 +652,7 @@ impl<'c> Motion<'c> {
         // never slide: a long stride lowers the hips. Out of the reference pose the knees
         // bend so far by the first key after it.
         let (a, b) = self.unbend;
-        let u = ((t - a) / (b - a).max(1e-9)).clamp(0.0, 1.0);
-        let bent = u * u * (3.0 - 2.0 * u);
+        let bent = smooth((t - a) / (b - a).max(1e-9));
         // Squared, so the knees start bending from rest: their offset grows as the square
         // root of how much the legs shorten.
         let reach = STAND_REACH + (1.0 - STAND_REACH) * (1.0 - bent * bent);
@@ -787,15 +792,13 @@ impl<'c> Motion<'c> {
                 let mut pose = self.keyed(t);
                 let i = self.idx;
                 if let Some((s0, s1, total)) = *spin {
-                    let u = ((t - s0) / (s1 - s0).max(1e-9)).clamp(0.0, 1.0);
-                    pose.angles[i.hips] = total * u * u * (3.0 - 2.0 * u);
+                    pose.angles[i.hips] = total * smooth((t - s0) / (s1 - s0).max(1e-9));
                 }
                 // The legs leave the take-off as they were moving and arrive at the touch-down
                 // as the landing will move them, settling onto the keys in between.
                 let span = (t1 - t0).max(1e-9);
                 let w = 0.25 * span;
-                let nodes = [0, 1].map(|s| [i.upper_leg[s], i.lower_leg[s], i.foot[s], i.toes[s]]).concat();
-                for (k, &n) in nodes.iter().enumerate() {
+                for (k, n) in i.legs().into_iter().enumerate() {
                     let mut off = 0.0;
                     if t - t0 < w {
                         off += ease_out((t - t0) / w, legs[0].offsets[k], legs[0].rates[k] * w);
@@ -814,13 +817,9 @@ impl<'c> Motion<'c> {
                 // Never below the ground: lift the whole body if a low flip would touch it — but
                 // next to take-off and touch-down the ink may be as low as the ground phases
                 // left it, so the body leaves and meets them where they are.
-                let ease = |u: f64| {
-                    let u = u.clamp(0.0, 1.0);
-                    u * u * (3.0 - 2.0 * u)
-                };
                 let allowed = GROUND_TOLERANCE * self.geo.leg
-                    + legs[0].dip * (1.0 - ease((t - t0) / w))
-                    + legs[1].dip * (1.0 - ease((t1 - t) / w));
+                    + legs[0].dip * (1.0 - smooth((t - t0) / w))
+                    + legs[1].dip * (1.0 - smooth((t1 - t) / w));
                 let sunk = -(self.all.lowest(&world) + pose.root.y);
                 pose.root.y += soft_lift(sunk - allowed, LIFT_SOFTNESS * self.geo.leg);
                 pose
@@ -916,6 +915,12 @@ fn soft_lift(x: f64, k: f64) -> f64 {
 /// Below both `a` and `b`, and within `k / 2` of the lesser, with no kink where they cross.
 fn soft_min(a: f64, b: f64, k: f64) -> f64 {
     (a + b - ((a - b) * (a - b) + k * k).sqrt()) / 2.0
+}
+
+/// Smoothstep of `u` clamped to [0, 1]: 0 to 1 with no slope at either end.
+fn smooth(u: f64) -> f64 {
+    let u = u.clamp(0.0, 1.0);
+    u * u * (3.0 - 2.0 * u)
 }
 
 /// A cubic that starts at `d` with slope `m` (per unit of `u`) and comes to rest at 0 at
