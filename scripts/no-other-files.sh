@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Imports every SVG of resvg's test suite (../shared/corpus/resvg) under strace and fails if,
+# Imports every SVG of resvg's test suite (tests/corpus/resvg) under strace and fails if,
 # once the first input is opened, the importer opens any path that is not an input: no image,
 # no font, no entity, no file named by href.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-corpus=../shared/corpus/resvg
+corpus=tests/corpus/resvg
+target=${CARGO_TARGET_DIR:-target}
 [ -d "$corpus" ] || { echo "no corpus at $corpus" >&2; exit 1; }
 cargo build --quiet --release -p doodle-import --example import_all
 list=$(mktemp); log=$(mktemp)
@@ -13,7 +14,7 @@ find "$corpus" -name '*.svg' | sort > "$list"
 count=$(wc -l < "$list")
 # One process for every file (names on stdin); -f follows any thread or child.
 strace -f -qq -s 4096 -e trace=open,openat,openat2,creat -o "$log" \
-  target/release/examples/import_all < "$list" > /dev/null 2>&1
+  "$target/release/examples/import_all" < "$list" > /dev/null 2>&1
 awk -v list="$list" '
   BEGIN { while ((getline f < list) > 0) inputs[f] = 1 }
   {

@@ -249,7 +249,7 @@ fn long_low_arc_is_a_jump_with_its_peak_raised() {
 fn the_shared_sample_reads_as_expected() {
     use motion_doodles::import::{from_file, Options};
     use motion_doodles::rig::{build, infer, CharacterOptions, RigOptions};
-    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/samples");
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/samples");
     let expected: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("walk-jump-flip.expected.json")).unwrap())
             .unwrap();

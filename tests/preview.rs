@@ -59,10 +59,11 @@ fn example_sheets_match_their_golden_images() {
         let opts = PreviewOptions { width: 800, labels: false, ..PreviewOptions::default() };
         let png = sheet(&sketch, &done, &opts).0.to_png().unwrap();
         let golden = root().join("tests/golden").join(format!("{name}.png"));
-        if update || !golden.exists() {
+        if update {
             std::fs::write(&golden, &png).unwrap();
             continue;
         }
+        assert!(golden.exists(), "{}: no golden image (make it with UPDATE_GOLDEN=1)", golden.display());
         let (w, h, got) = decode_png(&png).unwrap();
         let (gw, gh, want) = decode_png(&std::fs::read(&golden).unwrap()).unwrap();
         assert_eq!((w, h), (gw, gh), "{name}: size");

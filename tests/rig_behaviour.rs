@@ -17,7 +17,7 @@ use motion_doodles::rig::{
 use std::path::PathBuf;
 
 fn sample(name: &str) -> Sketch {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/samples").join(name);
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/samples").join(name);
     from_file(&p, &Options::default()).unwrap()
 }
 

@@ -1,4 +1,4 @@
-//! Rig inference on the shared samples: `figure.quickdraw.ndjson` gives the labels and joints
+//! Rig inference on the samples in `tests/data/samples`: `figure.quickdraw.ndjson` gives the labels and joints
 //! of `figure.quickdraw.expected.json` (joints within 10% of the torso length).
 
 use glam::DVec2;
@@ -7,7 +7,7 @@ use motion_doodles::rig::{infer, Joint, LinkRole, RigOptions};
 use std::path::PathBuf;
 
 fn samples() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/samples")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/samples")
 }
 
 #[test]

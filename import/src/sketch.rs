@@ -22,7 +22,7 @@ impl Point {
     }
 }
 
-/// The layer a stroke belongs to (`../shared/formats.md` §1).
+/// The layer a stroke belongs to (`docs/formats.md` §1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Layer {
     /// One of the seven links of the character.

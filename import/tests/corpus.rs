@@ -1,4 +1,4 @@
-//! resvg's own test suite (1,801 real-world SVG files in `../shared/corpus/resvg/`): each gives
+//! resvg's own test suite (1,801 real-world SVG files in `tests/corpus/resvg/`): each gives
 //! a result or a clean error, in under a second, without panicking. That no other file is read
 //! is checked under strace by `tests/run.sh`.
 
@@ -18,7 +18,7 @@ fn svg_files(dir: &Path, out: &mut Vec<PathBuf>) {
 
 #[test]
 fn resvg_corpus_imports_or_fails_cleanly() {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/corpus/resvg");
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/corpus/resvg");
     let mut files = Vec::new();
     svg_files(&root, &mut files);
     files.sort();

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 const LIMIT: Duration = Duration::from_secs(1);
 
 fn samples_dir() -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/samples")
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/samples")
 }
 
 /// Imports, checks the time, and returns the result.

@@ -1,11 +1,11 @@
-//! The shared samples import exactly: stroke counts, layers, timing sources, and the SVG and
+//! The samples in `tests/data/samples` import exactly: stroke counts, layers, timing sources, and the SVG and
 //! JSON twins of `walk-jump-flip` agree point for point.
 
 use doodle_import::{from_file, Format, Layer, Options, Sketch, Timing};
 use std::path::PathBuf;
 
 fn sample(name: &str) -> Sketch {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/samples").join(name);
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/data/samples").join(name);
     from_file(&path, &Options::default()).unwrap_or_else(|e| panic!("{e}"))
 }
 
