@@ -1,6 +1,7 @@
 //! `doodle`: the command-line glue over the motion-doodles libraries.
 
 use clap::{Parser, Subcommand};
+use motion_doodles::check::Blender;
 use motion_doodles::doodle::{self, Thresholds};
 use motion_doodles::import::{self, FileError};
 use motion_doodles::report::{FileReport, InspectReport, MotionReport, RigReport};
@@ -110,9 +111,14 @@ enum Command {
         /// Print one JSON document on stdout.
         #[arg(long)]
         json: bool,
-        /// Also import the file in Blender (`blender` on the PATH) and compare posed bones.
+        /// Also import the file in Blender headless and compare its posed bones with the
+        /// file's own animation (`blender` on the PATH, or --blender-python).
         #[arg(long)]
         blender: bool,
+        /// Import it in the Blender of a Python that has the `bpy` module (PyPI's Blender)
+        /// instead of `blender` on the PATH; implies --blender.
+        #[arg(long, value_name = "PATH")]
+        blender_python: Option<PathBuf>,
     },
 }
 
@@ -187,11 +193,19 @@ impl From<BindingArg> for Binding {
 struct Failure {
     code: &'static str,
     message: String,
+    /// The command has already printed its one JSON document, with this failure in it.
+    printed: bool,
+}
+
+impl Failure {
+    fn new(code: &'static str, message: String) -> Self {
+        Failure { code, message, printed: false }
+    }
 }
 
 impl From<FileError> for Failure {
     fn from(e: FileError) -> Self {
-        Failure { code: e.error.code(), message: e.to_string() }
+        Failure::new(e.error.code(), e.to_string())
     }
 }
 
@@ -227,7 +241,11 @@ fn main() -> ExitCode {
             };
             (false, convert_command(&inputs, &output, &settings))
         }
-        Command::Check { file, json, blender } => (json, check_command(&file, json, blender)),
+        Command::Check { file, json, blender, blender_python } => {
+            let blender =
+                (blender || blender_python.is_some()).then(|| Blender::find(blender_python.as_deref()));
+            (json, check_command(&file, json, blender.as_ref()))
+        }
         Command::Preview { input, output, frames, every, width, fps } => {
             (false, preview_command(&input, &output, frames.as_deref(), every, width, fps))
         }
@@ -235,7 +253,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(f) => {
-            if json {
+            if json && !f.printed {
                 print_json_error(f.code, &f.message);
             }
             eprintln!("error: {}", f.message);
@@ -270,7 +288,7 @@ fn inspect(inputs: &[PathBuf], json: bool) -> Result<(), Failure> {
 fn rig_command(input: &std::path::Path, json: bool, binding: Binding) -> Result<(), Failure> {
     let sketch = import::from_file(input, &import::Options::default())?;
     let rig = rig::infer(&sketch, &RigOptions::default())
-        .map_err(|e| Failure { code: "rig", message: format!("{}: {e}", input.display()) })?;
+        .map_err(|e| Failure::new("rig", format!("{}: {e}", input.display())))?;
     let character = rig::build(&sketch, &rig, &CharacterOptions { binding, ..CharacterOptions::default() });
     let report = RigReport::new(&rig, &character);
     if json {
@@ -284,7 +302,7 @@ fn rig_command(input: &std::path::Path, json: bool, binding: Binding) -> Result<
 fn motion_command(input: &std::path::Path, json: bool, thresholds: &Thresholds) -> Result<(), Failure> {
     let sketch = import::from_file(input, &import::Options::default())?;
     let rig = rig::infer(&sketch, &RigOptions::default())
-        .map_err(|e| Failure { code: "rig", message: format!("{}: {e}", input.display()) })?;
+        .map_err(|e| Failure::new("rig", format!("{}: {e}", input.display())))?;
     let character = rig::build(&sketch, &rig, &CharacterOptions::default());
     let path = doodle::pen_path(&sketch);
     let lowest =
@@ -313,7 +331,7 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
     use motion_doodles::motion::{Keyframes, MotionOptions};
     use motion_doodles::pipeline::{convert, ConvertOptions};
     use motion_doodles::scene::SceneOptions;
-    let fail = |code: &'static str, message: String| Failure { code, message };
+    let fail = Failure::new;
     if !(s.fps.is_finite() && s.fps > 0.0 && s.fps <= 1000.0) {
         return Err(fail(
             "usage",
@@ -404,20 +422,30 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
     Ok(())
 }
 
-fn check_command(file: &std::path::Path, json: bool, blender: bool) -> Result<(), Failure> {
+fn check_command(file: &std::path::Path, json: bool, blender: Option<&Blender>) -> Result<(), Failure> {
     let (report, b) = motion_doodles::check::run(file, blender)
-        .map_err(|e| Failure { code: "check", message: format!("{}: {e}", file.display()) })?;
+        .map_err(|e| Failure::new("check", format!("{}: {e}", file.display())))?;
     let shown = file.display().to_string();
+    let failure = (!report.problems.is_empty()).then(|| {
+        let message =
+            format!("{shown}: {} problem(s), the first: {}", report.problems.len(), report.problems[0]);
+        Failure { code: "check", message, printed: json }
+    });
     if json {
         let mut doc = report.to_json(&shown);
         if let Some(b) = &b {
             doc["blender"] = serde_json::json!({
+                "version": b.version,
                 "bones": b.bones.len(),
                 "action": b.action,
                 "frame_range": b.frame_range.map(|r| [r.0, r.1]),
                 "times": b.times,
                 "worst_mm": b.worst_mm,
             });
+        }
+        // A failed check is still one document: the report, with the contract's `error`.
+        if let Some(f) = &failure {
+            doc["error"] = serde_json::json!({ "code": f.code, "message": f.message });
         }
         println!("{}", serde_json::to_string_pretty(&doc).expect("reports serialize"));
     } else {
@@ -433,7 +461,8 @@ fn check_command(file: &std::path::Path, json: bool, blender: bool) -> Result<()
         );
         if let Some(b) = &b {
             println!(
-                "  blender: {} bones, action {:?}, frames {:?}, posed joints within {:.3} mm at {} times",
+                "  blender {}: {} bones, action {:?}, frames {:?}, posed joints within {:.3} mm at {} times",
+                b.version,
                 b.bones.len(),
                 b.action,
                 b.frame_range,
@@ -445,18 +474,7 @@ fn check_command(file: &std::path::Path, json: bool, blender: bool) -> Result<()
             println!("  problem: {p}");
         }
     }
-    if report.problems.is_empty() {
-        Ok(())
-    } else {
-        Err(Failure {
-            code: "check",
-            message: format!(
-                "{shown}: {} problem(s), the first: {}",
-                report.problems.len(),
-                report.problems[0]
-            ),
-        })
-    }
+    failure.map_or(Ok(()), Err)
 }
 
 fn preview_command(
@@ -469,7 +487,7 @@ fn preview_command(
 ) -> Result<(), Failure> {
     use motion_doodles::pipeline::{convert, ConvertOptions};
     use motion_doodles::preview::{frame, frame_view, sheet, PreviewOptions};
-    let fail = |code: &'static str, message: String| Failure { code, message };
+    let fail = Failure::new;
     let rates_ok = every.is_finite() && every > 0.0 && fps.is_finite() && fps > 0.0 && fps <= 1000.0;
     if !rates_ok || !(64..=16384).contains(&width) {
         return Err(fail("usage", "--every and --fps must be positive, --width between 64 and 16384".into()));

@@ -278,3 +278,45 @@ fn check_fails_on_a_file_that_is_not_gltf() {
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(err.starts_with(&format!("error: {}: not valid glTF", bad.display())), "{err}");
 }
+
+#[test]
+fn check_blender_python_that_cannot_run_is_one_error_line() {
+    let glb = std::env::temp_dir().join(format!("doodle-cli-{}/w-nopy.glb", std::process::id()));
+    let walker = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/walker.json");
+    let out = doodle(&["convert", walker.to_str().unwrap(), "-o", glb.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = doodle(&["check", glb.to_str().unwrap(), "--blender-python", "/nonexistent/python3.11"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("cannot run /nonexistent/python3.11 (bpy)"), "{err}");
+}
+
+/// A stand-in for a Python with `bpy`: it must be called as `PYTHON -c SCRIPT -- FILE FPS
+/// TIMES…`, and reports a Blender that saw no bones. The check names its version and fails.
+#[cfg(unix)]
+#[test]
+fn check_blender_python_runs_the_script_and_names_the_version() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = std::env::temp_dir().join(format!("doodle-cli-{}", std::process::id()));
+    let glb = dir.join("w-fakepy.glb");
+    let walker = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/walker.json");
+    assert!(doodle(&["convert", walker.to_str().unwrap(), "-o", glb.to_str().unwrap()]).status.success());
+    let fake = dir.join("fake-python");
+    std::fs::write(
+        &fake,
+        "#!/bin/sh\n[ \"$1\" = -c ] && [ \"$3\" = -- ] && [ -f \"$4\" ] || exit 3\n\
+         echo 'DOODLE-CHECK {\"version\": \"9.9.9 stand-in\", \"bones\": [], \"action\": null, \
+         \"frame_range\": null, \"poses\": []}'\n",
+    )
+    .unwrap();
+    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let out = doodle(&["check", glb.to_str().unwrap(), "--blender-python", fake.to_str().unwrap(), "--json"]);
+    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc = stdout_json(&out);
+    assert_eq!(doc["blender"]["version"], "9.9.9 stand-in");
+    assert_eq!(doc["blender"]["bones"], 0);
+    let problems: Vec<&str> = doc["problems"].as_array().unwrap().iter().filter_map(Value::as_str).collect();
+    assert!(problems.contains(&"blender: no bone named hips"), "{problems:?}");
+    assert!(problems.contains(&"blender: no action"), "{problems:?}");
+}

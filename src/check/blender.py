@@ -13,10 +13,18 @@ bpy.ops.wm.read_factory_settings(use_empty=True)
 scene = bpy.context.scene
 scene.render.fps = int(round(fps))
 scene.render.fps_base = scene.render.fps / fps
-# Debian's Blender 3.4 crashes in the default shading path with Debian's numpy.
-bpy.ops.import_scene.gltf(filepath=path, import_shading='FLAT')
+# The importer's defaults, as an animator meets them; but Blender before 3.6 calls numpy.bool
+# in its default (normals) shading path, which numpy 1.24 removed: Debian's Blender 3.4 with
+# Debian's numpy needs flat shading to import at all.
+options = {}
+if bpy.app.version < (3, 6, 0):
+    import numpy
+    if not hasattr(numpy, "bool"):
+        options["import_shading"] = 'FLAT'
+bpy.ops.import_scene.gltf(filepath=path, **options)
 arm = next((o for o in bpy.data.objects if o.type == 'ARMATURE'), None)
-out = {"bones": [], "action": None, "frame_range": None, "poses": []}
+out = {"version": bpy.app.version_string, "bones": [], "action": None, "frame_range": None,
+       "poses": []}
 if arm is not None:
     out["bones"] = [b.name for b in arm.data.bones]
     ad = arm.animation_data

@@ -4,15 +4,62 @@
 use doodle_export::check::{check, load, sample, world_matrices, Report};
 use glam::Vec3;
 use std::collections::BTreeMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// The Blender script, run with `blender -b --python-expr`.
+/// The Blender script: run by `blender -b --python-expr`, or by a Python that has the `bpy`
+/// module with `-c`.
 pub const BLENDER_SCRIPT: &str = include_str!("blender.py");
+
+/// Which Blender imports the file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Blender {
+    /// A Python interpreter with the `bpy` module (PyPI's `bpy`).
+    Python(PathBuf),
+    /// A Blender executable, run in the background.
+    Executable(PathBuf),
+}
+
+impl Blender {
+    /// `python` when given (a Python with `bpy`), else `blender` found on the PATH.
+    #[must_use]
+    pub fn find(python: Option<&Path>) -> Self {
+        match python {
+            Some(p) => Self::Python(p.to_path_buf()),
+            None => Self::Executable(PathBuf::from("blender")),
+        }
+    }
+
+    fn command(&self) -> Command {
+        match self {
+            Self::Python(python) => {
+                let mut cmd = Command::new(python);
+                cmd.args(["-c", BLENDER_SCRIPT, "--"]);
+                cmd
+            }
+            Self::Executable(blender) => {
+                let mut cmd = Command::new(blender);
+                cmd.args(["-b", "--factory-startup", "--python-expr", BLENDER_SCRIPT, "--"]);
+                cmd
+            }
+        }
+    }
+}
+
+impl std::fmt::Display for Blender {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Python(p) => write!(f, "{} (bpy)", p.display()),
+            Self::Executable(p) => write!(f, "{}", p.display()),
+        }
+    }
+}
 
 /// What Blender saw.
 #[derive(Clone, Debug, Default)]
 pub struct BlenderReport {
+    /// Blender's version, as `bpy.app.version_string` gives it.
+    pub version: String,
     /// Bone names.
     pub bones: Vec<String>,
     /// The action's name.
@@ -25,34 +72,31 @@ pub struct BlenderReport {
     pub times: Vec<f64>,
 }
 
-/// Checks a file; with `blender`, also in Blender. Returns the report and Blender's, or the
-/// reason the file could not be read at all.
-pub fn run(path: &Path, blender: bool) -> Result<(Report, Option<BlenderReport>), String> {
+/// Checks a file; with `blender`, also in that Blender. Returns the report and Blender's, or
+/// the reason the file could not be read at all or Blender could not be run.
+pub fn run(path: &Path, blender: Option<&Blender>) -> Result<(Report, Option<BlenderReport>), String> {
     let loaded = load(path)?;
     let mut report = check(&loaded);
-    if !blender {
+    let Some(blender) = blender else {
         return Ok((report, None));
-    }
+    };
     let fps = 30.0;
     let times: Vec<f64> = (0..5).map(|k| report.duration * f64::from(k) / 4.0).collect();
-    let script = BLENDER_SCRIPT;
-    let mut cmd = Command::new("blender");
-    cmd.args(["-b", "--factory-startup", "--python-expr", script, "--"]).arg(path).arg(fps.to_string());
+    let mut cmd = blender.command();
+    cmd.arg(path).arg(fps.to_string());
     for t in &times {
         cmd.arg(t.to_string());
     }
-    let out = cmd.output().map_err(|e| format!("cannot run blender: {e}"))?;
+    let out = cmd.output().map_err(|e| format!("cannot run {blender}: {e}"))?;
     let text = String::from_utf8_lossy(&out.stdout);
     let line = text.lines().find_map(|l| l.strip_prefix("DOODLE-CHECK ")).ok_or_else(|| {
         let err = String::from_utf8_lossy(&out.stderr);
-        format!(
-            "blender printed no report (exit {:?}): {}",
-            out.status.code(),
-            err.lines().last().unwrap_or("")
-        )
+        let last = err.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or("");
+        format!("{blender} printed no report (exit {:?}): {last}", out.status.code())
     })?;
     let v: serde_json::Value = serde_json::from_str(line).map_err(|e| format!("blender's report: {e}"))?;
     let mut b = BlenderReport {
+        version: v["version"].as_str().unwrap_or("unknown").to_string(),
         bones: v["bones"]
             .as_array()
             .map(|a| a.iter().filter_map(|x| x.as_str().map(str::to_string)).collect())
