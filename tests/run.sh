@@ -1,8 +1,14 @@
 #!/usr/bin/env bash
 # The whole test suite, exactly as CI runs it (.ci/run calls this). Installs what the tests
 # need when it is missing, so a fresh machine needs nothing else.
+#
+# After the formatting and lint checks, everything runs in a copy of the repository's files
+# (what git holds, with uncommitted edits, without untracked files) in a folder with nothing
+# beside it, as a user's clone is: a test that reads outside the repository fails here.
 set -euo pipefail
+shopt -s inherit_errexit
 cd "$(dirname "$0")/.."
+repo=$PWD
 
 have() { command -v "$1" >/dev/null 2>&1; }
 apt_updated=
@@ -26,7 +32,9 @@ for component in rustfmt clippy; do
 done
 have strace || apt_install strace
 have node || apt_install nodejs npm
-have blender || apt_install blender python3-numpy
+# Debian's Blender 3.4 is a third Blender beside PyPI's 4.5 and 5.0, where Debian has it.
+have blender || apt_install blender python3-numpy ||
+  echo "tests/run.sh: no Debian Blender here; checking in PyPI's Blender 4.5 and 5.0 only" >&2
 
 echo "== cargo fmt --check"
 cargo fmt --all -- --check
@@ -35,21 +43,48 @@ cargo fmt --all -- --check
 echo "== cargo clippy -D warnings (and no compiler warnings)"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
 
+# The copy has a fixed place per checkout, so that its builds stay incremental (file times are
+# kept) and its own target folder is reused; the lock keeps two runs out of each other's way.
+suite="${TMPDIR:-/tmp}/motion-doodles-suite-$(printf '%s' "$repo" | sha1sum | cut -c1-12)"
+echo "== the repository alone, in $suite/repo with nothing beside it"
+mkdir -p target
+exec 9> target/suite.lock
+flock 9
+untracked=$(git ls-files --others --exclude-standard | wc -l)
+[ "$untracked" -eq 0 ] ||
+  echo "tests/run.sh: $untracked untracked file(s) left out of the copy, as a clone would (git add them)" >&2
+rm -rf "$suite"
+mkdir -p "$suite/repo"
+git ls-files -z --cached | tar --null --ignore-failed-read -c -T - -f - 2>/dev/null | tar -x -C "$suite/repo" -f -
+export CARGO_TARGET_DIR="$repo/target/suite"
+cd "$suite/repo"
+if outside=$(grep -rnI -e '\.\./shared' -e '"\.\./\.\./' -e "'\.\./\.\./" . --exclude-dir=corpus); then
+  echo "the repository names paths outside itself:" >&2
+  echo "$outside" >&2
+  exit 1
+fi
+echo "no path outside the repository is named; nothing beside the copy: $(ls -A "$suite")"
+
 echo "== cargo test"
-test_log=$(mktemp)
-trap 'rm -f "$test_log"' EXIT
-cargo test --workspace 2>&1 | tee "$test_log"
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+cargo test --workspace 2>&1 | tee "$out/test.log"
 
 echo "== import of resvg's test suite opens no other file"
 scripts/no-other-files.sh
 
+echo "== the README's main command, as written"
+readme_main=$(grep -m1 -E '^cargo run --release -- convert .* -o walker\.glb$' README.md)
+echo "$readme_main"
+eval "$readme_main" > /dev/null
+mkdir "$out/readme"
+mv walker.glb "$out/readme/"
+
 echo "== glTF: convert the examples, the samples and a generated batch"
-out=$(mktemp -d)
-trap 'rm -rf "$test_log" "$out"' EXIT
 cargo build --release --quiet --bin doodle --example batch
-doodle=target/release/doodle
-target/release/examples/batch "$out/batch" 30
-samples=../shared/samples
+doodle=$CARGO_TARGET_DIR/release/doodle
+"$CARGO_TARGET_DIR/release/examples/batch" "$out/batch" 30
+samples=tests/data/samples
 "$doodle" convert examples/*.json examples/*.svg examples/*.ndjson \
   "$samples/walk-jump-flip.json" "$samples/walk-jump-flip.svg" "$samples/inkscape-untimed.svg" \
   "$samples/figure.quickdraw.ndjson" -o "$out/glb" > /dev/null
@@ -58,21 +93,66 @@ samples=../shared/samples
 files=("$out"/glb/*.glb "$out/gltf/walker.gltf")
 
 echo "== Khronos glTF-Validator: 0 errors and 0 warnings"
-if [ ! -d tests/validator/node_modules/gltf-validator ]; then
-  (cd tests/validator && npm install --no-audit --no-fund --silent)
+if [ ! -d "$repo/tests/validator/node_modules/gltf-validator" ]; then
+  (cd "$repo/tests/validator" && npm install --no-audit --no-fund --silent)
 fi
-node tests/validator/validate.mjs "${files[@]}" > "$out/validator.txt" || { cat "$out/validator.txt"; exit 1; }
+node "$repo/tests/validator/validate.mjs" "${files[@]}" > "$out/validator.txt" ||
+  { cat "$out/validator.txt"; exit 1; }
 validated=$(wc -l < "$out/validator.txt")
 echo "$validated files: 0 errors, 0 warnings"
 
-echo "== doodle check, and Blender: bones, action, frame range, posed joints within 1 mm"
+# PyPI's Blenders live in the checkout's target folder, kept between runs.
+echo "== Blender: bones, action, frame range, posed joints within 1 mm"
+mapfile -t blenders < <(cd "$repo" && scripts/blenders.sh)
+[ "${#blenders[@]}" -ge 2 ] || { echo "tests/run.sh: no Blender to check in" >&2; exit 1; }
 checked=0
-for f in "${files[@]}"; do
-  "$doodle" check "$f" --blender > "$out/check.txt" 2>&1 || { cat "$out/check.txt"; exit 1; }
+versions=()
+for b in "${blenders[@]}"; do
+  kind=${b%% *} path=${b#* }
+  if [ "$kind" = python ]; then use=(--blender-python "$path"); else use=(); fi
+  : > "$out/seen.txt"
+  for f in "${files[@]}"; do
+    "$doodle" check "$f" --blender "${use[@]}" > "$out/check.txt" 2>&1 || { cat "$out/check.txt"; exit 1; }
+    grep -h '^  blender ' "$out/check.txt" >> "$out/seen.txt"
+    checked=$((checked + 1))
+  done
+  version=$(sed -n '1s/^  blender \(.*\): [0-9]* bones.*/\1/p' "$out/seen.txt")
+  versions+=("$version")
+  worst=$(awk '{ for (i = 1; i < NF; i++) if ($i == "within" && $(i + 1) > m) m = $(i + 1) } END { print m }' "$out/seen.txt")
+  echo "Blender $version ($path): ${#files[@]} files, 22 bones and the action each, posed joints within $worst mm"
+done
+
+# The README's Blender line imports walker.glb and saves walker.blend; it is run as written
+# in every Blender (by bpy's Python with -c), with the option it says Blender 3.4 needs there.
+echo "== the README's Blender line, as written"
+expr=$(sed -n 's/^blender -b --python-expr "\(.*\)"$/\1/p' README.md | head -1)
+[ -n "$expr" ] || { echo "the README has no 'blender -b --python-expr \"…\"' line" >&2; exit 1; }
+blend_has="import bpy, os
+bpy.ops.wm.open_mainfile(filepath=os.path.abspath('walker.blend'))
+arm = [o for o in bpy.data.objects if o.type == 'ARMATURE']
+print('BLEND %d bones, %d actions' % (len(arm[0].data.bones) if len(arm) == 1 else -1, len(bpy.data.actions)))"
+for b in "${blenders[@]}"; do
+  kind=${b%% *} path=${b#* }
+  rm -f "$out/readme/walker.blend"
+  if [ "$kind" = python ]; then
+    (cd "$out/readme" && "$path" -c "$expr" > "$out/blend.txt" 2>&1) || { cat "$out/blend.txt"; exit 1; }
+  else
+    flat=${expr/filepath=\'walker.glb\')/filepath=\'walker.glb\', import_shading=\'FLAT\')}
+    (cd "$out/readme" && "$path" -b --python-expr "$flat" > "$out/blend.txt" 2>&1) ||
+      { cat "$out/blend.txt"; exit 1; }
+  fi
+  [ -s "$out/readme/walker.blend" ] || { cat "$out/blend.txt"; echo "no walker.blend from $path" >&2; exit 1; }
+  # What an animator opens: the armature with its 22 bones and the action.
+  if [ "$kind" = python ]; then run=("$path" -c); else run=("$path" -b --python-expr); fi
+  (cd "$out/readme" && "${run[@]}" "$blend_has" > "$out/blend.txt" 2>&1) || { cat "$out/blend.txt"; exit 1; }
+  grep -q -x 'BLEND 22 bones, 1 actions' "$out/blend.txt" ||
+    { cat "$out/blend.txt"; echo "walker.blend from $path lacks the armature or its action" >&2; exit 1; }
   checked=$((checked + 1))
 done
-grep -h 'blender:' "$out/check.txt" | head -1
-echo "$checked files checked in Blender"
+echo "walker.blend saved by each of: ${versions[*]}"
 
+echo "== Blender versions checked: ${versions[*]}"
+cd "$repo"
+rm -rf "$suite/repo"
 # One closing line for the whole suite: every test, plus every file validated and checked.
-awk -v extra=$((validated + checked)) '/^test result:/ { p += $4; f += $6 } END { printf "tests: %d passed, %d failed\n", p + extra, f }' "$test_log"
+awk -v extra=$((validated + checked)) '/^test result:/ { p += $4; f += $6 } END { printf "tests: %d passed, %d failed\n", p + extra, f }' "$out/test.log"
