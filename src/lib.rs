@@ -8,6 +8,7 @@
 mod approx;
 pub mod check;
 pub mod doodle;
+pub mod error;
 pub mod gen;
 pub mod motion;
 pub mod pipeline;
@@ -17,3 +18,4 @@ pub mod rig;
 pub mod scene;
 
 pub use doodle_import as import;
+pub use error::Error;

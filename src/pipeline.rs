@@ -1,8 +1,9 @@
 //! The whole conversion, sketch to scene, as one call: rig, character, doodle, motion, scene.
 
 use crate::doodle::{self, Doodle, Thresholds};
+use crate::error::{Error, MAX_PEN_PATH_LEGS, MAX_TURNS_PER_FLIGHT};
 use crate::motion::{Clip, Motion, MotionOptions};
-use crate::rig::{self, Character, CharacterOptions, RigError, RigOptions, SketchRig};
+use crate::rig::{self, Character, CharacterOptions, RigOptions, SketchRig};
 use crate::scene::{self, SceneOptions};
 use doodle_export::Scene;
 use doodle_import::{Layer, Sketch};
@@ -43,11 +44,17 @@ pub struct Converted {
     pub ground_y: f64,
 }
 
-/// Converts a sketch.
-pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, RigError> {
+/// Converts a sketch. Its work is bounded by the sketch's limits (`doodle_import`'s) and by
+/// [`MAX_PEN_PATH_LEGS`] and [`MAX_TURNS_PER_FLIGHT`]; a scene with a value that is not finite
+/// is an error, never a result.
+pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, Error> {
     let rig = rig::infer(sketch, &opts.rig)?;
     let character = rig::build(sketch, &rig, &opts.character);
     let path = doodle::pen_path(sketch);
+    let legs = path.windows(2).map(|w| w[0].0.distance(w[1].0)).sum::<f64>() / character.leg_length;
+    if legs.is_nan() || legs > MAX_PEN_PATH_LEGS {
+        return Err(Error::PenPathTooLong { legs });
+    }
     let lowest =
         rig.links.iter().flat_map(|l| l.fit.samples.iter().map(|p| p.y)).fold(f64::NEG_INFINITY, f64::max);
     let ground_y = doodle::ground_y(sketch, &path, lowest);
@@ -55,6 +62,17 @@ pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, RigE
     let fps = if opts.fps > 0.0 { opts.fps } else { 30.0 };
     let (doodle, clip) = if sketch.layer(Layer::Motion).next().is_some() && !path.is_empty() {
         let d = doodle::read(&path, opts.thresholds.params(character.leg_length, ground_y));
+        if let Some((segment, s)) =
+            d.segments.iter().enumerate().find(|(_, s)| s.rotations > MAX_TURNS_PER_FLIGHT)
+        {
+            return Err(Error::TooManyTurns {
+                segment,
+                what: s.kind.as_str().replace('_', " "),
+                start_ms: s.start_ms,
+                end_ms: s.end_ms,
+                turns: s.rotations,
+            });
+        }
         if d.segments.is_empty() {
             (Some(d), None)
         } else {
@@ -65,6 +83,17 @@ pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, RigE
     } else {
         (None, None)
     };
+    if let Some(c) = &clip {
+        if c.duration() < 1e-3 {
+            return Err(Error::TooShort { ms: c.duration() * 1000.0 });
+        }
+        if let Some(k) = c.poses.iter().position(|p| !p.is_finite()) {
+            return Err(Error::NonFinite { place: format!("the motion's pose at {:.3} s", c.times[k]) });
+        }
+    }
     let scene = scene::build(&character, clip.as_ref(), sketch, start_x, ground_y, &opts.scene);
+    if let Some(place) = scene.first_non_finite() {
+        return Err(Error::NonFinite { place });
+    }
     Ok(Converted { rig, character, doodle, clip, scene, start_x, ground_y })
 }

@@ -341,5 +341,41 @@ pub fn check(loaded: &Loaded) -> Report {
             r.problems.push("animations[0]: zero duration".into());
         }
     }
+    non_finite(loaded, &mut r.problems);
     r
+}
+
+/// Every float of every accessor is finite (the validator's first complaint, and the one
+/// importers crash on); an accessor that reaches past its buffer is a problem too.
+fn non_finite(loaded: &Loaded, problems: &mut Vec<String>) {
+    for a in loaded.doc.accessors() {
+        if a.data_type() != gltf::accessor::DataType::F32 {
+            continue;
+        }
+        let Some(view) = a.view() else { continue };
+        if view.buffer().index() != 0 {
+            continue;
+        }
+        let width = a.dimensions().multiplicity();
+        let stride = view.stride().unwrap_or(4 * width);
+        let start = view.offset() + a.offset();
+        let need = if a.count() == 0 { 0 } else { (a.count() - 1) * stride + 4 * width };
+        let end =
+            start.checked_add(need).filter(|&e| e <= view.offset() + view.length() && e <= loaded.bin.len());
+        let Some(end) = end else {
+            problems.push(format!("accessors[{}]: reaches past its buffer view", a.index()));
+            continue;
+        };
+        let bytes = &loaded.bin[start..end];
+        let bad = (0..a.count()).find_map(|k| {
+            (0..width).find_map(|c| {
+                let at = k * stride + 4 * c;
+                let v = f32::from_le_bytes([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]]);
+                (!v.is_finite()).then_some((k, c, v))
+            })
+        });
+        if let Some((k, c, v)) = bad {
+            problems.push(format!("accessors[{}]: element {k}, component {c} is {v}", a.index()));
+        }
+    }
 }

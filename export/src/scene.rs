@@ -97,6 +97,50 @@ pub struct Scene {
 }
 
 impl Scene {
+    /// The first value that is NaN or infinite, named by where it is (`animation: rotation of
+    /// joint 3 at key 17`), or none: a file must never carry one.
+    #[must_use]
+    pub fn first_non_finite(&self) -> Option<String> {
+        let v3 = |v: &Vec3| v.is_finite();
+        for (k, j) in self.joints.iter().enumerate() {
+            if !v3(&j.translation) {
+                return Some(format!("joint {} ({}): rest translation", k, j.name));
+            }
+        }
+        for m in self.skinned.iter().chain(&self.statics) {
+            for (k, p) in m.primitives.iter().enumerate() {
+                if let Some(i) = p.positions.iter().position(|v| !v3(v)) {
+                    return Some(format!("mesh {}: primitive {k}: vertex {i}", m.name));
+                }
+                if let Some(i) = p.weights.iter().position(|w| !w.iter().all(|x| x.is_finite())) {
+                    return Some(format!("mesh {}: primitive {k}: weights of vertex {i}", m.name));
+                }
+            }
+        }
+        if let Some(a) = &self.animation {
+            if let Some(i) = a.times.iter().position(|t| !t.is_finite()) {
+                return Some(format!("animation: key time {i}"));
+            }
+            for (joint, keys) in &a.rotations {
+                if let Some(i) = keys.iter().position(|q| !q.is_finite()) {
+                    return Some(format!("animation: rotation of joint {joint} at key {i}"));
+                }
+            }
+            for (joint, keys) in &a.translations {
+                if let Some(i) = keys.iter().position(|v| !v3(v)) {
+                    return Some(format!("animation: translation of joint {joint} at key {i}"));
+                }
+            }
+        }
+        if let Some(c) = &self.camera {
+            let sizes = [c.xmag, c.ymag, c.znear, c.zfar];
+            if !(v3(&c.translation) && c.rotation.is_finite() && sizes.iter().all(|x| x.is_finite())) {
+                return Some("camera".into());
+            }
+        }
+        None
+    }
+
     /// World rest translation of every joint.
     #[must_use]
     pub fn rest_world(&self) -> Vec<Vec3> {

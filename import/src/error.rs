@@ -77,8 +77,13 @@ impl ImportError {
             ImportError::Json { .. } => "json",
             ImportError::Svg(_) => "svg",
             ImportError::Element { .. } => "svg_element",
+            ImportError::Stroke { error: InvalidStroke::OutOfRange { .. }, .. }
+            | ImportError::Sketch(
+                InvalidSketch::DoodleDuration { .. }
+                | InvalidSketch::Stroke { error: InvalidStroke::OutOfRange { .. }, .. },
+            )
+            | ImportError::Limit { .. } => "limit",
             ImportError::Stroke { .. } | ImportError::Sketch(_) => "invalid_stroke",
-            ImportError::Limit { .. } => "limit",
             ImportError::MixedLayers(_) => "mixed_layers",
         }
     }

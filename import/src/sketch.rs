@@ -3,6 +3,18 @@
 use glam::DVec2;
 use std::fmt;
 
+/// The largest coordinate, in absolute value, of any point, canvas size or ground line: 10⁶ px,
+/// thirty times a 32,768 px canvas. Every stage after import computes in px and px², so this
+/// keeps their sums and products far from overflow.
+pub const MAX_COORDINATE_PX: f64 = 1e6;
+
+/// The largest time, in absolute value: 10¹³ ms (over 300 years), so that epoch-millisecond
+/// clocks work while a millisecond still has room in an `f64`.
+pub const MAX_TIME_MS: f64 = 1e13;
+
+/// The longest motion doodle, first point to last, pauses included: 10 minutes.
+pub const MAX_DOODLE_MS: f64 = 600_000.0;
+
 /// One sampled pen position.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Point {
@@ -248,6 +260,19 @@ pub enum InvalidStroke {
     /// A width that is negative or not finite.
     #[error("width {0} is not a non-negative finite number")]
     Width(f64),
+    /// A coordinate or time past [`MAX_COORDINATE_PX`] or [`MAX_TIME_MS`].
+    #[error(
+        "point {index}: {what} = {value:e} is out of range (at most {:e} in absolute value)",
+        if *what == 't' { MAX_TIME_MS } else { MAX_COORDINATE_PX }
+    )]
+    OutOfRange {
+        /// Point index.
+        index: usize,
+        /// `x`, `y` or `t`.
+        what: char,
+        /// The value.
+        value: f64,
+    },
 }
 
 /// One validated stroke.
@@ -300,14 +325,22 @@ impl Stroke {
         if points.is_empty() {
             return Err(InvalidStroke::Empty);
         }
-        if !(style.width.is_finite() && style.width >= 0.0) {
+        if !(style.width.is_finite() && (0.0..=MAX_COORDINATE_PX).contains(&style.width)) {
             return Err(InvalidStroke::Width(style.width));
         }
         let mut prev = f64::NEG_INFINITY;
         for (index, p) in points.iter().enumerate() {
-            for (what, v) in [("x", p.pos.x), ("y", p.pos.y), ("t", p.t)] {
+            for (what, v, limit) in [
+                ("x", p.pos.x, MAX_COORDINATE_PX),
+                ("y", p.pos.y, MAX_COORDINATE_PX),
+                ("t", p.t, MAX_TIME_MS),
+            ] {
                 if !v.is_finite() {
                     return Err(InvalidStroke::NonFinite { index, what });
+                }
+                if v.abs() > limit {
+                    let what = what.chars().next().unwrap_or('?');
+                    return Err(InvalidStroke::OutOfRange { index, what, value: v });
                 }
             }
             if let Some(value) = p.pressure {
@@ -416,11 +449,22 @@ pub enum InvalidSketch {
         error: InvalidStroke,
     },
     /// The canvas size is not positive and finite.
-    #[error("canvas size {0} x {1} is not positive and finite")]
+    #[error("canvas size {0} x {1} is not positive and at most {MAX_COORDINATE_PX} px")]
     Canvas(f64, f64),
     /// The ground is not finite.
-    #[error("ground_y {0} is not a finite number")]
+    #[error("ground_y {0:e} is not a number of px within {MAX_COORDINATE_PX:e} of the origin")]
     Ground(f64),
+    /// The motion doodle's time span is out of range.
+    #[error(
+        "the motion doodle ({first}) lasts {ms} ms from its first point to its last; a doodle \
+         takes more than 0 and at most {MAX_DOODLE_MS} ms (10 minutes), pauses included"
+    )]
+    DoodleDuration {
+        /// Its first stroke.
+        first: Source,
+        /// Its span.
+        ms: f64,
+    },
 }
 
 impl Sketch {
@@ -434,13 +478,22 @@ impl Sketch {
         warnings: Vec<String>,
     ) -> Result<Self, InvalidSketch> {
         if let Some(c) = canvas {
-            if !(c.x.is_finite() && c.y.is_finite() && c.x > 0.0 && c.y > 0.0) {
+            let size = 0.0..=MAX_COORDINATE_PX;
+            if !(size.contains(&c.x) && size.contains(&c.y) && c.x > 0.0 && c.y > 0.0) {
                 return Err(InvalidSketch::Canvas(c.x, c.y));
             }
         }
         if let Some(g) = ground_y {
-            if !g.is_finite() {
+            if !(g.is_finite() && g.abs() <= MAX_COORDINATE_PX) {
                 return Err(InvalidSketch::Ground(g));
+            }
+        }
+        let mut doodle = strokes.iter().filter(|s| s.layer == Layer::Motion);
+        if let Some(first) = doodle.next() {
+            let last = doodle.next_back().unwrap_or(first);
+            let ms = last.end_ms() - first.start_ms();
+            if !(ms > 0.0 && ms <= MAX_DOODLE_MS) {
+                return Err(InvalidSketch::DoodleDuration { first: first.source.clone(), ms });
             }
         }
         for pair in strokes.windows(2) {

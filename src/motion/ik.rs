@@ -13,7 +13,8 @@ pub fn two_bone(hip: DVec2, target: DVec2, thigh: f64, shin: f64, bend: DVec2) -
     let dir = if d0 > 1e-12 { to / d0 } else { DVec2::NEG_Y };
     let lo = (thigh - shin).abs() + 1e-9;
     let hi = thigh + shin - 1e-9;
-    let d = d0.clamp(lo, hi);
+    // Never `clamp`: for bones shorter than the margins `lo > hi`, and clamp would panic.
+    let d = d0.min(hi).max(lo);
     let ankle = hip + dir * d;
     // Law of cosines: distance from the hip along the line to the knee's foot, and height off it.
     let a = (thigh * thigh - shin * shin + d * d) / (2.0 * d);

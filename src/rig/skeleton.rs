@@ -160,6 +160,14 @@ pub struct Pose {
     pub angles: Vec<f64>,
 }
 
+impl Pose {
+    /// Every number in it is finite.
+    #[must_use]
+    pub fn is_finite(&self) -> bool {
+        self.root.is_finite() && self.angles.iter().all(|a| a.is_finite())
+    }
+}
+
 impl Skeleton {
     /// Index of a node.
     #[must_use]
