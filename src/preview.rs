@@ -9,6 +9,9 @@ use doodle_export::preview::{Mark, Picture};
 use doodle_import::{Layer, Sketch};
 use glam::DVec2;
 
+/// The most poses a filmstrip shows; a long clip spaces them wider than `every_ms`.
+pub const MAX_FILMSTRIP_POSES: usize = 400;
+
 /// Preview settings.
 #[derive(Clone, Debug)]
 pub struct PreviewOptions {
@@ -282,10 +285,15 @@ pub fn sheet(sketch: &Sketch, conv: &Converted, opts: &PreviewOptions) -> (Pictu
     // 4. The filmstrip: the clip's pose every `every_ms` along the doodle.
     let top = h1 + h2;
     let mut film_pts = span_pts.clone();
+    // At most MAX_FILMSTRIP_POSES poses: more would only pile up on the strip (and cost time
+    // without bound), so a long clip spaces them wider and the title says by how much.
+    let step = match &conv.clip {
+        Some(c) => (opts.every_ms / 1000.0).max(1e-3).max(c.duration() / MAX_FILMSTRIP_POSES as f64),
+        None => opts.every_ms / 1000.0,
+    };
     let times: Vec<f64> = match &conv.clip {
         Some(c) => {
-            let step = (opts.every_ms / 1000.0).max(1e-3);
-            let n = (c.duration() / step).floor() as usize;
+            let n = ((c.duration() / step).floor() as usize).min(MAX_FILMSTRIP_POSES);
             (0..=n).map(|k| k as f64 * step).collect()
         }
         None => vec![0.0],
@@ -301,7 +309,7 @@ pub fn sheet(sketch: &Sketch, conv: &Converted, opts: &PreviewOptions) -> (Pictu
     label(
         &mut marks,
         [10.0, (top + f64::from(title_size) + 6.0) as f32],
-        format!("filmstrip, every {} ms", opts.every_ms),
+        format!("filmstrip, every {} ms", (step * 1e6).round() / 1e3),
         title_size,
         "#333",
     );

@@ -18,9 +18,13 @@ impl Default for Tolerance {
     }
 }
 
+/// The most samples one span between kept keys covers: checking a span costs its length, so
+/// this bound keeps reduction linear in the samples (a ten-minute stand would be quadratic).
+pub const MAX_SPAN: usize = 256;
+
 /// Indices of the samples to keep. Greedy: from the last kept key, extend the span while every
-/// sample inside it is within tolerance of the line between the span's ends. `keep` marks
-/// samples that must stay (stage boundaries).
+/// sample inside it is within tolerance of the line between the span's ends, for at most
+/// [`MAX_SPAN`] samples. `keep` marks samples that must stay (stage boundaries).
 #[must_use]
 pub fn reduce(
     times: &[f32],
@@ -52,7 +56,7 @@ pub fn reduce(
     let mut a = 0;
     let mut b = 2;
     while b < n {
-        if keep[b - 1] || !fits(a, b) {
+        if keep[b - 1] || b - a > MAX_SPAN || !fits(a, b) {
             a = b - 1;
             out.push(a);
         }
@@ -74,5 +78,15 @@ mod tests {
         let keep = vec![false; 11];
         let kept = reduce(&times, &[], &[tr], &keep, Tolerance::default());
         assert_eq!(kept, vec![0, 5, 10]);
+    }
+
+    #[test]
+    fn a_long_still_span_is_cut_every_max_span_samples() {
+        let n = 3 * MAX_SPAN;
+        let times: Vec<f32> = (0..n).map(|k| k as f32).collect();
+        let still = vec![Vec3::ZERO; n];
+        let kept = reduce(&times, &[], &[still], &vec![false; n], Tolerance::default());
+        assert!(kept.windows(2).all(|w| w[1] - w[0] <= MAX_SPAN), "{kept:?}");
+        assert!(kept.len() <= 5, "{kept:?}");
     }
 }

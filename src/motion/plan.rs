@@ -839,26 +839,30 @@ impl<'c> Motion<'c> {
         times.push(dur);
         times.sort_by(f64::total_cmp);
         times.dedup_by(|x, y| (*x - *y).abs() < 1e-6);
-        let mut poses: Vec<Pose> = times.iter().map(|&s| self.pose_at(a + s * 1000.0)).collect();
         // Fast turns (a flip's spin) get extra samples, so no joint turns more than 10° between
-        // neighbours and every importer's interpolation agrees with the motion.
+        // neighbours and every importer's interpolation agrees with the motion. Each interval
+        // is halved until it turns slowly enough, in one pass that appends (linear in the keys).
         let max_step = 10f64.to_radians();
-        let mut k = 1;
-        while k < times.len() {
-            let step = poses[k]
-                .angles
-                .iter()
-                .zip(&poses[k - 1].angles)
-                .map(|(x, y)| (x - y).abs())
-                .fold(0.0, f64::max);
-            if step > max_step && times[k] - times[k - 1] > 1e-3 {
-                let mid = (times[k] + times[k - 1]) / 2.0;
-                times.insert(k, mid);
-                poses.insert(k, self.pose_at(a + mid * 1000.0));
-            } else {
-                k += 1;
+        let turn = |p: &Pose, q: &Pose| {
+            p.angles.iter().zip(&q.angles).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+        };
+        let mut keys: Vec<(f64, Pose)> = Vec::with_capacity(times.len());
+        let mut pending: Vec<(f64, Pose)> = Vec::new();
+        for &t in &times {
+            pending.push((t, self.pose_at(a + t * 1000.0)));
+            while let Some((t1, p1)) = pending.pop() {
+                match keys.last() {
+                    Some((t0, p0)) if turn(p0, &p1) > max_step && t1 - t0 > 1e-3 => {
+                        let mid = (t0 + t1) / 2.0;
+                        let p_mid = self.pose_at(a + mid * 1000.0);
+                        pending.push((t1, p1));
+                        pending.push((mid, p_mid));
+                    }
+                    _ => keys.push((t1, p1)),
+                }
             }
         }
+        let (times, poses): (Vec<f64>, Vec<Pose>) = keys.into_iter().unzip();
         let segments = self
             .segments
             .iter()

@@ -602,15 +602,23 @@ fn blend_roles(pts: &[DVec2], rig: &SketchRig, blend: f64) -> Vec<(LinkRole, Lin
         .filter(|&k| own[k] != own[k - 1])
         .map(|k| ((arc[k] + arc[k - 1]) / 2.0, own[k - 1], own[k]))
         .collect();
+    // The changes are in arc order: the nearest is one of the two around the vertex (the
+    // first of equals, as a scan would pick), found by bisection.
+    let nearest = |x: f64| {
+        let i = changes.partition_point(|c| c.0 < x);
+        let below = i.checked_sub(1).map(|j| changes.partition_point(|c| c.0 < changes[j].0));
+        match (below, changes.get(i)) {
+            (Some(j), Some(above)) if (above.0 - x).abs() < (x - changes[j].0).abs() => Some(above),
+            (Some(j), _) => Some(&changes[j]),
+            (None, above) => above,
+        }
+    };
     (0..pts.len())
-        .map(|k| {
-            let near = changes.iter().min_by(|a, b| (a.0 - arc[k]).abs().total_cmp(&(b.0 - arc[k]).abs()));
-            match near {
-                Some(&(at, a, b)) if (arc[k] - at).abs() < blend && blend > 0.0 => {
-                    (a, b, (0.5 + 0.5 * (arc[k] - at) / blend).clamp(0.0, 1.0))
-                }
-                _ => (own[k], own[k], 0.0),
+        .map(|k| match nearest(arc[k]) {
+            Some(&(at, a, b)) if (arc[k] - at).abs() < blend && blend > 0.0 => {
+                (a, b, (0.5 + 0.5 * (arc[k] - at) / blend).clamp(0.0, 1.0))
             }
+            _ => (own[k], own[k], 0.0),
         })
         .collect()
 }
