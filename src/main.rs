@@ -364,54 +364,54 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
     }
     let stem_of =
         |p: &PathBuf| p.file_stem().map_or_else(|| "out".into(), |x| x.to_string_lossy().into_owned());
-    for input in inputs {
-        let (out, gltf) = if several {
-            // Inputs that share a stem (walker.json, walker.svg) keep their extension apart.
-            let mut stem = stem_of(input);
-            if inputs.iter().filter(|i| stem_of(i) == stem).count() > 1 {
-                let ext = input.extension().map_or_else(String::new, |e| e.to_string_lossy().into_owned());
-                stem = format!("{stem}-{ext}");
-            }
-            let ext = if s.format == OutFormat::Gltf { "gltf" } else { "glb" };
-            (output.join(format!("{stem}.{ext}")), s.format == OutFormat::Gltf)
-        } else {
-            let gltf = output.extension().is_some_and(|e| e.eq_ignore_ascii_case("gltf"));
-            (output.to_path_buf(), gltf)
-        };
-        let bin = out.with_extension("bin");
-        // Never write over an input.
-        for target in [&out, &bin] {
-            if let (Ok(a), Ok(b)) = (std::fs::canonicalize(target), std::fs::canonicalize(input)) {
-                if a == b {
-                    return Err(fail(
-                        "io",
-                        format!("{}: the output would overwrite the input", target.display()),
-                    ));
+    let targets: Vec<(PathBuf, bool)> = inputs
+        .iter()
+        .map(|input| {
+            if several {
+                // Inputs that share a stem (walker.json, walker.svg) keep their extension apart.
+                let mut stem = stem_of(input);
+                if inputs.iter().filter(|i| stem_of(i) == stem).count() > 1 {
+                    let ext =
+                        input.extension().map_or_else(String::new, |e| e.to_string_lossy().into_owned());
+                    stem = format!("{stem}-{ext}");
                 }
+                let ext = if s.format == OutFormat::Gltf { "gltf" } else { "glb" };
+                (output.join(format!("{stem}.{ext}")), s.format == OutFormat::Gltf)
+            } else {
+                let gltf = output.extension().is_some_and(|e| e.eq_ignore_ascii_case("gltf"));
+                (output.to_path_buf(), gltf)
             }
-            if inputs.iter().any(|i| {
-                std::fs::canonicalize(i).ok() == std::fs::canonicalize(target).ok() && target.exists()
-            }) {
-                return Err(fail("io", format!("{}: the output would overwrite an input", target.display())));
-            }
+        })
+        .collect();
+    // Two inputs to one output would lose the first; an output over any input, the input.
+    for (k, (out, _)) in targets.iter().enumerate() {
+        if let Some(j) = targets[..k].iter().position(|(o, _)| o == out) {
+            return Err(fail(
+                "io",
+                format!(
+                    "{} and {} would both be written to {}: convert them into different folders",
+                    inputs[j].display(),
+                    inputs[k].display(),
+                    out.display()
+                ),
+            ));
         }
+        refuse_over_inputs(out, inputs)?;
+    }
+    for (input, (out, gltf)) in inputs.iter().zip(&targets) {
         if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir)
                 .map_err(|e| fail("io", format!("{}: cannot create the folder: {e}", dir.display())))?;
         }
         let sketch = import::from_file(input, &import::Options::default())?;
-        let done = convert(&sketch, &opts).map_err(|e| fail("rig", format!("{}: {e}", input.display())))?;
-        let write = |p: &std::path::Path, bytes: &[u8]| {
-            doodle_export::write_atomic(p, bytes)
-                .map_err(|e| fail("io", format!("{}: cannot write: {e}", p.display())))
-        };
-        if gltf {
-            let name = bin.file_name().map_or_else(|| "out.bin".into(), |x| x.to_string_lossy().into_owned());
-            let (doc, data) = doodle_export::to_gltf(&done.scene, &name);
-            write(&bin, &data)?;
-            write(&out, &doc)?;
+        let done =
+            convert(&sketch, &opts).map_err(|e| fail(e.code(), format!("{}: {e}", input.display())))?;
+        let cannot = |e: std::io::Error| fail("io", format!("{}: cannot write: {e}", out.display()));
+        if *gltf {
+            let (doc, data) = doodle_export::to_gltf(&done.scene);
+            doodle_export::write_gltf(out, &data, doc).map_err(cannot)?;
         } else {
-            write(&out, &doodle_export::to_glb(&done.scene))?;
+            doodle_export::write_atomic(out, &doodle_export::to_glb(&done.scene)).map_err(cannot)?;
         }
         for w in sketch.warnings() {
             eprintln!("warning: {}: {w}", input.display());
@@ -492,12 +492,11 @@ fn preview_command(
     if !rates_ok || !(64..=16384).contains(&width) {
         return Err(fail("usage", "--every and --fps must be positive, --width between 64 and 16384".into()));
     }
-    if std::fs::canonicalize(output).ok().is_some_and(|o| std::fs::canonicalize(input).ok() == Some(o)) {
-        return Err(fail("io", format!("{}: the output would overwrite the input", output.display())));
-    }
+    let inputs = [input.to_path_buf()];
+    refuse_over_inputs(output, &inputs)?;
     let sketch = import::from_file(input, &import::Options::default())?;
     let opts = ConvertOptions { fps, ..ConvertOptions::default() };
-    let done = convert(&sketch, &opts).map_err(|e| fail("rig", format!("{}: {e}", input.display())))?;
+    let done = convert(&sketch, &opts).map_err(|e| fail(e.code(), format!("{}: {e}", input.display())))?;
     let (pic, _) = sheet(&sketch, &done, &PreviewOptions { width, every_ms: every, labels: true });
     let png = pic.to_png().map_err(|e| fail("preview", format!("{}: {e}", output.display())))?;
     doodle_export::write_atomic(output, &png)
@@ -512,10 +511,22 @@ fn preview_command(
             let pic = frame(&sketch, &done, k as f64 / fps, width.min(1280), view);
             let png = pic.to_png().map_err(|e| fail("preview", e))?;
             let p = dir.join(format!("frame_{:04}.png", k + 1));
+            refuse_over_inputs(&p, &inputs)?;
             doodle_export::write_atomic(&p, &png)
                 .map_err(|e| fail("io", format!("{}: cannot write: {e}", p.display())))?;
         }
         println!("{n} frames -> {}", dir.display());
     }
     Ok(())
+}
+
+/// Refuses an output that is one of the inputs (the same file, through any link).
+fn refuse_over_inputs(output: &std::path::Path, inputs: &[PathBuf]) -> Result<(), Failure> {
+    match inputs.iter().find(|i| doodle_export::same_file(output, i)) {
+        Some(i) => Err(Failure::new(
+            "io",
+            format!("{}: the output would overwrite the input {}", output.display(), i.display()),
+        )),
+        None => Ok(()),
+    }
 }

@@ -235,7 +235,16 @@ fn convert_writes_glb_and_gltf_and_never_over_the_input() {
     let gltf = dir.join("sub/w.gltf");
     let out = doodle(&["convert", walker.to_str().unwrap(), "-o", gltf.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(dir.join("sub/w.bin").exists());
+    let bins: Vec<_> = std::fs::read_dir(dir.join("sub"))
+        .unwrap()
+        .filter_map(Result::ok)
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".bin"))
+        .collect();
+    assert!(
+        bins.len() == 1 && bins[0].starts_with("w.") && bins[0].len() == "w.0123456789abcdef.bin".len(),
+        "{bins:?}"
+    );
     let check = doodle(&["check", gltf.to_str().unwrap(), "--json"]);
     assert!(check.status.success(), "{}", String::from_utf8_lossy(&check.stdout));
     assert_eq!(stdout_json(&check)["ok"], true);

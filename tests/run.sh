@@ -92,6 +92,43 @@ samples=tests/data/samples
 "$doodle" convert examples/walker.svg -o "$out/gltf/walker.gltf" > /dev/null
 files=("$out"/glb/*.glb "$out/gltf/walker.gltf")
 
+# A full disk: the conversion fails with one error line and the old output stays whole,
+# also when the new .bin fits and only its .gltf does not.
+echo "== a full disk loses nothing"
+if [ "$(id -u)" = 0 ] && have mount; then
+  disk=$(mktemp -d)
+  mount -t tmpfs -o size=2m tmpfs "$disk"
+  full_disk() {
+    local leave=$1
+    rm -rf "${disk:?}"/*
+    "$doodle" convert examples/walker.json -o "$disk/w.gltf" > /dev/null
+    "$doodle" convert examples/walker.json -o "$disk/w.glb" > /dev/null
+    local before avail
+    before=$(cd "$disk" && find . -type f -exec sha1sum {} + | sort)
+    avail=$(df --output=avail -B1 "$disk" | tail -1)
+    head -c $((avail - leave)) /dev/zero > "$disk/filler" 2>/dev/null || true
+    for o in w.gltf w.glb; do
+      if "$doodle" convert examples/leaper.json -o "$disk/$o" > /dev/null 2> "$out/full.txt"; then
+        echo "a conversion onto a full disk ($leave bytes free) succeeded" >&2; exit 1
+      fi
+      [ "$(wc -l < "$out/full.txt")" = 1 ] && grep -q '^error: .*cannot write' "$out/full.txt" ||
+        { cat "$out/full.txt"; exit 1; }
+    done
+    rm "$disk/filler"
+    [ "$(cd "$disk" && find . -type f -exec sha1sum {} + | sort)" = "$before" ] ||
+      { echo "a full disk ($leave bytes free) changed the old output:" >&2; ls -la "$disk" >&2; exit 1; }
+    "$doodle" check "$disk/w.gltf" > /dev/null && "$doodle" check "$disk/w.glb" > /dev/null
+  }
+  leaper_bin=$("$doodle" convert examples/leaper.json -o "$out/leaper.gltf" > /dev/null && stat -c %s "$out"/leaper.*.bin)
+  full_disk 0
+  full_disk $((leaper_bin + 8192))
+  umount "$disk"
+  rmdir "$disk"
+  echo "an old .gltf pair and .glb stay whole on a full disk, and when only the .bin fits"
+else
+  echo "tests/run.sh: skipped the full-disk check: it mounts a small tmpfs, which needs root" >&2
+fi
+
 echo "== Khronos glTF-Validator: 0 errors and 0 warnings"
 if [ ! -d "$repo/tests/validator/node_modules/gltf-validator" ]; then
   (cd "$repo/tests/validator" && npm install --no-audit --no-fund --silent)

@@ -6,32 +6,13 @@
 //! whole contract between synthesis and files.
 
 pub mod check;
+pub mod files;
 pub mod preview;
 pub mod reduce;
 pub mod ribbon;
 pub mod scene;
 pub mod write;
 
+pub use files::{same_file, write_atomic, write_gltf};
 pub use scene::{Animation, Joint, Material, MeshNode, OrthoCamera, Primitive, Scene};
 pub use write::{to_glb, to_gltf};
-
-use std::io::Write as _;
-use std::path::Path;
-
-/// Writes `bytes` to `path` atomically: a temporary file beside it, then a rename, so a reader
-/// never sees half a file and a failure never leaves one.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().ok_or_else(|| std::io::Error::other("no file name"))?;
-    let tmp = dir.join(format!(".{}.tmp{}", name.to_string_lossy(), std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
-}

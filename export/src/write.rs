@@ -360,9 +360,15 @@ pub fn to_glb(scene: &Scene) -> Vec<u8> {
     out
 }
 
-/// A `.gltf` document (pretty JSON) and the bytes of its `.bin`, named `bin_name`.
-#[must_use]
-pub fn to_gltf(scene: &Scene, bin_name: &str) -> (Vec<u8>, Vec<u8>) {
-    let (root, bin) = to_document(scene, Some(bin_name));
-    (root.to_vec_pretty().expect("documents serialize"), bin)
+/// The bytes of a `.bin`, and the `.gltf` document (pretty JSON) that names it, for the name
+/// it is given (see [`crate::write_gltf`]).
+pub fn to_gltf(scene: &Scene) -> (impl FnOnce(&str) -> Vec<u8>, Vec<u8>) {
+    let (mut root, bin) = to_document(scene, None);
+    let document = move |bin_name: &str| {
+        if let Some(b) = root.buffers.first_mut() {
+            b.uri = Some(bin_name.to_string());
+        }
+        root.to_vec_pretty().expect("documents serialize")
+    };
+    (document, bin)
 }
