@@ -456,7 +456,7 @@ pub enum InvalidSketch {
     Ground(f64),
     /// The motion doodle's time span is out of range.
     #[error(
-        "the motion doodle ({first}) lasts {ms} ms from its first point to its last; a doodle \
+        "the motion doodle ({first}) lasts {ms:.0} ms from its first point to its last; a doodle \
          takes more than 0 and at most {MAX_DOODLE_MS} ms (10 minutes), pauses included"
     )]
     DoodleDuration {
