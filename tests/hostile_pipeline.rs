@@ -16,10 +16,13 @@ fn walker() -> Value {
 /// Imports and converts; `Ok(segments)` for a file that is finite and that `check` accepts,
 /// `Err(message)` for a clean one-line error. Panics on anything else or when too slow.
 fn run(name: &str, doc: &Value) -> Result<usize, String> {
-    let bytes = serde_json::to_vec(doc).unwrap();
+    run_bytes(name, &serde_json::to_vec(doc).unwrap())
+}
+
+fn run_bytes(name: &str, bytes: &[u8]) -> Result<usize, String> {
     let start = Instant::now();
     let result: Result<usize, String> = (|| {
-        let sketch = doodle_import::from_bytes(&bytes, &doodle_import::Options::default())
+        let sketch = doodle_import::from_bytes(bytes, &doodle_import::Options::default())
             .map_err(|e| e.to_string())?;
         let done = convert(&sketch, &ConvertOptions::default()).map_err(|e| e.to_string())?;
         assert_eq!(done.scene.first_non_finite(), None, "{name}");
@@ -233,4 +236,18 @@ fn too_many_loops_in_one_flight_are_refused() {
     expect_err("12 loops", &looping(12, 30.0), "loops 12 times");
     expect_err("40000 small loops", &looping(40_000, 4.0), "loops 40000 times");
     expect_err("40000 loops", &looping(40_000, 30.0), "leg lengths long");
+}
+
+/// Findings of the whole-pipeline fuzz target, kept in `tests/data/fuzz`: each converts (or
+/// fails cleanly) within the time bound.
+#[test]
+fn fuzz_findings_stay_fixed() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz");
+    let mut n = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        let _ = run_bytes(&p.display().to_string(), &std::fs::read(&p).unwrap());
+        n += 1;
+    }
+    assert!(n >= 1, "no findings in {}", dir.display());
 }
