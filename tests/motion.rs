@@ -78,8 +78,8 @@ fn heel_rest(ch: &Character, foot: usize) -> DVec2 {
         .extent
         .hulls
         .iter()
-        .filter(|(n, _)| *n == foot)
-        .flat_map(|(_, h)| h.iter().map(|p| p.x))
+        .filter(|(n, _, _)| *n == foot)
+        .flat_map(|(_, h, _)| h.iter().map(|p| p.x))
         .fold(ankle.x, f64::min);
     DVec2::new(back, 0.0)
 }
@@ -503,10 +503,16 @@ fn motion_quality_on_every_example() {
         while t <= m.span.1 {
             let pose = m.pose_at(t);
             let low = m.lowest(&pose);
-            // The quick lowest point is the lowest of every joint and every posed vertex.
+            // The quick lowest point is the lowest of every joint and every posed vertex's
+            // ribbon edge (half the pen width below it).
             let joints =
                 ch.skeleton.world(&pose).iter().map(|w| w.translation.y).fold(f64::INFINITY, f64::min);
-            let ink = ch.posed_strokes(&pose).iter().flatten().map(|p| p.y).fold(f64::INFINITY, f64::min);
+            let ink = ch
+                .posed_strokes(&pose)
+                .iter()
+                .zip(&ch.strokes)
+                .flat_map(|(pts, s)| pts.iter().map(move |p| p.y - s.width / 2.0))
+                .fold(f64::INFINITY, f64::min);
             assert!(
                 (low - joints.min(ink)).abs() < 1e-9,
                 "{name} at {t} ms: lowest {low}, every point {}",

@@ -294,8 +294,13 @@ fn reference_pose_is_upright_and_standing() {
             assert_approx_eq!(l(Part::ToesEnd).y, l(Part::Foot).y, 1e-9);
             assert!(l(Part::ToesEnd).x > l(Part::Foot).x, "{name}: the foot points forward");
         }
-        // Standing: the lowest vertex is on the ground.
-        let lowest = ch.strokes.iter().flat_map(|s| s.rest.iter().map(|p| p.y)).fold(f64::INFINITY, f64::min);
+        // Standing: the lowest ink is on the ground (the ribbon's edge, half the pen width below
+        // its vertices).
+        let lowest = ch
+            .strokes
+            .iter()
+            .flat_map(|s| s.rest.iter().map(move |p| p.y - s.width / 2.0))
+            .fold(f64::INFINITY, f64::min);
         assert_approx_eq!(lowest, 0.0, 1e-9);
         // Bone lengths match the sketch's joint distances.
         let torso = rig.joints[Joint::Hip].distance(rig.joints[Joint::Neck]);

@@ -114,13 +114,16 @@ pub struct Character {
     pub extent: Extent,
 }
 
-/// What the extremes of a posed character are made of.
+/// What the extremes of a posed character are made of. The ink is a ribbon: each vertex
+/// stands for a disk of half the pen width, so every extreme reaches that radius past the
+/// vertices' own.
 #[derive(Clone, Debug, Default)]
 pub struct Extent {
-    /// Per node: the convex hull of the rest vertices riding on it alone.
-    pub hulls: Vec<(usize, Vec<DVec2>)>,
-    /// Vertices blended between two nodes.
-    pub blended: Vec<(Influences, DVec2)>,
+    /// Per node and pen width: the convex hull of the rest vertices riding on that node
+    /// alone, and their ribbon's half-width.
+    pub hulls: Vec<(usize, Vec<DVec2>, f64)>,
+    /// Vertices blended between two nodes, with their ribbon's half-width.
+    pub blended: Vec<(Influences, DVec2, f64)>,
 }
 
 impl Extent {
@@ -129,17 +132,17 @@ impl Extent {
     pub fn bounds(&self, skin: &[DAffine2]) -> (DVec2, DVec2) {
         let mut lo = DVec2::splat(f64::INFINITY);
         let mut hi = DVec2::splat(f64::NEG_INFINITY);
-        for (n, h) in &self.hulls {
+        for (n, h, r) in &self.hulls {
             for p in h {
                 let q = skin[*n].transform_point2(*p);
-                lo = lo.min(q);
-                hi = hi.max(q);
+                lo = lo.min(q - *r);
+                hi = hi.max(q + *r);
             }
         }
-        for (w, p) in &self.blended {
+        for (w, p, r) in &self.blended {
             let q: DVec2 = w.iter().map(|&(n, x)| skin[n].transform_point2(*p) * x).sum();
-            lo = lo.min(q);
-            hi = hi.max(q);
+            lo = lo.min(q - *r);
+            hi = hi.max(q + *r);
         }
         (lo, hi)
     }
@@ -148,11 +151,11 @@ impl Extent {
     #[must_use]
     pub fn without(&self, nodes: &[usize]) -> Extent {
         Extent {
-            hulls: self.hulls.iter().filter(|(n, _)| !nodes.contains(n)).cloned().collect(),
+            hulls: self.hulls.iter().filter(|(n, _, _)| !nodes.contains(n)).cloned().collect(),
             blended: self
                 .blended
                 .iter()
-                .filter(|(w, _)| !w.iter().any(|(n, x)| *x > 0.0 && nodes.contains(n)))
+                .filter(|(w, _, _)| !w.iter().any(|(n, x)| *x > 0.0 && nodes.contains(n)))
                 .cloned()
                 .collect(),
         }
@@ -205,21 +208,22 @@ fn hull(mut pts: Vec<DVec2>) -> Vec<DVec2> {
     lower
 }
 
-fn extent_of(nodes: usize, strokes: &[SkinnedStroke]) -> Extent {
-    let mut per: Vec<Vec<DVec2>> = vec![Vec::new(); nodes];
+/// One hull per node and pen width, so that every extreme is exact.
+fn extent_of(strokes: &[SkinnedStroke]) -> Extent {
+    let mut per: std::collections::BTreeMap<(usize, u64), Vec<DVec2>> = std::collections::BTreeMap::new();
     let mut blended = Vec::new();
     for s in strokes {
+        let r = s.width / 2.0;
         for (p, w) in s.rest.iter().zip(&s.weights) {
             let main = if w[0].1 >= w[1].1 { w[0] } else { w[1] };
             if main.1 >= 1.0 - 1e-12 {
-                per[main.0].push(*p);
+                per.entry((main.0, r.to_bits())).or_default().push(*p);
             } else {
-                blended.push((*w, *p));
+                blended.push((*w, *p, r));
             }
         }
     }
-    let hulls =
-        per.into_iter().enumerate().filter(|(_, v)| !v.is_empty()).map(|(i, v)| (i, hull(v))).collect();
+    let hulls = per.into_iter().map(|((i, r), v)| (i, hull(v), f64::from_bits(r))).collect();
     Extent { hulls, blended }
 }
 
@@ -497,8 +501,12 @@ pub fn build(sketch: &Sketch, rig: &SketchRig, opts: &CharacterOptions) -> Chara
         });
     }
 
-    // Stand on the ground: the lowest rest point at y = 0.
-    let lowest = strokes.iter().flat_map(|s| s.rest.iter().map(|p| p.y)).fold(ankle.y, f64::min).min(toe.y);
+    // Stand on the ground: the lowest rest ink at y = 0, the ribbon's edge, not its centre.
+    let lowest = strokes
+        .iter()
+        .flat_map(|s| s.rest.iter().map(|p| p.y - s.width / 2.0))
+        .fold(ankle.y, f64::min)
+        .min(toe.y);
     let lift = DVec2::new(0.0, -lowest);
     for n in &mut skeleton.nodes {
         n.rest += lift;
@@ -572,7 +580,7 @@ pub fn build(sketch: &Sketch, rig: &SketchRig, opts: &CharacterOptions) -> Chara
     }
     let head_top = skeleton.nodes[idx(&skeleton, t(HeadEnd))].rest.y;
     let highest = strokes.iter().flat_map(|s| s.rest.iter().map(|p| p.y)).fold(head_top, f64::max);
-    let extent = extent_of(skeleton.nodes.len(), &strokes);
+    let extent = extent_of(&strokes);
     Character {
         skeleton,
         strokes,

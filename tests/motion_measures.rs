@@ -1,0 +1,151 @@
+//! Issue 13's four measures, by a reader written from the glTF specification
+//! (`tests/measure`), on the exported `.glb` of every example, every sample and generated
+//! sketches (varied characters, random scripts, hurried and slow hands, overshooting
+//! landings; seed 2026 for tuning, seed 90_210 only ever evaluated).
+//!
+//! Asserted today: the sole rests on the ground in the reference pose (0 ± 2 mm) everywhere;
+//! it never sinks more than 5 mm on the examples and samples, nor more than 8 mm on generated
+//! sketches (deep landing crouches still reach 6 mm: issue 13's bound of 5 mm is not met
+//! there yet). Printed, not yet asserted: slide in contact (bound 2 cm) and limb speed (bound
+//! 15 m/s), which the planner does not meet yet.
+
+mod measure;
+
+use glam::DVec2;
+use motion_doodles::gen::doodle::{doodle, random_script, DoodleSpec};
+use motion_doodles::gen::figure::{figure, GenStroke, Placement, Pose, Proportions, Style};
+use motion_doodles::gen::hand::Hand;
+use motion_doodles::gen::write::{to_json, to_sketch, GenSketch};
+use motion_doodles::gen::Rng;
+use motion_doodles::import::Layer;
+use motion_doodles::pipeline::{convert, ConvertOptions};
+use std::path::PathBuf;
+
+const REST_MM: f64 = 2.0;
+const SINK_MM: f64 = 5.0;
+/// Generated sketches, until deep crouches keep the shin's ink above the ground.
+const GENERATED_SINK_MM: f64 = 8.0;
+
+fn glb_of(sketch: &doodle_import::Sketch) -> Vec<u8> {
+    let done = convert(sketch, &ConvertOptions::default()).unwrap();
+    doodle_export::to_glb(&done.scene)
+}
+
+/// Checks the asserted measures and prints all four; returns the worst of each.
+fn report(name: &str, m: &measure::Measures, sink_mm: f64, worst: &mut [f64; 4]) {
+    println!(
+        "{name:30} slide {:6.2} cm ({} at {:.2} s)  speed {:6.2} m/s ({} at {:.2} s)  rest {:5.2} mm  lowest {:6.2} mm at {:.2} s",
+        m.slide.0 * 100.0,
+        m.slide.1,
+        m.slide.2,
+        m.limb_speed.0,
+        m.limb_speed.1,
+        m.limb_speed.2,
+        m.lowest_at_rest * 1000.0,
+        m.lowest.0 * 1000.0,
+        m.lowest.1
+    );
+    assert!((m.lowest_at_rest * 1000.0).abs() <= REST_MM, "{name}: rest {:.2} mm", m.lowest_at_rest * 1000.0);
+    assert!(
+        m.lowest.0 * 1000.0 >= -sink_mm,
+        "{name}: sinks {:.2} mm at {:.2} s",
+        m.lowest.0 * 1000.0,
+        m.lowest.1
+    );
+    worst[0] = worst[0].max(m.slide.0 * 100.0);
+    worst[1] = worst[1].max(m.limb_speed.0);
+    worst[2] = worst[2].max((m.lowest_at_rest * 1000.0).abs());
+    worst[3] = worst[3].min(m.lowest.0 * 1000.0);
+}
+
+#[test]
+fn measures_on_every_example_and_sample() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let mut files: Vec<PathBuf> = Vec::new();
+    for dir in ["examples", "tests/data/samples"] {
+        for e in std::fs::read_dir(root.join(dir)).unwrap() {
+            let p = e.unwrap().path();
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            if (name.ends_with(".json") || name.ends_with(".svg") || name.ends_with(".ndjson"))
+                && !name.contains("expected")
+            {
+                files.push(p);
+            }
+        }
+    }
+    files.sort();
+    assert!(files.len() >= 12, "examples and samples missing: {files:?}");
+    let mut worst = [0.0, 0.0, 0.0, f64::INFINITY];
+    for f in &files {
+        let sketch = doodle_import::from_file(f, &doodle_import::Options::default()).unwrap();
+        let m = measure::measure_glb(&glb_of(&sketch));
+        report(&f.file_name().unwrap().to_string_lossy(), &m, SINK_MM, &mut worst);
+    }
+    println!(
+        "worst: slide {:.2} cm, speed {:.2} m/s, rest {:.2} mm, lowest {:.2} mm",
+        worst[0], worst[1], worst[2], worst[3]
+    );
+}
+
+fn generated(seed: u64, n: usize) {
+    let mut rng = Rng::new(seed);
+    let hand = Hand::default();
+    let mut worst = [0.0, 0.0, 0.0, f64::INFINITY];
+    let mut refused = 0;
+    for k in 0..n {
+        let props = Proportions::random(&mut rng);
+        let leg = props.leg();
+        let ground = 560.0;
+        let at =
+            Placement { hip: DVec2::new(700.0, ground - leg - 80.0), rotation: 0.0, mirror: rng.chance(0.3) };
+        let style = Style { outline_chance: 0.4, bumps: rng.chance(0.3), shuffle: true, annotations: true };
+        let fig = figure(&props, &Pose::random(&mut rng), &at, &style, &hand, &mut rng);
+        let mut strokes = fig.strokes;
+        let t = strokes.last().and_then(|s| s.samples.last()).map_or(0.0, |p| p.1) + 500.0;
+        let script = random_script(3 + rng.below(6), &mut rng);
+        let spec = DoodleSpec {
+            start_x: 120.0,
+            ground_y: ground,
+            leg,
+            // Hurried to slow hands.
+            slowness: [0.35, 0.7, 1.0, 1.5, 2.5][rng.below(5)],
+            overshoot: rng.chance(0.3),
+        };
+        let d = doodle(&script, &spec, &hand, &mut rng);
+        let samples = d.samples.into_iter().map(|(p, dt)| (p, dt + t)).collect();
+        strokes.push(GenStroke { samples, layer: Layer::Motion, link: None, color: "#cc0000", width: 1.5 });
+        let gen = GenSketch {
+            canvas: DVec2::new(1400.0, 700.0),
+            ground_y: rng.chance(0.5).then_some(ground),
+            strokes,
+        };
+        // MEASURE_DUMP=DIR writes each case's sketch, to look at a bad one with `doodle`.
+        if let Ok(dir) = std::env::var("MEASURE_DUMP") {
+            std::fs::write(PathBuf::from(dir).join(format!("seed{seed}-case{k:02}.json")), to_json(&gen))
+                .unwrap();
+        }
+        let sketch = to_sketch(&gen);
+        let Ok(done) = convert(&sketch, &ConvertOptions::default()) else {
+            refused += 1;
+            continue;
+        };
+        let m = measure::measure_glb(&doodle_export::to_glb(&done.scene));
+        report(&format!("seed {seed} case {k}"), &m, GENERATED_SINK_MM, &mut worst);
+    }
+    assert!(refused * 10 <= n, "seed {seed}: {refused} of {n} generated sketches did not convert");
+    println!(
+        "seed {seed}, {n} cases ({refused} refused), worst: slide {:.2} cm, speed {:.2} m/s, rest {:.2} mm, lowest {:.2} mm",
+        worst[0], worst[1], worst[2], worst[3]
+    );
+}
+
+#[test]
+fn measures_on_generated_sketches() {
+    generated(2026, 40);
+}
+
+/// The evaluation-only seed: never tuned on.
+#[test]
+fn measures_on_held_out_generated_sketches() {
+    generated(90_210, 40);
+}
