@@ -176,13 +176,18 @@ pub struct Motion<'c> {
     body: LowPoints,
 }
 
-/// Ink and joints to find the lowest of in a pose, quickly: a node's hull is looked at only
-/// when the node is close enough to the ground for its ink to reach below what is already
-/// found (no point is further from its node than the node's reach).
+/// The fastest an upper-body joint's swing moves the farthest joint it carries, in character
+/// heights a second (about 5 m/s at 1.75 m): a hand swung by shoulder, elbow and trunk at once
+/// stays well under 15 m/s relative to the hips.
+pub const SWING_SPEED: f64 = 3.0;
+
 /// A point blended between two nodes: per node, its weight, the point relative to the node's
 /// rest position and its distance from it.
 type BlendedPoint = [(usize, f64, DVec2, f64); 2];
 
+/// Ink and joints to find the lowest of in a pose, quickly: a node's hull is looked at only
+/// when the node is close enough to the ground for its ink to reach below what is already
+/// found (no point is further from its node than the node's reach).
 #[derive(Clone, Debug)]
 struct LowPoints {
     joints: Vec<usize>,
@@ -867,7 +872,8 @@ impl<'c> Motion<'c> {
                 }
             }
         }
-        let (times, poses): (Vec<f64>, Vec<Pose>) = keys.into_iter().unzip();
+        let (times, mut poses): (Vec<f64>, Vec<Pose>) = keys.into_iter().unzip();
+        self.limit_swings(&times, &mut poses);
         let segments = self
             .segments
             .iter()
@@ -881,6 +887,79 @@ impl<'c> Motion<'c> {
             })
             .collect();
         Clip { times, poses, segments, stage_times }
+    }
+
+    /// Arm and trunk swings with their own timing and a speed a person has: each keyed
+    /// upper-body joint follows its keyed angle but turns no faster than moves the farthest
+    /// joint it carries at [`SWING_SPEED`] character heights a second, so a swing the keys
+    /// ask for in 70 ms takes longer and overlaps what follows. The legs (placed by the feet)
+    /// and the hips (the flips' spin) keep the drawn timing.
+    fn limit_swings(&self, times: &[f64], poses: &mut [Pose]) {
+        let sk = &self.ch.skeleton;
+        let i = self.idx;
+        let swinging = [
+            i.spine,
+            i.chest,
+            i.neck,
+            i.head,
+            i.upper_arm[0],
+            i.upper_arm[1],
+            i.lower_arm[0],
+            i.lower_arm[1],
+        ];
+        // Each joint's fastest turn: the farthest joint it carries moves at SWING_SPEED.
+        let rates: Vec<(usize, f64)> = swinging
+            .iter()
+            .filter_map(|&n| {
+                let carried = |d: usize| {
+                    let mut a = sk.nodes[d].parent;
+                    while let Some(p) = a {
+                        if p == n {
+                            return true;
+                        }
+                        a = sk.nodes[p].parent;
+                    }
+                    false
+                };
+                let reach = (n + 1..sk.nodes.len())
+                    .filter(|&d| carried(d))
+                    .map(|d| sk.nodes[d].rest.distance(sk.nodes[n].rest))
+                    .fold(0.0, f64::max);
+                (reach > 0.0).then(|| (n, SWING_SPEED * self.ch.height / reach))
+            })
+            .collect();
+        for k in 1..poses.len() {
+            let dt = times[k] - times[k - 1];
+            let keyed = poses[k].clone();
+            let mut limited = keyed.clone();
+            for &(n, rate) in &rates {
+                let prev = poses[k - 1].angles[n];
+                limited.angles[n] = prev + (keyed.angles[n] - prev).clamp(-rate * dt, rate * dt);
+            }
+            // A lagging arm must not reach under the ground the keyed pose keeps clear: where
+            // it would, the swing keeps as much of its lag as stays above.
+            let floor = self.lowest(&keyed).min(0.0) - 1e-6;
+            if self.lowest(&limited) < floor {
+                let mix = |s: f64| {
+                    let mut p = keyed.clone();
+                    for &(n, _) in &rates {
+                        p.angles[n] += (limited.angles[n] - keyed.angles[n]) * s;
+                    }
+                    p
+                };
+                let (mut lo, mut hi) = (0.0, 1.0);
+                for _ in 0..8 {
+                    let mid = (lo + hi) / 2.0;
+                    if self.lowest(&mix(mid)) < floor {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                limited = mix(lo);
+            }
+            poses[k] = limited;
+        }
     }
 
     /// Which feet are planted (not swinging) at `t` ms: near, far.
