@@ -233,6 +233,13 @@ fn animation(ch: &Character, clip: &Clip, frame: &Frame, joints: &[Joint], tol: 
         .collect();
     let keep: Vec<bool> =
         clip.times.iter().map(|t| clip.stage_times.iter().any(|s| (s - t).abs() < 1e-6)).collect();
+    // glTF key times are f32: two keys a few microseconds apart late in a long clip become one
+    // time, and key times must increase strictly. Of such keys the first stays.
+    let distinct: Vec<usize> = (0..times.len()).filter(|&k| k == 0 || times[k] > times[k - 1]).collect();
+    let (times, keep): (Vec<f32>, Vec<bool>) = distinct.iter().map(|&k| (times[k], keep[k])).unzip();
+    let rotations: Vec<Vec<Quat>> =
+        rotations.iter().map(|ch| distinct.iter().map(|&k| ch[k]).collect()).collect();
+    let translations: Vec<Vec3> = distinct.iter().map(|&k| translations[k]).collect();
     let kept = reduce(&times, &rotations, std::slice::from_ref(&translations), &keep, tol);
     let pick = |v: &[Quat]| kept.iter().map(|&k| v[k].normalize()).collect::<Vec<_>>();
     let segments: Vec<serde_json::Value> = clip
