@@ -2,7 +2,7 @@
 //! a bell-shaped pen speed at 120 Hz), decorations, a world layer and a motion doodle.
 //! `cargo run --example generate` writes them to `examples/`; a test checks they are current.
 
-use crate::gen::doodle::{doodle, Action, DoodleSpec, StepStyle, Travel};
+use crate::gen::doodle::{doodle, random_script, Action, DoodleSpec, StepStyle, Travel};
 use crate::gen::figure::{figure, GenStroke, Placement, Pose, Proportions, Style};
 use crate::gen::hand::Hand;
 use crate::gen::write::{to_json, to_quickdraw, to_svg, GenSketch, SvgTiming};
@@ -172,4 +172,28 @@ pub fn files() -> Vec<(&'static str, String)> {
     let sketch = build(&stick);
     files.push(("stick.quickdraw.ndjson", to_quickdraw(&sketch, "stick figure")));
     files
+}
+
+/// A random sketch: a random character in a random pose (sometimes mirrored, outlined or
+/// bumpy), its annotations, and a random script of 3 to `3 + extra_actions - 1` actions drawn
+/// `slowness` times as slowly as the generator's pace, with overshooting landings three times
+/// in ten and an explicit ground half the time. The batch example and the motion measures
+/// use it.
+pub fn random_sketch(rng: &mut Rng, extra_actions: usize, slowness: f64) -> GenSketch {
+    let hand = Hand::default();
+    let props = Proportions::random(rng);
+    let leg = props.leg();
+    let ground = 560.0;
+    let at =
+        Placement { hip: DVec2::new(700.0, ground - leg - 80.0), rotation: 0.0, mirror: rng.chance(0.3) };
+    let style = Style { outline_chance: 0.4, bumps: rng.chance(0.3), shuffle: true, annotations: true };
+    let fig = figure(&props, &Pose::random(rng), &at, &style, &hand, rng);
+    let mut strokes = fig.strokes;
+    let t = strokes.last().and_then(|s| s.samples.last()).map_or(0.0, |p| p.1) + 500.0;
+    let script = random_script(3 + rng.below(extra_actions), rng);
+    let spec = DoodleSpec { start_x: 120.0, ground_y: ground, leg, slowness, overshoot: rng.chance(0.3) };
+    let d = doodle(&script, &spec, &hand, rng);
+    let samples = d.samples.into_iter().map(|(p, dt)| (p, dt + t)).collect();
+    strokes.push(GenStroke { samples, layer: Layer::Motion, link: None, color: "#cc0000", width: 1.5 });
+    GenSketch { canvas: DVec2::new(1400.0, 700.0), ground_y: rng.chance(0.5).then_some(ground), strokes }
 }

@@ -7,6 +7,9 @@
 //!   clip); *slide*: the horizontal path it travels inside one contact.
 //! - *Limb speed*: how fast each joint's position relative to `hips` moves between frames.
 //! - *Ground*: the lowest vertex of the skinned mesh `body`, at frame 0 and over the clip.
+//!
+//! `MEASURE_TRACE=JOINT` prints that joint's world position at every frame, to look at one
+//! contact closely.
 
 #![allow(dead_code)]
 
@@ -283,6 +286,10 @@ pub fn measure_glb(glb: &[u8]) -> Measures {
         let world = world_at(t);
         for (k, &n) in toe_nodes.iter().enumerate() {
             toe_paths[k].push(world[n].w_axis.truncate());
+        }
+        if let Ok(j) = std::env::var("MEASURE_TRACE") {
+            let p = world[named(&j).unwrap()].w_axis.truncate();
+            println!("trace {t:.3} {:.4} {:.4} {:.4}", p.x, p.y, p.z);
         }
         let hip = world[hips].w_axis.truncate();
         let rel: Vec<Vec3> = joint_names.iter().map(|(j, _)| world[*j].w_axis.truncate() - hip).collect();
