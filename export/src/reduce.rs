@@ -52,17 +52,41 @@ pub fn reduce(
             }) && translations.iter().all(|ch| ch[a].lerp(ch[b], u).distance(ch[k]) <= tol.distance)
         })
     };
+    // From each kept key, the furthest end that fits: found by doubling the span, then
+    // halving between the last span that fitted and the first that did not, so a kept key
+    // costs a few checks of its span rather than one per sample. A span never passes a
+    // sample that must stay, nor MAX_SPAN samples.
     let mut out = vec![0];
     let mut a = 0;
-    let mut b = 2;
-    while b < n {
-        if keep[b - 1] || b - a > MAX_SPAN || !fits(a, b) {
-            a = b - 1;
-            out.push(a);
+    while a < n - 1 {
+        let next_keep = (a + 1..n - 1).find(|&k| keep[k]).unwrap_or(n - 1);
+        let limit = next_keep.min(a + MAX_SPAN).min(n - 1);
+        let mut good = a + 1;
+        let mut bad = None;
+        let mut step = 1;
+        while good < limit {
+            let probe = (a + 1 + step).min(limit);
+            if fits(a, probe) {
+                good = probe;
+                step *= 2;
+            } else {
+                bad = Some(probe);
+                break;
+            }
         }
-        b += 1;
+        if let Some(mut bad) = bad {
+            while bad - good > 1 {
+                let mid = (good + bad) / 2;
+                if fits(a, mid) {
+                    good = mid;
+                } else {
+                    bad = mid;
+                }
+            }
+        }
+        out.push(good);
+        a = good;
     }
-    out.push(n - 1);
     out
 }
 
