@@ -3,12 +3,12 @@
 //! sketches (varied characters, random scripts, hurried and slow hands, overshooting
 //! landings; seed 2026 for tuning, seed 90_210 only ever evaluated).
 //!
-//! Asserted today: the sole rests on the ground in the reference pose (0 ± 2 mm) everywhere;
-//! the body never sinks more than 5 mm on the examples and samples. On generated sketches the
+//! Asserted today: no toe slides more than 2 cm inside one ground contact, anywhere in the
+//! clip; the sole rests on the ground in the reference pose (0 ± 2 mm) everywhere; the body
+//! never sinks more than 5 mm on the examples and samples. On generated sketches the sink
 //! bound is today's worst plus a margin, a guard against regressions and not issue 13's 5 mm:
 //! a leg drawn as a wide outline, crouching into a leap 160 ms after a stomp, sinks 17 mm.
-//! Printed, not yet asserted: slide in contact (bound 2 cm) and limb speed (bound 15 m/s),
-//! which the planner does not meet yet.
+//! Printed, not yet asserted: limb speed (bound 15 m/s), which flips and fast knees exceed.
 
 mod measure;
 
@@ -18,6 +18,7 @@ use motion_doodles::gen::Rng;
 use motion_doodles::pipeline::{convert, ConvertOptions};
 use std::path::PathBuf;
 
+const SLIDE_CM: f64 = 2.0;
 const REST_MM: f64 = 2.0;
 const SINK_MM: f64 = 5.0;
 /// Generated sketches, until fast crouches keep wide leg ink above the ground (see above).
@@ -41,6 +42,13 @@ fn report(name: &str, m: &measure::Measures, sink_mm: f64, worst: &mut [f64; 4])
         m.lowest_at_rest * 1000.0,
         m.lowest.0 * 1000.0,
         m.lowest.1
+    );
+    assert!(
+        m.slide.0 * 100.0 <= SLIDE_CM,
+        "{name}: {} slides {:.2} cm from {:.2} s",
+        m.slide.1,
+        m.slide.0 * 100.0,
+        m.slide.2
     );
     assert!((m.lowest_at_rest * 1000.0).abs() <= REST_MM, "{name}: rest {:.2} mm", m.lowest_at_rest * 1000.0);
     assert!(

@@ -11,6 +11,9 @@ use crate::rig::{Character, Extent, NodeId, Part, Pose, Side};
 use glam::DVec2;
 use std::f64::consts::TAU;
 
+/// The share of a swing at each end in which the foot only rises or sets down.
+const LIFT_FIRST: f64 = 0.12;
+
 /// One foot's path over a phase: from `(t, x)` to `(t, x)`, lifted up to `lift` in between.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FootPath {
@@ -24,7 +27,9 @@ impl FootPath {
         Self { from: (f64::NEG_INFINITY, x), to: (f64::NEG_INFINITY, x), lift: 0.0 }
     }
 
-    /// Ankle x and lift at `t`.
+    /// Ankle x and lift at `t`. A foot lifts before it travels and sets down after: it moves
+    /// across only between the first and last [`LIFT_FIRST`] of the swing, when it is already
+    /// off the ground, so it never slides along the floor.
     fn at(&self, t: f64) -> (f64, f64) {
         let (t0, x0) = self.from;
         let (t1, x1) = self.to;
@@ -35,7 +40,8 @@ impl FootPath {
             return (x1, 0.0);
         }
         let u = (t - t0) / (t1 - t0);
-        (x0 + (x1 - x0) * smooth(u), self.lift * (std::f64::consts::PI * u).sin().powi(2))
+        let across = ((u - LIFT_FIRST) / (1.0 - 2.0 * LIFT_FIRST)).clamp(0.0, 1.0);
+        (x0 + (x1 - x0) * smooth(across), self.lift * (std::f64::consts::PI * u).sin().powi(2))
     }
 }
 
@@ -361,6 +367,12 @@ impl<'c> Motion<'c> {
                 Kind::Step => {
                     let backward = s.direction == Direction::Backward;
                     planner.step(t0, t1, to_x(s.landing), ground_h(s.peak), s.style, backward);
+                }
+                // A stomp in place is one foot's: the trailing foot lifts and stamps down beside
+                // the other, from where the feet are (never both feet hopping, or dragged).
+                Kind::StompInPlace => {
+                    let beside = planner.feet[1 - planner.trailing];
+                    planner.step(t0, t1, beside, ground_h(s.peak), Style::Stomp, false);
                 }
                 _ => {
                     let tp = s.peak_ms.unwrap_or((t0 + t1) / 2.0).clamp(t0, t1);
