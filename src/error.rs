@@ -11,6 +11,10 @@ pub const MAX_PEN_PATH_LEGS: f64 = 20_000.0;
 /// The most turns one flight may loop: the paper's doodles draw one to four.
 pub const MAX_TURNS_PER_FLIGHT: u32 = 10;
 
+/// The highest a segment may rise above the ground, in leg lengths: a jump drawn fifty times
+/// the leg's height is a misplaced ground line, and its flight would take minutes of keys.
+pub const MAX_RISE_LEGS: f64 = 50.0;
+
 /// Why a conversion failed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum Error {
@@ -43,6 +47,24 @@ pub enum Error {
         /// The loops drawn.
         turns: u32,
     },
+    /// A segment rises implausibly high above the ground.
+    #[error(
+        "motion segment {segment} ({what}, {start_ms:.0}–{end_ms:.0} ms) rises {legs:.0} leg lengths \
+         above the ground, over the limit of {MAX_RISE_LEGS}: draw the ground line (or the doodle's \
+         lowest points) where the character stands"
+    )]
+    TooHigh {
+        /// Segment index, from 0.
+        segment: usize,
+        /// What it was read as.
+        what: String,
+        /// Its start, input ms.
+        start_ms: f64,
+        /// Its end, input ms.
+        end_ms: f64,
+        /// Its peak above the ground, leg lengths.
+        legs: f64,
+    },
     /// The doodle's segments take no time to speak of.
     #[error(
         "the motion doodle's segments last {ms:.3} ms in all, too short to animate: draw the \
@@ -69,7 +91,10 @@ impl Error {
     pub fn code(&self) -> &'static str {
         match self {
             Error::Rig(_) => "rig",
-            Error::PenPathTooLong { .. } | Error::TooManyTurns { .. } | Error::TooShort { .. } => "limit",
+            Error::PenPathTooLong { .. }
+            | Error::TooManyTurns { .. }
+            | Error::TooHigh { .. }
+            | Error::TooShort { .. } => "limit",
             Error::NonFinite { .. } => "non_finite",
         }
     }

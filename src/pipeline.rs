@@ -1,7 +1,7 @@
 //! The whole conversion, sketch to scene, as one call: rig, character, doodle, motion, scene.
 
 use crate::doodle::{self, Doodle, Thresholds};
-use crate::error::{Error, MAX_PEN_PATH_LEGS, MAX_TURNS_PER_FLIGHT};
+use crate::error::{Error, MAX_PEN_PATH_LEGS, MAX_RISE_LEGS, MAX_TURNS_PER_FLIGHT};
 use crate::motion::{Clip, Motion, MotionOptions};
 use crate::rig::{self, Character, CharacterOptions, RigOptions, SketchRig};
 use crate::scene::{self, SceneOptions};
@@ -45,8 +45,8 @@ pub struct Converted {
 }
 
 /// Converts a sketch. Its work is bounded by the sketch's limits (`doodle_import`'s) and by
-/// [`MAX_PEN_PATH_LEGS`] and [`MAX_TURNS_PER_FLIGHT`]; a scene with a value that is not finite
-/// is an error, never a result.
+/// [`MAX_PEN_PATH_LEGS`], [`MAX_TURNS_PER_FLIGHT`] and [`MAX_RISE_LEGS`]; a scene with a value
+/// that is not finite is an error, never a result.
 pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, Error> {
     let rig = rig::infer(sketch, &opts.rig)?;
     let character = rig::build(sketch, &rig, &opts.character);
@@ -71,6 +71,16 @@ pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, Erro
                 start_ms: s.start_ms,
                 end_ms: s.end_ms,
                 turns: s.rotations,
+            });
+        }
+        let rise = |s: &doodle::Segment| s.peak.map_or(0.0, |p| (ground_y - p.y) / character.leg_length);
+        if let Some((segment, s)) = d.segments.iter().enumerate().find(|(_, s)| rise(s) > MAX_RISE_LEGS) {
+            return Err(Error::TooHigh {
+                segment,
+                what: s.kind.as_str().replace('_', " "),
+                start_ms: s.start_ms,
+                end_ms: s.end_ms,
+                legs: rise(s),
             });
         }
         if d.segments.is_empty() {
