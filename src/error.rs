@@ -11,6 +11,10 @@ pub const MAX_PEN_PATH_LEGS: f64 = 20_000.0;
 /// The most turns one flight may loop: the paper's doodles draw one to four.
 pub const MAX_TURNS_PER_FLIGHT: u32 = 10;
 
+/// The longest a segment may stay in the air, ms: a jump drawn over half a minute is a pen
+/// resting mid-arc, and each second of flight costs keys.
+pub const MAX_FLIGHT_MS: f64 = 30_000.0;
+
 /// The highest a segment may rise above the ground, in leg lengths: a jump drawn fifty times
 /// the leg's height is a misplaced ground line, and its flight would take minutes of keys.
 pub const MAX_RISE_LEGS: f64 = 50.0;
@@ -65,6 +69,23 @@ pub enum Error {
         /// Its peak above the ground, leg lengths.
         legs: f64,
     },
+    /// A segment stays in the air too long.
+    #[error(
+        "motion segment {segment} ({what}, {start_ms:.0}–{end_ms:.0} ms) stays in the air {:.1} s, \
+         over the limit of {} s: draw the arc without resting the pen in the air",
+        (end_ms - start_ms) / 1000.0,
+        MAX_FLIGHT_MS / 1000.0
+    )]
+    TooLongInTheAir {
+        /// Segment index, from 0.
+        segment: usize,
+        /// What it was read as.
+        what: String,
+        /// Its start, input ms.
+        start_ms: f64,
+        /// Its end, input ms.
+        end_ms: f64,
+    },
     /// The doodle's segments take no time to speak of.
     #[error(
         "the motion doodle's segments last {ms:.3} ms in all, too short to animate: draw the \
@@ -94,6 +115,7 @@ impl Error {
             Error::PenPathTooLong { .. }
             | Error::TooManyTurns { .. }
             | Error::TooHigh { .. }
+            | Error::TooLongInTheAir { .. }
             | Error::TooShort { .. } => "limit",
             Error::NonFinite { .. } => "non_finite",
         }

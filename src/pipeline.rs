@@ -1,7 +1,7 @@
 //! The whole conversion, sketch to scene, as one call: rig, character, doodle, motion, scene.
 
 use crate::doodle::{self, Doodle, Thresholds};
-use crate::error::{Error, MAX_PEN_PATH_LEGS, MAX_RISE_LEGS, MAX_TURNS_PER_FLIGHT};
+use crate::error::{Error, MAX_FLIGHT_MS, MAX_PEN_PATH_LEGS, MAX_RISE_LEGS, MAX_TURNS_PER_FLIGHT};
 use crate::motion::{Clip, Motion, MotionOptions};
 use crate::rig::{self, Character, CharacterOptions, RigOptions, SketchRig};
 use crate::scene::{self, SceneOptions};
@@ -45,8 +45,8 @@ pub struct Converted {
 }
 
 /// Converts a sketch. Its work is bounded by the sketch's limits (`doodle_import`'s) and by
-/// [`MAX_PEN_PATH_LEGS`], [`MAX_TURNS_PER_FLIGHT`] and [`MAX_RISE_LEGS`]; a scene with a value
-/// that is not finite is an error, never a result.
+/// [`MAX_PEN_PATH_LEGS`], [`MAX_TURNS_PER_FLIGHT`], [`MAX_RISE_LEGS`] and [`MAX_FLIGHT_MS`]; a
+/// scene with a value that is not finite is an error, never a result.
 pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, Error> {
     let rig = rig::infer(sketch, &opts.rig)?;
     let character = rig::build(sketch, &rig, &opts.character);
@@ -81,6 +81,15 @@ pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, Erro
                 start_ms: s.start_ms,
                 end_ms: s.end_ms,
                 legs: rise(s),
+            });
+        }
+        let long = |s: &doodle::Segment| s.kind.is_airborne() && s.end_ms - s.start_ms > MAX_FLIGHT_MS;
+        if let Some((segment, s)) = d.segments.iter().enumerate().find(|(_, s)| long(s)) {
+            return Err(Error::TooLongInTheAir {
+                segment,
+                what: s.kind.as_str().replace('_', " "),
+                start_ms: s.start_ms,
+                end_ms: s.end_ms,
             });
         }
         if d.segments.is_empty() {
