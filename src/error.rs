@@ -34,12 +34,9 @@ pub enum Error {
         /// Its length in leg lengths.
         legs: f64,
     },
-    /// One flight loops too often.
-    #[error(
-        "motion segment {segment} ({what}, {start_ms:.0}–{end_ms:.0} ms) loops {turns} times in one \
-         flight, over the limit of {MAX_TURNS_PER_FLIGHT}: draw fewer loops"
-    )]
-    TooManyTurns {
+    /// One segment of the doodle asks for more than a person's motion can be.
+    #[error("motion segment {segment} ({what}, {start_ms:.0}–{end_ms:.0} ms) {past}")]
+    Segment {
         /// Segment index, from 0.
         segment: usize,
         /// What it was read as.
@@ -48,43 +45,8 @@ pub enum Error {
         start_ms: f64,
         /// Its end, input ms.
         end_ms: f64,
-        /// The loops drawn.
-        turns: u32,
-    },
-    /// A segment rises implausibly high above the ground.
-    #[error(
-        "motion segment {segment} ({what}, {start_ms:.0}–{end_ms:.0} ms) rises {legs:.0} leg lengths \
-         above the ground, over the limit of {MAX_RISE_LEGS}: draw the ground line (or the doodle's \
-         lowest points) where the character stands"
-    )]
-    TooHigh {
-        /// Segment index, from 0.
-        segment: usize,
-        /// What it was read as.
-        what: String,
-        /// Its start, input ms.
-        start_ms: f64,
-        /// Its end, input ms.
-        end_ms: f64,
-        /// Its peak above the ground, leg lengths.
-        legs: f64,
-    },
-    /// A segment stays in the air too long.
-    #[error(
-        "motion segment {segment} ({what}, {start_ms:.0}–{end_ms:.0} ms) stays in the air {:.1} s, \
-         over the limit of {} s: draw the arc without resting the pen in the air",
-        (end_ms - start_ms) / 1000.0,
-        MAX_FLIGHT_MS / 1000.0
-    )]
-    TooLongInTheAir {
-        /// Segment index, from 0.
-        segment: usize,
-        /// What it was read as.
-        what: String,
-        /// Its start, input ms.
-        start_ms: f64,
-        /// Its end, input ms.
-        end_ms: f64,
+        /// The limit it passes.
+        past: SegmentLimit,
     },
     /// The doodle's segments take no time to speak of.
     #[error(
@@ -112,12 +74,48 @@ impl Error {
     pub fn code(&self) -> &'static str {
         match self {
             Error::Rig(_) => "rig",
-            Error::PenPathTooLong { .. }
-            | Error::TooManyTurns { .. }
-            | Error::TooHigh { .. }
-            | Error::TooLongInTheAir { .. }
-            | Error::TooShort { .. } => "limit",
+            Error::PenPathTooLong { .. } | Error::Segment { .. } | Error::TooShort { .. } => "limit",
             Error::NonFinite { .. } => "non_finite",
+        }
+    }
+}
+
+/// The limit one segment passes, with what it asks for.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SegmentLimit {
+    /// Loops in one flight.
+    #[error("loops {0} times in one flight, over the limit of {MAX_TURNS_PER_FLIGHT}: draw fewer loops")]
+    Turns(u32),
+    /// Its peak, leg lengths above the ground.
+    #[error(
+        "rises {0:.0} leg lengths above the ground, over the limit of {MAX_RISE_LEGS}: draw the \
+         ground line (or the doodle's lowest points) where the character stands"
+    )]
+    Rise(f64),
+    /// Seconds in the air.
+    #[error(
+        "stays in the air {0:.1} s, over the limit of {limit} s: draw the arc without resting the \
+         pen in the air",
+        limit = MAX_FLIGHT_MS / 1000.0
+    )]
+    InTheAir(f64),
+}
+
+impl SegmentLimit {
+    /// The first limit segment `s` passes, for a character with legs `leg` px long over the
+    /// ground at canvas `ground_y`.
+    #[must_use]
+    pub fn of(s: &crate::doodle::Segment, leg: f64, ground_y: f64) -> Option<Self> {
+        let rise = s.peak.map_or(0.0, |p| (ground_y - p.y) / leg);
+        let air_ms = s.end_ms - s.start_ms;
+        if s.rotations > MAX_TURNS_PER_FLIGHT {
+            Some(Self::Turns(s.rotations))
+        } else if rise > MAX_RISE_LEGS {
+            Some(Self::Rise(rise))
+        } else if s.kind.is_airborne() && air_ms > MAX_FLIGHT_MS {
+            Some(Self::InTheAir(air_ms / 1000.0))
+        } else {
+            None
         }
     }
 }

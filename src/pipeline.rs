@@ -1,7 +1,7 @@
 //! The whole conversion, sketch to scene, as one call: rig, character, doodle, motion, scene.
 
 use crate::doodle::{self, Doodle, Thresholds};
-use crate::error::{Error, MAX_FLIGHT_MS, MAX_PEN_PATH_LEGS, MAX_RISE_LEGS, MAX_TURNS_PER_FLIGHT};
+use crate::error::{Error, SegmentLimit, MAX_PEN_PATH_LEGS};
 use crate::motion::{Clip, Motion, MotionOptions};
 use crate::rig::{self, Character, CharacterOptions, RigOptions, SketchRig};
 use crate::scene::{self, SceneOptions};
@@ -44,9 +44,9 @@ pub struct Converted {
     pub ground_y: f64,
 }
 
-/// Converts a sketch. Its work is bounded by the sketch's limits (`doodle_import`'s) and by
-/// [`MAX_PEN_PATH_LEGS`], [`MAX_TURNS_PER_FLIGHT`], [`MAX_RISE_LEGS`] and [`MAX_FLIGHT_MS`]; a
-/// scene with a value that is not finite is an error, never a result.
+/// Converts a sketch. Its work is bounded by the sketch's limits (`doodle_import`'s), by
+/// [`MAX_PEN_PATH_LEGS`] and by each segment's [`SegmentLimit`]; a scene with a value that is
+/// not finite is an error, never a result.
 pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, Error> {
     let rig = rig::infer(sketch, &opts.rig)?;
     let character = rig::build(sketch, &rig, &opts.character);
@@ -62,34 +62,17 @@ pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, Erro
     let fps = if opts.fps > 0.0 { opts.fps } else { 30.0 };
     let (doodle, clip) = if sketch.layer(Layer::Motion).next().is_some() && !path.is_empty() {
         let d = doodle::read(&path, opts.thresholds.params(character.leg_length, ground_y));
-        if let Some((segment, s)) =
-            d.segments.iter().enumerate().find(|(_, s)| s.rotations > MAX_TURNS_PER_FLIGHT)
-        {
-            return Err(Error::TooManyTurns {
-                segment,
-                what: s.kind.as_str().replace('_', " "),
-                start_ms: s.start_ms,
-                end_ms: s.end_ms,
-                turns: s.rotations,
+        let passed =
+            d.segments.iter().enumerate().find_map(|(k, s)| {
+                SegmentLimit::of(s, character.leg_length, ground_y).map(|past| (k, s, past))
             });
-        }
-        let rise = |s: &doodle::Segment| s.peak.map_or(0.0, |p| (ground_y - p.y) / character.leg_length);
-        if let Some((segment, s)) = d.segments.iter().enumerate().find(|(_, s)| rise(s) > MAX_RISE_LEGS) {
-            return Err(Error::TooHigh {
+        if let Some((segment, s, past)) = passed {
+            return Err(Error::Segment {
                 segment,
                 what: s.kind.as_str().replace('_', " "),
                 start_ms: s.start_ms,
                 end_ms: s.end_ms,
-                legs: rise(s),
-            });
-        }
-        let long = |s: &doodle::Segment| s.kind.is_airborne() && s.end_ms - s.start_ms > MAX_FLIGHT_MS;
-        if let Some((segment, s)) = d.segments.iter().enumerate().find(|(_, s)| long(s)) {
-            return Err(Error::TooLongInTheAir {
-                segment,
-                what: s.kind.as_str().replace('_', " "),
-                start_ms: s.start_ms,
-                end_ms: s.end_ms,
+                past,
             });
         }
         if d.segments.is_empty() {
