@@ -944,9 +944,14 @@ impl<'c> Motion<'c> {
             let dt = times[k] - times[k - 1];
             let keyed = poses[k].clone();
             let mut limited = keyed.clone();
+            let mut lagging = false;
             for &(n, rate) in &rates {
                 let prev = poses[k - 1].angles[n];
                 limited.angles[n] = prev + (keyed.angles[n] - prev).clamp(-rate * dt, rate * dt);
+                lagging |= limited.angles[n] != keyed.angles[n];
+            }
+            if !lagging {
+                continue;
             }
             // A lagging arm must not reach under the ground the keyed pose keeps clear: where
             // it would, the swing keeps as much of its lag as stays above.
