@@ -384,8 +384,10 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
         })
         .collect();
     // Two inputs to one output would lose the first; an output over any input, the input.
+    let resolved = Inputs::new(inputs);
+    let mut first_to: std::collections::BTreeMap<&PathBuf, usize> = std::collections::BTreeMap::new();
     for (k, (out, _)) in targets.iter().enumerate() {
-        if let Some(j) = targets[..k].iter().position(|(o, _)| o == out) {
+        if let Some(&j) = first_to.get(out) {
             return Err(fail(
                 "io",
                 format!(
@@ -396,7 +398,8 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
                 ),
             ));
         }
-        refuse_over_inputs(out, inputs)?;
+        first_to.insert(out, k);
+        resolved.refuse(out)?;
     }
     for (input, (out, gltf)) in inputs.iter().zip(&targets) {
         if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
@@ -492,8 +495,8 @@ fn preview_command(
     if !rates_ok || !(64..=16384).contains(&width) {
         return Err(fail("usage", "--every and --fps must be positive, --width between 64 and 16384".into()));
     }
-    let inputs = [input.to_path_buf()];
-    refuse_over_inputs(output, &inputs)?;
+    let inputs = Inputs::new(&[input.to_path_buf()]);
+    inputs.refuse(output)?;
     let sketch = import::from_file(input, &import::Options::default())?;
     let opts = ConvertOptions { fps, ..ConvertOptions::default() };
     let done = convert(&sketch, &opts).map_err(|e| fail(e.code(), format!("{}: {e}", input.display())))?;
@@ -511,7 +514,7 @@ fn preview_command(
             let pic = frame(&sketch, &done, k as f64 / fps, width.min(1280), view);
             let png = pic.to_png().map_err(|e| fail("preview", e))?;
             let p = dir.join(format!("frame_{:04}.png", k + 1));
-            refuse_over_inputs(&p, &inputs)?;
+            inputs.refuse(&p)?;
             doodle_export::write_atomic(&p, &png)
                 .map_err(|e| fail("io", format!("{}: cannot write: {e}", p.display())))?;
         }
@@ -520,13 +523,23 @@ fn preview_command(
     Ok(())
 }
 
-/// Refuses an output that is one of the inputs (the same file, through any link).
-fn refuse_over_inputs(output: &std::path::Path, inputs: &[PathBuf]) -> Result<(), Failure> {
-    match inputs.iter().find(|i| doodle_export::same_file(output, i)) {
-        Some(i) => Err(Failure::new(
-            "io",
-            format!("{}: the output would overwrite the input {}", output.display(), i.display()),
-        )),
-        None => Ok(()),
+/// The inputs of a command, resolved once, so that every output can be refused when it is
+/// one of them (the same file through any symlink; a hard link is replaced, never written
+/// through) without resolving every input again for every output.
+struct Inputs(std::collections::BTreeMap<PathBuf, PathBuf>);
+
+impl Inputs {
+    fn new(inputs: &[PathBuf]) -> Self {
+        Self(inputs.iter().filter_map(|i| Some((std::fs::canonicalize(i).ok()?, i.clone()))).collect())
+    }
+
+    fn refuse(&self, output: &std::path::Path) -> Result<(), Failure> {
+        match std::fs::canonicalize(output).ok().and_then(|o| self.0.get(&o)) {
+            Some(i) => Err(Failure::new(
+                "io",
+                format!("{}: the output would overwrite the input {}", output.display(), i.display()),
+            )),
+            None => Ok(()),
+        }
     }
 }
