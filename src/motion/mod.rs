@@ -7,12 +7,16 @@
 //! first point, y up from the ground, times in ms of the input.
 
 pub mod catmull;
+mod ease;
+mod flight;
 pub mod ik;
 pub mod keyframes;
 mod plan;
+mod timeline;
 
 pub use keyframes::{KeyframeError, Keyframes};
-pub use plan::{Motion, Phase};
+pub use plan::Phase;
+pub use timeline::Motion;
 
 use crate::doodle::{Direction, Kind, Style};
 use crate::rig::Pose;

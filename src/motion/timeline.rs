@@ -1,0 +1,795 @@
+//! The timeline: the planned phases and keys become poses at any time — on the ground the hips
+//! between the feet and the legs by IK, in the air the centre of mass on its flight — and a
+//! baked clip.
+
+use super::catmull::{Channel, Channels};
+use super::ease::{ease_out, smooth, soft_lift, soft_min, wrap};
+use super::flight::{flight, flight_velocity, Legs};
+use super::ik::two_bone;
+use super::keyframes::Ch;
+use super::plan::{plan, FootPath, Geometry, Phase, Plan, MIN_KEY_GAP_MS};
+use super::{Clip, MotionOptions, SegmentSpan};
+use crate::doodle::{Doodle, Segment};
+use crate::rig::{Character, Extent, NodeId, Part, Pose, Side};
+use glam::DVec2;
+
+/// How far the legs extend (a fraction of their length) at take-off and touch-down: a straight
+/// leg can neither push off nor absorb a landing, its knee would have to turn infinitely fast.
+const CONTACT_REACH: f64 = 0.9;
+
+/// How far the legs extend (a fraction of their length) at most on the ground.
+const STAND_REACH: f64 = 0.97;
+
+/// How gently (a fraction of the leg) the keyed hip height gives way to the legs' reach.
+const SOFT_CAP: f64 = 0.02;
+
+/// The furthest the legs extend (a fraction of their length) when the body is lifted off the
+/// ground: short of straight, where the knees would snap.
+const LIFT_REACH: f64 = 0.985;
+
+/// The most the body is lifted (a fraction of the leg) to keep ink off the ground.
+const MAX_LIFT: f64 = 0.2;
+
+/// How far below the ground (a fraction of the leg) ink may dip before the body is lifted.
+const GROUND_TOLERANCE: f64 = 0.002;
+
+/// Over how much more (a fraction of the leg) the lift eases in: ink may sink at most
+/// `GROUND_TOLERANCE + LIFT_SOFTNESS / 2` below the ground where lifting helps.
+const LIFT_SOFTNESS: f64 = 0.004;
+
+/// The synthesized motion, evaluable at any time.
+#[derive(Clone, Debug)]
+pub struct Motion<'c> {
+    ch: &'c Character,
+    /// Body placement phases in time order.
+    pub phases: Vec<Phase>,
+    /// Every node's keyed angle, then the hip height (a fraction of the leg).
+    channels: Channels,
+    /// The near and far foot's heel raise on the ground (radians; negative: the toes raised,
+    /// the foot on its heel).
+    heels: [Channel; 2],
+    /// Recognized segments with their times (ms).
+    segments: Vec<(Segment, f64, f64)>,
+    /// Stage boundaries, ms.
+    stage_times: Vec<f64>,
+    /// Clip start and end, ms.
+    pub span: (f64, f64),
+    /// The clip's start and its second key: the straight legs of the reference pose bend
+    /// between them.
+    unbend: (f64, f64),
+    start_x: f64,
+    idx: Indices,
+    geo: Geometry,
+    /// All the ink and joints, and those above the feet: what lifting the hips can keep off
+    /// the ground.
+    all: LowPoints,
+    body: LowPoints,
+}
+
+/// The fastest an upper-body joint's swing moves the farthest joint it carries, in character
+/// heights a second (about 5 m/s at 1.75 m): a hand swung by shoulder, elbow and trunk at once
+/// stays well under 15 m/s relative to the hips.
+pub const SWING_SPEED: f64 = 3.0;
+
+/// A point blended between two nodes: per node, its weight, the point relative to the node's
+/// rest position and its distance from it.
+type BlendedPoint = [(usize, f64, DVec2, f64); 2];
+
+/// Ink and joints to find the lowest of in a pose, quickly: a node's hull is looked at only
+/// when the node is close enough to the ground for its ink to reach below what is already
+/// found (no point is further from its node than the node's reach).
+#[derive(Clone, Debug)]
+struct LowPoints {
+    joints: Vec<usize>,
+    /// Node, reach (ribbon included), hull points relative to the node's rest position, and
+    /// their ribbon's half-width.
+    hulls: Vec<(usize, f64, Vec<DVec2>, f64)>,
+    /// Blended points, with their ribbon's half-width.
+    blended: Vec<(BlendedPoint, f64)>,
+}
+
+impl LowPoints {
+    fn new(sk: &crate::rig::Skeleton, extent: &Extent, joints: Vec<usize>) -> Self {
+        let rest = |n: usize| sk.nodes[n].rest;
+        let hulls = extent
+            .hulls
+            .iter()
+            .filter(|(_, h, _)| !h.is_empty())
+            .map(|(n, h, r)| {
+                let rel: Vec<DVec2> = h.iter().map(|p| *p - rest(*n)).collect();
+                let reach = rel.iter().map(|d| d.length()).fold(0.0, f64::max) + r;
+                (*n, reach, rel, *r)
+            })
+            .collect();
+        let blended = extent
+            .blended
+            .iter()
+            .map(|(w, p, r)| (w.map(|(n, x)| (n, x, *p - rest(n), (*p - rest(n)).length())), *r))
+            .collect();
+        Self { joints, hulls, blended }
+    }
+
+    /// The lowest height among them (the ribbons' edges), given every node's world transform.
+    fn lowest(&self, world: &[glam::DAffine2]) -> f64 {
+        let mut low = self.joints.iter().map(|&i| world[i].translation.y).fold(f64::INFINITY, f64::min);
+        for (n, reach, pts, r) in &self.hulls {
+            let m = &world[*n];
+            if m.translation.y - reach < low {
+                for p in pts {
+                    low = low.min(m.transform_point2(*p).y - r);
+                }
+            }
+        }
+        for (w, r) in &self.blended {
+            let bound =
+                w.iter().map(|(n, _, _, d)| world[*n].translation.y - d).fold(f64::INFINITY, f64::min) - r;
+            if bound < low {
+                low = low
+                    .min(w.iter().map(|(n, x, p, _)| world[*n].transform_point2(*p).y * x).sum::<f64>() - r);
+            }
+        }
+        low
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Indices {
+    hips: usize,
+    spine: usize,
+    chest: usize,
+    neck: usize,
+    head: usize,
+    upper_arm: [usize; 2],
+    lower_arm: [usize; 2],
+    upper_leg: [usize; 2],
+    lower_leg: [usize; 2],
+    foot: [usize; 2],
+    toes: [usize; 2],
+}
+
+const SIDES: [Side; 2] = [Side::Near, Side::Far];
+
+impl Indices {
+    /// Both legs' hip, knee, ankle and toes nodes, near side first: the order of [`Legs`].
+    fn legs(&self) -> [usize; 8] {
+        let [a, b] = [0, 1].map(|s| [self.upper_leg[s], self.lower_leg[s], self.foot[s], self.toes[s]]);
+        [a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]]
+    }
+}
+
+impl<'c> Motion<'c> {
+    /// Plans the motion of `ch` along `doodle`, whose first point is at canvas x `start_x`.
+    #[must_use]
+    pub fn new(ch: &'c Character, doodle: &Doodle, start_x: f64, opts: &MotionOptions) -> Self {
+        let sk = &ch.skeleton;
+        let t = |p| sk.index(NodeId::trunk(p));
+        let l = |p| [sk.index(NodeId::limb(p, Side::Near)), sk.index(NodeId::limb(p, Side::Far))];
+        let idx = Indices {
+            hips: t(Part::Hips),
+            spine: t(Part::Spine),
+            chest: t(Part::Chest),
+            neck: t(Part::Neck),
+            head: t(Part::Head),
+            upper_arm: l(Part::UpperArm),
+            lower_arm: l(Part::LowerArm),
+            upper_leg: l(Part::UpperLeg),
+            lower_leg: l(Part::LowerLeg),
+            foot: l(Part::Foot),
+            toes: l(Part::Toes),
+        };
+        let rest = |i: usize| sk.nodes[i].rest;
+        let hip = rest(idx.hips);
+        let geo = Geometry {
+            leg: ch.leg_length.max(1e-6),
+            hip_y: hip.y,
+            ankle_y: rest(idx.foot[0]).y,
+            thigh: rest(idx.upper_leg[0]).distance(rest(idx.lower_leg[0])),
+            shin: rest(idx.lower_leg[0]).distance(rest(idx.foot[0])),
+            ball: rest(idx.foot[0]).distance(rest(idx.toes[0])),
+            heel_back: ch
+                .extent
+                .hulls
+                .iter()
+                .filter(|(n, _, _)| *n == idx.foot[0])
+                .flat_map(|(_, h, _)| h.iter().map(|p| p.x - rest(idx.foot[0]).x))
+                .fold(0.0, f64::min),
+            com_rest: ch.centre_of_mass(&sk.rest_pose()) - hip,
+        };
+        let Plan { keys, phases, stages, spans, span } = plan(&opts.keyframes, geo, doodle, start_x);
+        let (t_start, t_end) = span;
+        // Channels from the keys: every node's angle (0 for the unkeyed) and the hip height;
+        // both heels on their own.
+        let n = sk.nodes.len();
+        let mut rows: Vec<(f64, Vec<f64>)> = Vec::with_capacity(keys.len());
+        let mut heel_keys: [Vec<(f64, f64)>; 2] = [Vec::new(), Vec::new()];
+        for k in &keys {
+            let a = |c: Ch| k.pose.get(c).to_radians();
+            let mut row = vec![0.0; n + 1];
+            let mut set = |i: usize, v: f64| row[i] = v;
+            set(idx.spine, -a(Ch::Spine));
+            set(idx.chest, -a(Ch::Chest));
+            set(idx.neck, -a(Ch::Neck));
+            set(idx.head, -a(Ch::Head));
+            for (s, _) in SIDES.iter().enumerate() {
+                let swing_side = k.swing.is_none_or(|w| w == s);
+                let off = if s == 1 { k.far_offset.to_radians() } else { 0.0 };
+                let (sh, el, hp, kn, an, he) = if swing_side {
+                    (
+                        Ch::SwingShoulder,
+                        Ch::SwingElbow,
+                        Ch::SwingHip,
+                        Ch::SwingKnee,
+                        Ch::SwingAnkle,
+                        Ch::SwingHeel,
+                    )
+                } else {
+                    (
+                        Ch::StanceShoulder,
+                        Ch::StanceElbow,
+                        Ch::StanceHip,
+                        Ch::StanceKnee,
+                        Ch::StanceAnkle,
+                        Ch::StanceHeel,
+                    )
+                };
+                heel_keys[s].push((k.t, a(he)));
+                set(idx.upper_arm[s], a(sh) + off);
+                set(idx.lower_arm[s], a(el));
+                set(idx.upper_leg[s], a(hp) + off);
+                set(idx.lower_leg[s], -a(kn));
+                set(idx.foot[s], a(an));
+            }
+            set(n, k.pose.height + k.extra_height);
+            rows.push((k.t, row));
+        }
+        // Each heel never overshooting its keys, and resting flat wherever it passes from heel
+        // to ball or back: the foot then changes the point it turns about while it is still.
+        let heels = heel_keys.map(|raw| {
+            let mut keys: Vec<(f64, f64)> = Vec::with_capacity(raw.len());
+            for (t, v) in raw {
+                if let Some(&(t0, v0)) = keys.last() {
+                    if v0 * v < 0.0 {
+                        keys.push((t0 + (t - t0) * v0 / (v0 - v), 0.0));
+                    }
+                }
+                keys.push((t, v));
+            }
+            Channel::monotone(&keys)
+        });
+        let toes_end = l(Part::ToesEnd);
+        let feet = [idx.foot, idx.toes, toes_end].concat();
+        let mut motion = Self {
+            ch,
+            phases,
+            channels: Channels::new(&rows, &[]),
+            heels,
+            segments: spans,
+            stage_times: stages,
+            span: (t_start, t_end),
+            unbend: (t_start, keys.get(1).map_or(t_start + MIN_KEY_GAP_MS, |k| k.t)),
+            start_x,
+            idx,
+            geo,
+            all: LowPoints::new(sk, &ch.extent, (0..n).collect()),
+            body: LowPoints::new(
+                sk,
+                &ch.extent.without(&feet),
+                (0..n).filter(|i| !feet.contains(i)).collect(),
+            ),
+        };
+        motion.resolve_air();
+        motion
+    }
+
+    /// Fills in each flight's ends from the ground phases around it: the centre of mass at
+    /// take-off and touch-down where the body is, the hips next to the flight moving so the
+    /// centre of mass keeps the flight's velocity, and the legs' angles and rates there, so
+    /// every joint moves on smoothly into and out of the air.
+    fn resolve_air(&mut self) {
+        for i in 0..self.phases.len() {
+            let Phase::Air { t0, t1, .. } = self.phases[i] else { continue };
+            let feet = (self.feet_of(i.checked_sub(1)), self.feet_of(Some(i + 1)));
+            let roots = (self.contact_root(t0, feet.0), self.contact_root(t1, feet.1));
+            let com0 = self.ch.centre_of_mass(&self.hips_at(t0, feet.0, roots.0));
+            let com1 = self.ch.centre_of_mass(&self.hips_at(t1, feet.1, roots.1));
+            let mut speeds = (DVec2::ZERO, DVec2::ZERO);
+            if let Phase::Air { t0, tp, t1, com, .. } = &mut self.phases[i] {
+                com[0] = com0;
+                com[2] = com1;
+                // The apex must be above both ends for a flight.
+                let top = com0.y.max(com1.y) + 0.02 * self.geo.leg;
+                if com[1].y < top {
+                    com[1].y = top;
+                }
+                speeds = (flight_velocity(*t0, *t0, *tp, *t1, com), flight_velocity(*t1, *t0, *tp, *t1, com));
+            }
+            let mut legs = [Legs::default(); 2];
+            if let Some(j) = i.checked_sub(1) {
+                self.resolve_blend(j, true, roots.0, speeds.0);
+                legs[0] = self.legs_at(t0, j, -1.0);
+            }
+            self.resolve_blend(i + 1, false, roots.1, speeds.1);
+            legs[1] = self.legs_at(t1, i + 1, 1.0);
+            if let Phase::Air { legs: l, .. } = &mut self.phases[i] {
+                **l = legs;
+            }
+        }
+    }
+
+    /// The hips at a take-off or touch-down at `t`: where the keys have them, but low enough
+    /// for the legs to bend.
+    fn contact_root(&self, t: f64, feet: [FootPath; 2]) -> DVec2 {
+        let root = self.keyed_root(t, feet);
+        let (foot_at, pitch) = self.feet_at(t, feet);
+        DVec2::new(root.x, root.y.min(self.reach_cap(root.x, foot_at, pitch, CONTACT_REACH)))
+    }
+
+    /// The legs at `t` in ground phase `j`, with their rates from the side `dir` (-1: before).
+    fn legs_at(&self, t: f64, j: usize, dir: f64) -> Legs {
+        let i = self.idx;
+        let h = 0.25;
+        let (a, b) = (self.ground_pose_in(t, j), self.ground_pose_in(t + dir * h, j));
+        let mut out = Legs { dip: (-self.lowest(&a)).max(0.0), ..Legs::default() };
+        for (k, n) in i.legs().into_iter().enumerate() {
+            let keyed = |t: f64| self.channels.at(t, n);
+            let keyed_rate = (keyed(t + h) - keyed(t - h)) / (2.0 * h);
+            out.offsets[k] = wrap(a.angles[n] - keyed(t));
+            out.rates[k] = wrap(b.angles[n] - a.angles[n]) / (dir * h) - keyed_rate;
+        }
+        out
+    }
+
+    /// Sets the ends of ground phase `j`'s take-off (or touch-down) blend: the keyed hips at
+    /// its far end, and at the flight's end the hips at `contact`, moving so that the centre of
+    /// mass moves at `com_velocity` (px/ms).
+    fn resolve_blend(&mut self, j: usize, takeoff: bool, contact: DVec2, com_velocity: DVec2) {
+        let Some(Phase::Ground { feet, blends, .. }) = self.phases.get(j) else { return };
+        let feet = *feet;
+        let Some(k) = blends.iter().position(|b| b.takeoff == takeoff) else { return };
+        let b = blends[k];
+        let h = 0.5;
+        let root = |t: f64| self.keyed_root(t, feet);
+        let (t_keyed, t_flight) = if takeoff { (b.t0, b.t1) } else { (b.t1, b.t0) };
+        let keyed = (root(t_keyed), (root(t_keyed + h) - root(t_keyed - h)) / (2.0 * h));
+        // How the centre of mass moves with the hips held still (the keys turn the body), and
+        // how it follows the hips (the legs bend to keep the feet where they are).
+        let p = contact;
+        let com = |t: f64, r: DVec2| self.ch.centre_of_mass(&self.rooted(t, feet, r, None));
+        let c = com(t_flight, p);
+        let turning = if takeoff { (c - com(t_flight - h, p)) / h } else { (com(t_flight + h, p) - c) / h };
+        let e = 1e-3 * self.geo.leg;
+        let jx = (com(t_flight, p + DVec2::X * e) - c) / e;
+        let jy = (com(t_flight, p + DVec2::Y * e) - c) / e;
+        let want = com_velocity - turning;
+        let det = jx.perp_dot(jy);
+        let v = if det.abs() > 1e-6 { DVec2::new(want.perp_dot(jy), jx.perp_dot(want)) / det } else { want };
+        let ends = if takeoff { [keyed, (p, v)] } else { [(p, v), keyed] };
+        if let Some(Phase::Ground { blends, .. }) = self.phases.get_mut(j) {
+            blends[k].ends = Some(ends);
+        }
+    }
+
+    fn keyed(&self, t: f64) -> Pose {
+        let n = self.ch.skeleton.nodes.len();
+        let mut angles = vec![0.0; n + 1];
+        self.channels.all_at(t, &mut angles);
+        angles.truncate(n);
+        Pose { root: DVec2::ZERO, angles }
+    }
+
+    /// The phase index at `t`.
+    fn phase_index(&self, t: f64) -> Option<usize> {
+        let i = self.phases.partition_point(|p| phase_start(p) <= t);
+        i.checked_sub(1).or(if self.phases.is_empty() { None } else { Some(0) })
+    }
+
+    /// The feet of ground phase `i` (planted at the start where there is none).
+    fn feet_of(&self, i: Option<usize>) -> [FootPath; 2] {
+        match i.and_then(|i| self.phases.get(i)) {
+            Some(Phase::Ground { feet, .. }) => *feet,
+            _ => [FootPath::planted(0.0); 2],
+        }
+    }
+
+    /// The pose at `t` in ground phase `i`: keyed, or where a blend has the hips.
+    fn ground_pose_in(&self, t: f64, i: usize) -> Pose {
+        let Some(Phase::Ground { feet, blends, .. }) = self.phases.get(i) else {
+            return self.ground_pose(t, self.feet_of(None));
+        };
+        match blends.iter().find_map(|b| b.at(t)) {
+            Some(root) => self.hips_at(t, *feet, root),
+            None => self.ground_pose(t, *feet),
+        }
+    }
+
+    /// The pose at `t` with the hips put at `root`, lifted if ink would go below the ground.
+    fn hips_at(&self, t: f64, feet: [FootPath; 2], root: DVec2) -> Pose {
+        let (foot_at, pitch) = self.feet_at(t, feet);
+        let cap = self.reach_cap(root.x, foot_at, pitch, LIFT_REACH);
+        self.rooted(t, feet, root, Some(cap))
+    }
+
+    /// Each foot's ankle x and lift, and heel raise, at `t`.
+    fn feet_at(&self, t: f64, feet: [FootPath; 2]) -> ([(f64, f64); 2], [f64; 2]) {
+        ([feet[0].at(t), feet[1].at(t)], [self.heels[0].at(t), self.heels[1].at(t)])
+    }
+
+    /// The highest the hips can be at `x` with both ankles within `reach` of the legs' length.
+    fn reach_cap(&self, x: f64, foot_at: [(f64, f64); 2], pitch: [f64; 2], reach: f64) -> f64 {
+        self.soft_reach_cap(x, foot_at, pitch, reach, SOFT_CAP * self.geo.leg)
+    }
+
+    /// [`Self::reach_cap`] with the passing from one foot to the other softened over `soft` px.
+    fn soft_reach_cap(
+        &self,
+        x: f64,
+        foot_at: [(f64, f64); 2],
+        pitch: [f64; 2],
+        reach: f64,
+        soft: f64,
+    ) -> f64 {
+        let g = self.geo;
+        let r = reach * (g.thigh + g.shin);
+        let [a, b] = [0, 1].map(|s| {
+            let ankle = self.ankle_target(foot_at[s], pitch[s]);
+            let dx = (ankle.x - x).abs().min(r);
+            ankle.y + (r * r - dx * dx).sqrt()
+        });
+        // Whichever foot is further is the limit; where that passes from one foot to the
+        // other the hips do not jolt.
+        soft_min(a, b, soft)
+    }
+
+    /// On the ground: hips between the feet at the keyed height, legs by IK, lifted if any
+    /// vertex would go below the ground.
+    fn ground_pose(&self, t: f64, feet: [FootPath; 2]) -> Pose {
+        self.hips_at(t, feet, self.keyed_root(t, feet))
+    }
+
+    /// Where the keys put the hips on the ground, before any lifting: between the feet at the
+    /// keyed height, but low enough for both feet to be in reach.
+    fn keyed_root(&self, t: f64, feet: [FootPath; 2]) -> DVec2 {
+        let g = self.geo;
+        let (foot_at, pitch) = self.feet_at(t, feet);
+        let mid = (foot_at[0].0 + foot_at[1].0) / 2.0;
+        let y = g.hip_y + self.channels.at(t, self.ch.skeleton.nodes.len()) * g.leg;
+        // Low enough that both feet are in reach with the knees a little bent, so planted feet
+        // never slide: a long stride lowers the hips. Out of the reference pose the knees
+        // bend so far by the first key after it.
+        let (a, b) = self.unbend;
+        let bent = smooth((t - a) / (b - a).max(1e-9));
+        // Squared, so the knees start bending from rest: their offset grows as the square
+        // root of how much the legs shorten.
+        let reach = STAND_REACH + (1.0 - STAND_REACH) * (1.0 - bent * bent);
+        // A smooth minimum: where the keyed height meets the cap the hips do not stop dead
+        // (exact at the start, where both are the reference pose's).
+        let soft = SOFT_CAP * g.leg * bent;
+        DVec2::new(mid, soft_min(y, self.soft_reach_cap(mid, foot_at, pitch, reach, soft), soft))
+    }
+
+    /// The keyed pose at `t` with the hips at `root` and the legs solved for the feet; lifted
+    /// if any vertex would go below the ground, up to `max_y` at most (`None`: not lifted).
+    fn rooted(&self, t: f64, feet: [FootPath; 2], root: DVec2, max_y: Option<f64>) -> Pose {
+        let (foot_at, pitch) = self.feet_at(t, feet);
+        self.place_legs(self.keyed(t), root, foot_at, pitch, max_y.unwrap_or(root.y))
+    }
+
+    /// Puts the hips at `root`, solves the legs for the feet, and lifts the body if any vertex
+    /// would go below the ground — but never above `max_y`, where a planted foot would have
+    /// to leave its place.
+    fn place_legs(
+        &self,
+        mut pose: Pose,
+        root: DVec2,
+        foot_at: [(f64, f64); 2],
+        pitch: [f64; 2],
+        max_y: f64,
+    ) -> Pose {
+        let solve = |pose: &mut Pose, y: f64| {
+            pose.root = DVec2::new(root.x, y);
+            for (s, &at) in foot_at.iter().enumerate() {
+                self.solve_leg(pose, s, at, pitch[s]);
+            }
+        };
+        solve(&mut pose, root.y);
+        if root.y >= max_y {
+            return pose;
+        }
+        // How far to lift: nothing for a hair below the ground (blended ink round a bent ankle
+        // dips a little), then easing in, so the hips never stop dead on the ground.
+        let leg = self.geo.leg;
+        let sunk = -self.lowest_above_feet(&pose);
+        let want = soft_lift(sunk - GROUND_TOLERANCE * leg, LIFT_SOFTNESS * leg);
+        if want <= 0.0 {
+            return pose;
+        }
+        // The lowest point rises with the hips, though not always one for one (a bent knee
+        // rises by less, and less as it straightens): secant steps find the lift.
+        let cap = max_y.min(root.y + MAX_LIFT * leg);
+        let target = sunk - want;
+        let (mut y0, mut s0) = (root.y, sunk);
+        let mut y1 = (root.y + want).min(cap);
+        solve(&mut pose, y1);
+        let mut s1 = -self.lowest_above_feet(&pose);
+        // What touches the ground hardly rising with the hips (the end of a shin bent over a
+        // planted foot), lifting would only straighten the legs: then, easing out, stay put.
+        let rate = (sunk - s1) / (y1 - root.y).max(1e-12);
+        let worth = ((rate - 0.05) / 0.1).clamp(0.0, 1.0);
+        let worth = worth * worth * (3.0 - 2.0 * worth);
+        if worth <= 0.0 {
+            solve(&mut pose, root.y);
+            return pose;
+        }
+        for _ in 0..6 {
+            if (s1 - target).abs() < 1e-3 * leg * LIFT_SOFTNESS || y1 >= cap {
+                break;
+            }
+            let slope = (s0 - s1) / (y1 - y0);
+            if slope.abs() < 1e-9 {
+                break;
+            }
+            let y2 = (y1 + (s1 - target) / slope).clamp(root.y, cap);
+            (y0, s0) = (y1, s1);
+            y1 = y2;
+            solve(&mut pose, y1);
+            s1 = -self.lowest_above_feet(&pose);
+        }
+        if worth < 1.0 {
+            solve(&mut pose, root.y + (y1 - root.y) * worth);
+        }
+        pose
+    }
+
+    /// Where the ankle goes for a foot at `(x, lift)` (its ankle's place when flat) pitched by
+    /// `pitch` radians: heel up, the foot turning toe-down about the ball, which stays put; or
+    /// with a negative pitch toes up, the foot turning about the ground below its heel.
+    fn ankle_target(&self, (x, lift): (f64, f64), pitch: f64) -> DVec2 {
+        let g = self.geo;
+        if pitch >= 0.0 {
+            DVec2::new(x + g.ball * (1.0 - pitch.cos()), g.ankle_y + lift + g.ball * pitch.sin())
+        } else {
+            let heel = DVec2::new(x + g.heel_back, lift);
+            heel + DVec2::from_angle(-pitch).rotate(DVec2::new(-g.heel_back, g.ankle_y))
+        }
+    }
+
+    fn solve_leg(&self, pose: &mut Pose, s: usize, at: (f64, f64), pitch: f64) {
+        let g = self.geo;
+        let i = &self.idx;
+        let root_angle = pose.angles[i.hips];
+        let hip = pose.root;
+        let ankle = self.ankle_target(at, pitch);
+        let (knee, ankle) = two_bone(hip, ankle, g.thigh, g.shin, DVec2::X);
+        let down = -std::f64::consts::FRAC_PI_2;
+        let thigh_world = (knee - hip).to_angle();
+        let shin_world = (ankle - knee).to_angle();
+        let ul = thigh_world - down - root_angle;
+        let ll = shin_world - thigh_world;
+        pose.angles[i.upper_leg[s]] = wrap(ul);
+        pose.angles[i.lower_leg[s]] = wrap(ll);
+        // The foot flat or pitched; on the ball the toes stay flat on the ground, on the heel
+        // they rise with the foot.
+        let foot_world = -pitch;
+        let before_foot = root_angle + ul + ll;
+        pose.angles[i.foot[s]] = wrap(foot_world - before_foot);
+        pose.angles[i.toes[s]] = if pitch >= 0.0 { wrap(-foot_world) } else { 0.0 };
+    }
+
+    /// The lowest vertex or joint height of a pose.
+    #[must_use]
+    pub fn lowest(&self, pose: &Pose) -> f64 {
+        self.all.lowest(&self.ch.skeleton.world(pose))
+    }
+
+    /// The lowest point of the ink and joints above the feet (whose own place the feet decide).
+    fn lowest_above_feet(&self, pose: &Pose) -> f64 {
+        self.body.lowest(&self.ch.skeleton.world(pose))
+    }
+
+    /// The pose at time `t` ms.
+    #[must_use]
+    pub fn pose_at(&self, t: f64) -> Pose {
+        let t = t.clamp(self.span.0, self.span.1);
+        let Some(pi) = self.phase_index(t) else { return self.ch.skeleton.rest_pose() };
+        match &self.phases[pi] {
+            Phase::Ground { .. } => self.ground_pose_in(t, pi),
+            Phase::Air { t0, tp, t1, com, spin, legs } => {
+                let mut pose = self.keyed(t);
+                let i = self.idx;
+                if let Some((s0, s1, total)) = *spin {
+                    pose.angles[i.hips] = total * smooth((t - s0) / (s1 - s0).max(1e-9));
+                }
+                // The legs leave the take-off as they were moving and arrive at the touch-down
+                // as the landing will move them, settling onto the keys in between.
+                let span = (t1 - t0).max(1e-9);
+                let w = 0.25 * span;
+                for (k, n) in i.legs().into_iter().enumerate() {
+                    let mut off = 0.0;
+                    if t - t0 < w {
+                        off += ease_out((t - t0) / w, legs[0].offsets[k], legs[0].rates[k] * w);
+                    }
+                    if t1 - t < w {
+                        off += ease_out((t1 - t) / w, legs[1].offsets[k], -legs[1].rates[k] * w);
+                    }
+                    pose.angles[n] += off;
+                }
+                let target = flight(t, *t0, *tp, *t1, com);
+                // One pass of forward kinematics with the hips at the origin serves both the
+                // centre of mass and the lowest point: moving the hips moves them alike.
+                pose.root = DVec2::ZERO;
+                let world = self.ch.skeleton.world(&pose);
+                pose.root = target - self.ch.centre_of_mass_in(&world);
+                // Never below the ground: lift the whole body if a low flip would touch it — but
+                // next to take-off and touch-down the ink may be as low as the ground phases
+                // left it, so the body leaves and meets them where they are.
+                let allowed = GROUND_TOLERANCE * self.geo.leg
+                    + legs[0].dip * (1.0 - smooth((t - t0) / w))
+                    + legs[1].dip * (1.0 - smooth((t1 - t) / w));
+                let sunk = -(self.all.lowest(&world) + pose.root.y);
+                pose.root.y += soft_lift(sunk - allowed, LIFT_SOFTNESS * self.geo.leg);
+                pose
+            }
+        }
+    }
+
+    /// Bakes the clip at `fps` frames a second plus every stage boundary.
+    #[must_use]
+    pub fn bake(&self, fps: f64) -> Clip {
+        let (a, b) = self.span;
+        let dur = (b - a) / 1000.0;
+        let mut times: Vec<f64> = (0..=((dur * fps).floor() as usize)).map(|k| k as f64 / fps).collect();
+        let stage_times: Vec<f64> =
+            self.stage_times.iter().map(|&t| (t - a) / 1000.0).filter(|&t| t >= 0.0 && t <= dur).collect();
+        times.extend(stage_times.iter().copied());
+        times.push(dur);
+        times.sort_by(f64::total_cmp);
+        times.dedup_by(|x, y| (*x - *y).abs() < 1e-6);
+        // Fast turns (a flip's spin) get extra samples, so no joint turns more than 10° between
+        // neighbours and every importer's interpolation agrees with the motion. Each interval
+        // is halved until it turns slowly enough, in one pass that appends (linear in the keys).
+        let max_step = 10f64.to_radians();
+        let turn = |p: &Pose, q: &Pose| {
+            p.angles.iter().zip(&q.angles).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+        };
+        let mut keys: Vec<(f64, Pose)> = Vec::with_capacity(times.len());
+        let mut pending: Vec<(f64, Pose)> = Vec::new();
+        for &t in &times {
+            pending.push((t, self.pose_at(a + t * 1000.0)));
+            while let Some((t1, p1)) = pending.pop() {
+                match keys.last() {
+                    Some((t0, p0)) if turn(p0, &p1) > max_step && t1 - t0 > 1e-3 => {
+                        let mid = (t0 + t1) / 2.0;
+                        let p_mid = self.pose_at(a + mid * 1000.0);
+                        pending.push((t1, p1));
+                        pending.push((mid, p_mid));
+                    }
+                    _ => keys.push((t1, p1)),
+                }
+            }
+        }
+        let (times, mut poses): (Vec<f64>, Vec<Pose>) = keys.into_iter().unzip();
+        self.limit_swings(&times, &mut poses);
+        let segments = self
+            .segments
+            .iter()
+            .map(|(s, t0, t1)| SegmentSpan {
+                kind: s.kind,
+                style: s.style,
+                direction: s.direction,
+                rotations: s.rotations,
+                start: (t0 - a) / 1000.0,
+                end: (t1 - a) / 1000.0,
+            })
+            .collect();
+        Clip { times, poses, segments, stage_times }
+    }
+
+    /// Arm and trunk swings with their own timing and a speed a person has: each keyed
+    /// upper-body joint follows its keyed angle but turns no faster than moves the farthest
+    /// joint it carries at [`SWING_SPEED`] character heights a second, so a swing the keys
+    /// ask for in 70 ms takes longer and overlaps what follows. The legs (placed by the feet)
+    /// and the hips (the flips' spin) keep the drawn timing.
+    fn limit_swings(&self, times: &[f64], poses: &mut [Pose]) {
+        let sk = &self.ch.skeleton;
+        let i = self.idx;
+        let swinging = [
+            i.spine,
+            i.chest,
+            i.neck,
+            i.head,
+            i.upper_arm[0],
+            i.upper_arm[1],
+            i.lower_arm[0],
+            i.lower_arm[1],
+        ];
+        // Each joint's fastest turn: the farthest joint it carries moves at SWING_SPEED.
+        let rates: Vec<(usize, f64)> = swinging
+            .iter()
+            .filter_map(|&n| {
+                let carried = |d: usize| {
+                    let mut a = sk.nodes[d].parent;
+                    while let Some(p) = a {
+                        if p == n {
+                            return true;
+                        }
+                        a = sk.nodes[p].parent;
+                    }
+                    false
+                };
+                let reach = (n + 1..sk.nodes.len())
+                    .filter(|&d| carried(d))
+                    .map(|d| sk.nodes[d].rest.distance(sk.nodes[n].rest))
+                    .fold(0.0, f64::max);
+                (reach > 0.0).then(|| (n, SWING_SPEED * self.ch.height / reach))
+            })
+            .collect();
+        for k in 1..poses.len() {
+            let dt = times[k] - times[k - 1];
+            let keyed = poses[k].clone();
+            let mut limited = keyed.clone();
+            let mut lagging = false;
+            for &(n, rate) in &rates {
+                let prev = poses[k - 1].angles[n];
+                limited.angles[n] = prev + (keyed.angles[n] - prev).clamp(-rate * dt, rate * dt);
+                lagging |= limited.angles[n] != keyed.angles[n];
+            }
+            if !lagging {
+                continue;
+            }
+            // A lagging arm must not reach under the ground the keyed pose keeps clear: where
+            // it would, the swing keeps as much of its lag as stays above.
+            let floor = self.lowest(&keyed).min(0.0) - 1e-6;
+            if self.lowest(&limited) < floor {
+                let mix = |s: f64| {
+                    let mut p = keyed.clone();
+                    for &(n, _) in &rates {
+                        p.angles[n] += (limited.angles[n] - keyed.angles[n]) * s;
+                    }
+                    p
+                };
+                let (mut lo, mut hi) = (0.0, 1.0);
+                for _ in 0..8 {
+                    let mid = (lo + hi) / 2.0;
+                    if self.lowest(&mix(mid)) < floor {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                limited = mix(lo);
+            }
+            poses[k] = limited;
+        }
+    }
+
+    /// Which feet are planted (not swinging) at `t` ms: near, far.
+    #[must_use]
+    pub fn planted(&self, t: f64) -> [bool; 2] {
+        match self.phase_index(t).map(|i| &self.phases[i]) {
+            Some(Phase::Ground { feet, .. }) => feet.map(|f| {
+                let p = f;
+                let moving = p.from.1 != p.to.1 && t > p.from.0 && t < p.to.0;
+                !moving
+            }),
+            _ => [false, false],
+        }
+    }
+
+    /// The canvas x the motion's x = 0 stands for.
+    #[must_use]
+    pub fn start_x(&self) -> f64 {
+        self.start_x
+    }
+
+    /// The character.
+    #[must_use]
+    pub fn character(&self) -> &Character {
+        self.ch
+    }
+}
+
+fn phase_start(p: &Phase) -> f64 {
+    match p {
+        Phase::Ground { t0, .. } | Phase::Air { t0, .. } => *t0,
+    }
+}
