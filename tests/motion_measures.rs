@@ -130,3 +130,11 @@ fn measures_on_generated_sketches() {
 fn measures_on_held_out_generated_sketches() {
     generated(90_210, 40);
 }
+
+/// `MEASURE_GLB=FILE` measures one exported file (with `MEASURE_TRACE=JOINT`, its path).
+#[test]
+fn measure_one_file() {
+    let Ok(path) = std::env::var("MEASURE_GLB") else { return };
+    let m = measure::measure_glb(&std::fs::read(&path).unwrap());
+    report(&path, &m, f64::INFINITY, &mut [0.0, 0.0, 0.0, f64::INFINITY]);
+}

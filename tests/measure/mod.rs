@@ -289,7 +289,8 @@ pub fn measure_glb(glb: &[u8]) -> Measures {
         }
         if let Ok(j) = std::env::var("MEASURE_TRACE") {
             let p = world[named(&j).unwrap()].w_axis.truncate();
-            println!("trace {t:.3} {:.4} {:.4} {:.4}", p.x, p.y, p.z);
+            let r = p - world[hips].w_axis.truncate();
+            println!("trace {t:.3} {:.4} {:.4} {:.4}  rel {:.4} {:.4} {:.4}", p.x, p.y, p.z, r.x, r.y, r.z);
         }
         let hip = world[hips].w_axis.truncate();
         let rel: Vec<Vec3> = joint_names.iter().map(|(j, _)| world[*j].w_axis.truncate() - hip).collect();
