@@ -299,7 +299,8 @@ fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
     // Flips: total turn and uprightness at the end.
     let hips = sk.index(NodeId::trunk(Part::Hips));
     for ph in &m.phases {
-        if let Phase::Air { spin: Some((s0, s1, total)), t1, .. } = ph {
+        if let Phase::Air { spin: Some((s0, s1, total)), flight, .. } = ph {
+            let t1 = &flight.times[2];
             let a0 = m.pose_at(*s0).angles[hips];
             let a1 = m.pose_at(*s1 - 0.01).angles[hips];
             let n = (total.abs() / std::f64::consts::TAU).round();
@@ -327,7 +328,13 @@ fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
     let flight_ends: Vec<f64> = m
         .phases
         .iter()
-        .filter_map(|p| if let Phase::Air { t0, t1, .. } = p { Some([*t0, *t1]) } else { None })
+        .filter_map(|p| {
+            if let Phase::Air { flight, .. } = p {
+                Some([flight.times[0], flight.times[2]])
+            } else {
+                None
+            }
+        })
         .flatten()
         .collect();
     let boundaries: Vec<f64> =

@@ -55,39 +55,122 @@ pub struct Legs {
     pub(super) dip: f64,
 }
 
-/// The centre of mass in flight: the height on two half-parabolas in time, vertex at the apex;
-/// x through take-off, apex and touch-down at their times on one quadratic in time, so the
-/// horizontal speed does not jump at the apex.
-pub(super) fn flight(t: f64, t0: f64, tp: f64, t1: f64, com: &[DVec2; 3]) -> DVec2 {
-    let [a, p, b] = *com;
-    let t = t.clamp(t0, t1);
-    let y = if t <= tp {
-        let u = (t - t0) / (tp - t0).max(1e-9);
-        p.y - (p.y - a.y) * (1.0 - u).powi(2)
-    } else {
-        let u = (t - tp) / (t1 - tp).max(1e-9);
-        p.y - (p.y - b.y) * u * u
-    };
-    // Lagrange through the three (time, x) points.
-    let (d0, dp, d1) = ((tp - t0).max(1e-9), (t1 - tp).max(1e-9), (t1 - t0).max(1e-9));
-    let l0 = (t - tp) * (t - t1) / (d0 * d1);
-    let lp = -(t - t0) * (t - t1) / (d0 * dp);
-    let l1 = (t - t0) * (t - tp) / (d1 * dp);
-    DVec2::new(a.x * l0 + p.x * lp + b.x * l1, y)
+/// The rise of a flight's height from an end (0) to the apex (1) over `u` in [0, 1]: a cubic
+/// leaving the end at slope `s` (per unit of `u`, at most 2) and arriving level. At `s = 2` it
+/// is the ballistic half-parabola.
+fn rise(u: f64, s: f64) -> f64 {
+    1.0 - (1.0 - u) * (1.0 - u) * (1.0 + (2.0 - s) * u)
 }
 
-/// The centre of mass's velocity (px/ms) at `t` on [`flight`]'s path.
-pub(super) fn flight_velocity(t: f64, t0: f64, tp: f64, t1: f64, com: &[DVec2; 3]) -> DVec2 {
-    let [a, p, b] = *com;
-    let t = t.clamp(t0, t1);
-    let (d0, dp, d1) = ((tp - t0).max(1e-9), (t1 - tp).max(1e-9), (t1 - t0).max(1e-9));
-    let vy = if t <= tp {
-        2.0 * (p.y - a.y) * (tp - t) / (d0 * d0)
-    } else {
-        -2.0 * (p.y - b.y) * (t - tp) / (dp * dp)
-    };
-    let l0 = ((t - tp) + (t - t1)) / (d0 * d1);
-    let lp = -((t - t0) + (t - t1)) / (d0 * dp);
-    let l1 = ((t - t0) + (t - tp)) / (d1 * dp);
-    DVec2::new(a.x * l0 + p.x * lp + b.x * l1, vy)
+/// The slope of [`rise`] at `u`.
+fn rise_slope(u: f64, s: f64) -> f64 {
+    (1.0 - u) * (s + 3.0 * (2.0 - s) * u)
+}
+
+/// A cubic Hermite over `[0, h]` from `(x0, v0)` to `(x1, v1)`, at `t`: value and slope.
+fn hermite(t: f64, h: f64, (x0, v0): (f64, f64), (x1, v1): (f64, f64)) -> (f64, f64) {
+    let s = (t / h).clamp(0.0, 1.0);
+    let (s2, s3) = (s * s, s * s * s);
+    let x = x0 * (2.0 * s3 - 3.0 * s2 + 1.0)
+        + v0 * h * (s3 - 2.0 * s2 + s)
+        + x1 * (3.0 * s2 - 2.0 * s3)
+        + v1 * h * (s3 - s2);
+    let v =
+        (x0 - x1) * (6.0 * s2 - 6.0 * s) / h + v0 * (3.0 * s2 - 4.0 * s + 1.0) + v1 * (3.0 * s2 - 2.0 * s);
+    (x, v)
+}
+
+/// A flight of the centre of mass: take-off at `t0`, apex at `tp`, touch-down at `t1` (ms),
+/// through `com` at those times. Ballistic in its timing — the height on two half-parabolas
+/// level at the apex, x on one quadratic in time so the horizontal speed does not jump there —
+/// unless `ends` slow it where it leaves and meets the ground: an arc drawn too fast for a body
+/// to leave the ground at its speed leaves with a share of that velocity, and makes the way up
+/// in the air (likewise at touch-down). The horizontal speed gives more than the vertical, so
+/// the feet leave the ground more steeply than the arc, never skimming along it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Flight {
+    /// Take-off, apex and touch-down, ms.
+    pub times: [f64; 3],
+    /// Centre of mass at take-off, apex and touch-down.
+    pub com: [DVec2; 3],
+    /// The share (in (0, 1]) of the ballistic velocity kept at take-off and at touch-down,
+    /// horizontal and vertical.
+    pub ends: [[f64; 2]; 2],
+}
+
+impl Flight {
+    /// A ballistic flight.
+    pub(super) fn new(times: [f64; 3], com: [DVec2; 3]) -> Self {
+        Self { times, com, ends: [[1.0, 1.0]; 2] }
+    }
+
+    /// The ballistic horizontal velocity (px/ms) at `t`: the quadratic through the three
+    /// (time, x) points.
+    fn lagrange_vx(&self, t: f64) -> f64 {
+        let [t0, tp, t1] = self.times;
+        let [a, p, b] = self.com;
+        let (d0, dp, d1) = ((tp - t0).max(1e-9), (t1 - tp).max(1e-9), (t1 - t0).max(1e-9));
+        let l0 = ((t - tp) + (t - t1)) / (d0 * d1);
+        let lp = -((t - t0) + (t - t1)) / (d0 * dp);
+        let l1 = ((t - t0) + (t - tp)) / (d1 * dp);
+        a.x * l0 + p.x * lp + b.x * l1
+    }
+
+    /// Position and velocity (px, px/ms) of the centre of mass at `t` ms.
+    fn state(&self, t: f64) -> (DVec2, DVec2) {
+        let [t0, tp, t1] = self.times;
+        let [a, p, b] = self.com;
+        let t = t.clamp(t0, t1);
+        let (d0, dp) = ((tp - t0).max(1e-9), (t1 - tp).max(1e-9));
+        let vp = self.lagrange_vx(tp);
+        if t <= tp {
+            let u = (t - t0) / d0;
+            let s = 2.0 * self.ends[0][1];
+            let (x, vx) = hermite(t - t0, d0, (a.x, self.ends[0][0] * self.lagrange_vx(t0)), (p.x, vp));
+            let y = a.y + (p.y - a.y) * rise(u, s);
+            (DVec2::new(x, y), DVec2::new(vx, (p.y - a.y) * rise_slope(u, s) / d0))
+        } else {
+            let u = (t - tp) / dp;
+            let s = 2.0 * self.ends[1][1];
+            let (x, vx) = hermite(t - tp, dp, (p.x, vp), (b.x, self.ends[1][0] * self.lagrange_vx(t1)));
+            let y = b.y + (p.y - b.y) * rise(1.0 - u, s);
+            (DVec2::new(x, y), DVec2::new(vx, -(p.y - b.y) * rise_slope(1.0 - u, s) / dp))
+        }
+    }
+
+    /// The centre of mass at `t` ms.
+    pub(super) fn at(&self, t: f64) -> DVec2 {
+        self.state(t).0
+    }
+
+    /// The centre of mass's velocity (px/ms) at `t` ms.
+    pub(super) fn velocity(&self, t: f64) -> DVec2 {
+        self.state(t).1
+    }
+
+    /// Slows the ends so that the body leaves and meets the ground at no more than
+    /// `max_speed` (px/ms): the foot is still there, so that is how fast it moves relative to
+    /// the hips.
+    pub(super) fn limit_end_speeds(&mut self, max_speed: f64) {
+        self.ends = [[1.0, 1.0]; 2];
+        let [t0, _, t1] = self.times;
+        for (k, t) in [t0, t1].into_iter().enumerate() {
+            let v = self.velocity(t);
+            if v.length() <= max_speed {
+                continue;
+            }
+            // Horizontal share `s`, vertical `√s`: the speed falls as `s` does.
+            let speed = |s: f64| (v * DVec2::new(s, s.sqrt())).length();
+            let (mut lo, mut hi) = (0.0, 1.0);
+            for _ in 0..40 {
+                let mid = (lo + hi) / 2.0;
+                if speed(mid) > max_speed {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            self.ends[k] = [lo.max(1e-3), lo.max(1e-3).sqrt()];
+        }
+    }
 }

@@ -14,6 +14,7 @@ pub mod keyframes;
 mod plan;
 mod timeline;
 
+pub use flight::Flight;
 pub use keyframes::{KeyframeError, Keyframes};
 pub use plan::Phase;
 pub use timeline::Motion;

@@ -5,7 +5,7 @@
 const LIFT_FIRST: f64 = 0.12;
 
 use super::ease::smooth;
-use super::flight::{Blend, Legs};
+use super::flight::{Blend, Flight, Legs};
 use super::keyframes::{Ch, Keyframes, StagePose};
 use crate::doodle::{Direction, Doodle, Kind, Segment, Style};
 use glam::DVec2;
@@ -58,14 +58,8 @@ pub enum Phase {
     },
     /// In the air: the centre of mass on two half-parabolas meeting at the apex.
     Air {
-        /// Start (leaving the ground), ms.
-        t0: f64,
-        /// Apex time, ms.
-        tp: f64,
-        /// End (touching down), ms.
-        t1: f64,
-        /// Centre of mass at take-off, apex and touch-down.
-        com: [DVec2; 3],
+        /// The centre of mass's flight: take-off (leaving the ground), apex and touch-down.
+        flight: Flight,
         /// Turning: start, end (ms) and total angle (radians, counterclockwise positive).
         spin: Option<(f64, f64, f64)>,
         /// The legs at take-off and at touch-down, as the ground phases next to the flight
@@ -345,10 +339,7 @@ impl Planner<'_> {
         });
         let apex = DVec2::new(peak.x, peak.y + g.com_rest.y + g.hip_y);
         self.phases.push(Phase::Air {
-            t0: launch_end,
-            tp,
-            t1: touch,
-            com: [DVec2::ZERO, apex, DVec2::ZERO],
+            flight: Flight::new([launch_end, tp, touch], [DVec2::ZERO, apex, DVec2::ZERO]),
             spin,
             legs: Box::new([Legs::default(); 2]),
         });

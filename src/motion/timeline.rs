@@ -4,7 +4,7 @@
 
 use super::catmull::{Channel, Channels};
 use super::ease::{ease_out, smooth, soft_lift, soft_min, wrap};
-use super::flight::{flight, flight_velocity, Legs};
+use super::flight::{Flight, Legs};
 use super::ik::two_bone;
 use super::keyframes::Ch;
 use super::plan::{plan, FootPath, Geometry, Phase, Plan, MIN_KEY_GAP_MS};
@@ -70,6 +70,16 @@ pub struct Motion<'c> {
 /// heights a second (about 5 m/s at 1.75 m): a hand swung by shoulder, elbow and trunk at once
 /// stays well under 15 m/s relative to the hips.
 pub const SWING_SPEED: f64 = 3.0;
+
+/// The fastest the body moves (character heights a second, about 9 m/s at 1.75 m) where a
+/// foot leaves or meets the ground: the foot is still there, so this is how fast it moves
+/// relative to the hips. An arc drawn faster leaves the ground more slowly and rises in the air.
+const LIFTOFF_SPEED: f64 = 5.0;
+
+/// The share of a flight over which the legs settle from the push of the take-off onto the
+/// keys: gently, so a foot rises with the body before it swings towards the air pose, rather
+/// than skimming the ground.
+const TAKEOFF_SETTLE: f64 = 0.35;
 
 /// A point blended between two nodes: per node, its weight, the point relative to the node's
 /// rest position and its distance from it.
@@ -287,21 +297,25 @@ impl<'c> Motion<'c> {
     /// every joint moves on smoothly into and out of the air.
     fn resolve_air(&mut self) {
         for i in 0..self.phases.len() {
-            let Phase::Air { t0, t1, .. } = self.phases[i] else { continue };
+            let Phase::Air { flight: Flight { times: [t0, _, t1], .. }, .. } = self.phases[i] else {
+                continue;
+            };
             let feet = (self.feet_of(i.checked_sub(1)), self.feet_of(Some(i + 1)));
             let roots = (self.contact_root(t0, feet.0), self.contact_root(t1, feet.1));
             let com0 = self.ch.centre_of_mass(&self.hips_at(t0, feet.0, roots.0));
             let com1 = self.ch.centre_of_mass(&self.hips_at(t1, feet.1, roots.1));
             let mut speeds = (DVec2::ZERO, DVec2::ZERO);
-            if let Phase::Air { t0, tp, t1, com, .. } = &mut self.phases[i] {
-                com[0] = com0;
-                com[2] = com1;
+            let max_speed = LIFTOFF_SPEED * self.ch.height / 1000.0;
+            if let Phase::Air { flight, .. } = &mut self.phases[i] {
+                flight.com[0] = com0;
+                flight.com[2] = com1;
                 // The apex must be above both ends for a flight.
                 let top = com0.y.max(com1.y) + 0.02 * self.geo.leg;
-                if com[1].y < top {
-                    com[1].y = top;
+                if flight.com[1].y < top {
+                    flight.com[1].y = top;
                 }
-                speeds = (flight_velocity(*t0, *t0, *tp, *t1, com), flight_velocity(*t1, *t0, *tp, *t1, com));
+                flight.limit_end_speeds(max_speed);
+                speeds = (flight.velocity(t0), flight.velocity(t1));
             }
             let mut legs = [Legs::default(); 2];
             if let Some(j) = i.checked_sub(1) {
@@ -593,7 +607,8 @@ impl<'c> Motion<'c> {
         let Some(pi) = self.phase_index(t) else { return self.ch.skeleton.rest_pose() };
         match &self.phases[pi] {
             Phase::Ground { .. } => self.ground_pose_in(t, pi),
-            Phase::Air { t0, tp, t1, com, spin, legs } => {
+            Phase::Air { flight, spin, legs } => {
+                let [t0, _, t1] = flight.times;
                 let mut pose = self.keyed(t);
                 let i = self.idx;
                 if let Some((s0, s1, total)) = *spin {
@@ -603,17 +618,18 @@ impl<'c> Motion<'c> {
                 // as the landing will move them, settling onto the keys in between.
                 let span = (t1 - t0).max(1e-9);
                 let w = 0.25 * span;
+                let w0 = TAKEOFF_SETTLE * span;
                 for (k, n) in i.legs().into_iter().enumerate() {
                     let mut off = 0.0;
-                    if t - t0 < w {
-                        off += ease_out((t - t0) / w, legs[0].offsets[k], legs[0].rates[k] * w);
+                    if t - t0 < w0 {
+                        off += ease_out((t - t0) / w0, legs[0].offsets[k], legs[0].rates[k] * w0);
                     }
                     if t1 - t < w {
                         off += ease_out((t1 - t) / w, legs[1].offsets[k], -legs[1].rates[k] * w);
                     }
                     pose.angles[n] += off;
                 }
-                let target = flight(t, *t0, *tp, *t1, com);
+                let target = flight.at(t);
                 // One pass of forward kinematics with the hips at the origin serves both the
                 // centre of mass and the lowest point: moving the hips moves them alike.
                 pose.root = DVec2::ZERO;
@@ -790,6 +806,6 @@ impl<'c> Motion<'c> {
 
 fn phase_start(p: &Phase) -> f64 {
     match p {
-        Phase::Ground { t0, .. } | Phase::Air { t0, .. } => *t0,
+        Phase::Ground { t0, .. } | Phase::Air { flight: Flight { times: [t0, ..], .. }, .. } => *t0,
     }
 }
