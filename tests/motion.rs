@@ -299,7 +299,8 @@ fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
     // Flips: total turn and uprightness at the end.
     let hips = sk.index(NodeId::trunk(Part::Hips));
     for ph in &m.phases {
-        if let Phase::Air { spin: Some((s0, s1, total)), flight, .. } = ph {
+        if let Phase::Air { spin: Some(spin), flight, .. } = ph {
+            let (s0, s1, total) = (&spin.t0, &spin.t1, &spin.total);
             let t1 = &flight.times[2];
             let a0 = m.pose_at(*s0).angles[hips];
             let a1 = m.pose_at(*s1 - 0.01).angles[hips];

@@ -174,3 +174,69 @@ impl Flight {
         }
     }
 }
+
+/// How many evenly spaced times a [`Spin`]'s pace is tabled at.
+const SPIN_SAMPLES: usize = 96;
+
+/// The share of a spin's duration at each end over which it speeds up from rest and slows to
+/// rest again.
+pub(super) const SPIN_EASE: f64 = 0.15;
+
+/// A flip's turn over its flight, from rest at take-off to rest at touch-down: paced so that
+/// the body turns fast when it is tucked and slowly when it is open, and the farthest joint
+/// from the hips moves at one speed through the middle of the turn, the least the drawn time
+/// allows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spin {
+    /// Start and end, ms.
+    pub t0: f64,
+    /// End, ms.
+    pub t1: f64,
+    /// Total angle, radians, counterclockwise positive.
+    pub total: f64,
+    /// The share of the turn made at [`SPIN_SAMPLES`] evenly spaced times from `t0` to `t1`;
+    /// empty until paced (then the turn eases in and out on a smoothstep).
+    progress: Vec<f64>,
+}
+
+impl Spin {
+    pub(super) fn new(t0: f64, t1: f64, total: f64) -> Self {
+        Self { t0, t1, total, progress: Vec::new() }
+    }
+
+    /// The hips' angle at `t` ms.
+    #[must_use]
+    pub fn angle(&self, t: f64) -> f64 {
+        let u = ((t - self.t0) / (self.t1 - self.t0).max(1e-9)).clamp(0.0, 1.0);
+        if self.progress.len() < 2 {
+            return self.total * super::ease::smooth(u);
+        }
+        let x = u * (self.progress.len() - 1) as f64;
+        let k = (x.floor() as usize).min(self.progress.len() - 2);
+        let f = x - k as f64;
+        self.total * (self.progress[k] + (self.progress[k + 1] - self.progress[k]) * f)
+    }
+
+    /// Paces the turn by `reach(t)`, the distance of the farthest joint from the hips at `t`:
+    /// the turn's rate goes as the ease in and out over the reach.
+    pub(super) fn pace(&mut self, reach: impl Fn(f64) -> f64) {
+        let n = SPIN_SAMPLES;
+        let dt = (self.t1 - self.t0) / (n - 1) as f64;
+        let rate = |k: usize| {
+            let u = k as f64 / (n - 1) as f64;
+            let ease = super::ease::smooth(u / SPIN_EASE) * super::ease::smooth((1.0 - u) / SPIN_EASE);
+            ease / reach(self.t0 + k as f64 * dt).max(1e-6)
+        };
+        let rates: Vec<f64> = (0..n).map(rate).collect();
+        let mut progress = Vec::with_capacity(n);
+        let mut sum = 0.0;
+        progress.push(0.0);
+        for k in 1..n {
+            sum += (rates[k - 1] + rates[k]) / 2.0;
+            progress.push(sum);
+        }
+        if sum > 0.0 && sum.is_finite() {
+            self.progress = progress.into_iter().map(|p| p / sum).collect();
+        }
+    }
+}

@@ -14,7 +14,7 @@ pub mod keyframes;
 mod plan;
 mod timeline;
 
-pub use flight::Flight;
+pub use flight::{Flight, Spin};
 pub use keyframes::{KeyframeError, Keyframes};
 pub use plan::Phase;
 pub use timeline::Motion;

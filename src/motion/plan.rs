@@ -5,7 +5,7 @@
 const LIFT_FIRST: f64 = 0.12;
 
 use super::ease::smooth;
-use super::flight::{Blend, Flight, Legs};
+use super::flight::{Blend, Flight, Legs, Spin};
 use super::keyframes::{Ch, Keyframes, StagePose};
 use crate::doodle::{Direction, Doodle, Kind, Segment, Style};
 use glam::DVec2;
@@ -60,8 +60,8 @@ pub enum Phase {
     Air {
         /// The centre of mass's flight: take-off (leaving the ground), apex and touch-down.
         flight: Flight,
-        /// Turning: start, end (ms) and total angle (radians, counterclockwise positive).
-        spin: Option<(f64, f64, f64)>,
+        /// A flip's turn.
+        spin: Option<Spin>,
         /// The legs at take-off and at touch-down, as the ground phases next to the flight
         /// have them: the air pose leaves the one and arrives at the other smoothly.
         legs: Box<[Legs; 2]>,
@@ -80,6 +80,10 @@ pub(super) struct Geometry {
     /// ground below it when the toes are raised.
     pub(super) heel_back: f64,
     pub(super) com_rest: DVec2,
+    /// The farthest joint from the hips in the reference pose.
+    pub(super) reach: f64,
+    /// The character's height.
+    pub(super) height: f64,
 }
 
 #[derive(Clone)]
@@ -90,6 +94,10 @@ pub(super) struct Key {
     pub(super) far_offset: f64,
     pub(super) extra_height: f64,
 }
+
+/// The fastest a flip turns the joint farthest from the hips, in character heights a second
+/// (about 13 m/s at 1.75 m), when the drawn time allows.
+const SPIN_SPEED: f64 = 7.5;
 
 /// Keys closer than this (ms) are merged into the later one: two poses a few ms apart would
 /// make the body snap from one to the other.
@@ -223,10 +231,28 @@ impl Planner<'_> {
 
     /// Stage boundaries of `phase` over `[t0, t1]`.
     fn stage_bounds(&mut self, phase: &str, t0: f64, t1: f64) -> Vec<(String, f64, f64)> {
+        self.stage_bounds_scaled(phase, t0, t1, &[], 1.0)
+    }
+
+    /// Stage boundaries of `phase` over `[t0, t1]`, the stages named in `scaled` taking
+    /// `scale` of their share and the others the rest in proportion.
+    fn stage_bounds_scaled(
+        &mut self,
+        phase: &str,
+        t0: f64,
+        t1: f64,
+        scaled: &[&str],
+        scale: f64,
+    ) -> Vec<(String, f64, f64)> {
         let timing = self.kf.timing(phase).clone();
+        let is_scaled = |name: &str| scaled.contains(&name);
+        let shrunk: f64 = timing.stages.iter().filter(|(n, _)| is_scaled(n)).map(|(_, s)| *s).sum();
+        let others = (1.0 - shrunk).max(1e-9);
+        let grow = (others + shrunk * (1.0 - scale)) / others;
         let mut out = Vec::new();
         let mut a = t0;
         for (name, share) in timing.stages {
+            let share = if is_scaled(&name) { share * scale } else { share * grow };
             let b = a + share * (t1 - t0);
             out.push((name, a, b));
             self.stages.push(a);
@@ -306,9 +332,32 @@ impl Planner<'_> {
         } else {
             ("jump_ascent", "jump_descent", "jump")
         };
-        let ascent = self.stage_bounds(up, t0, tp);
+        // A flip drawn too quick to turn in the air at a speed a body can turn at leaves the
+        // ground sooner and meets it later: the ground stages shrink, to a third at most.
+        let ground_stages = ["anticipate", "crouch", "launch", "landing", "follow_through"];
+        let mut scale = 1.0;
+        if flip {
+            let air = |phase: &str, d: f64| {
+                let t = self.kf.timing(phase);
+                let on_ground: f64 = t
+                    .stages
+                    .iter()
+                    .filter(|(n, _)| ground_stages.contains(&n.as_str()))
+                    .map(|(_, s)| *s)
+                    .sum();
+                (d * (1.0 - on_ground), d * on_ground)
+            };
+            let ((a_air, a_ground), (d_air, d_ground)) = (air(up, tp - t0), air(down, t1 - tp));
+            let turn = TAU * f64::from(s.rotations);
+            let max_rate = SPIN_SPEED * g.height / g.reach.max(1e-9) / 1000.0;
+            let need = turn / (max_rate * (1.0 - super::flight::SPIN_EASE));
+            if need > a_air + d_air && a_ground + d_ground > 0.0 {
+                scale = (1.0 - (need - a_air - d_air) / (a_ground + d_ground)).clamp(1.0 / 3.0, 1.0);
+            }
+        }
+        let ascent = self.stage_bounds_scaled(up, t0, tp, &ground_stages, scale);
         self.stages.pop();
-        let descent = self.stage_bounds(down, tp, t1);
+        let descent = self.stage_bounds_scaled(down, tp, t1, &ground_stages, scale);
         // Leave the ground at the end of the launch, touch down at the end of the first
         // descent stage that is not in the air (the one before landing).
         let launch = ascent.iter().find(|x| x.0 == "launch").map_or((t0, t0), |x| (x.1, x.2));
@@ -330,12 +379,11 @@ impl Planner<'_> {
             blends: vec![Blend::new(launch.0, launch.1, true)],
         });
         // In the air.
+        // A flip turns over the whole flight (paced once the poses are known).
         let spin = flip.then(|| {
-            let start = ascent.iter().find(|x| x.0 == "curl").map_or(launch_end, |x| x.1);
-            let end = descent.iter().find(|x| x.0 == "uncurl").map_or(touch, |x| x.2);
             // Clockwise on screen (a front flip) is a negative turn.
             let sense = if s.kind == Kind::FrontFlip { -1.0 } else { 1.0 };
-            (start, end, sense * TAU * f64::from(s.rotations))
+            Spin::new(launch_end, touch, sense * TAU * f64::from(s.rotations))
         });
         let apex = DVec2::new(peak.x, peak.y + g.com_rest.y + g.hip_y);
         self.phases.push(Phase::Air {

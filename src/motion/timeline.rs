@@ -204,6 +204,8 @@ impl<'c> Motion<'c> {
                 .flat_map(|(_, h, _)| h.iter().map(|p| p.x - rest(idx.foot[0]).x))
                 .fold(0.0, f64::min),
             com_rest: ch.centre_of_mass(&sk.rest_pose()) - hip,
+            reach: sk.nodes.iter().map(|n| n.rest.distance(hip)).fold(0.0, f64::max),
+            height: ch.height,
         };
         let Plan { keys, phases, stages, spans, span } = plan(&opts.keyframes, geo, doodle, start_x);
         let (t_start, t_end) = span;
@@ -288,6 +290,7 @@ impl<'c> Motion<'c> {
             ),
         };
         motion.resolve_air();
+        motion.pace_spins();
         motion
     }
 
@@ -295,6 +298,23 @@ impl<'c> Motion<'c> {
     /// take-off and touch-down where the body is, the hips next to the flight moving so the
     /// centre of mass keeps the flight's velocity, and the legs' angles and rates there, so
     /// every joint moves on smoothly into and out of the air.
+    /// Paces each flip's turn by how far its joints reach from the hips as the keys pose them.
+    fn pace_spins(&mut self) {
+        for i in 0..self.phases.len() {
+            let Phase::Air { spin: Some(spin), .. } = &self.phases[i] else { continue };
+            let mut spin = spin.clone();
+            let hips = self.idx.hips;
+            spin.pace(|t| {
+                let world = self.ch.skeleton.world(&self.pose_at(t));
+                let h = world[hips].translation;
+                world.iter().map(|w| w.translation.distance(h)).fold(0.0, f64::max)
+            });
+            if let Phase::Air { spin: Some(s), .. } = &mut self.phases[i] {
+                *s = spin;
+            }
+        }
+    }
+
     fn resolve_air(&mut self) {
         for i in 0..self.phases.len() {
             let Phase::Air { flight: Flight { times: [t0, _, t1], .. }, .. } = self.phases[i] else {
@@ -611,8 +631,8 @@ impl<'c> Motion<'c> {
                 let [t0, _, t1] = flight.times;
                 let mut pose = self.keyed(t);
                 let i = self.idx;
-                if let Some((s0, s1, total)) = *spin {
-                    pose.angles[i.hips] = total * smooth((t - s0) / (s1 - s0).max(1e-9));
+                if let Some(spin) = spin {
+                    pose.angles[i.hips] = spin.angle(t);
                 }
                 // The legs leave the take-off as they were moving and arrive at the touch-down
                 // as the landing will move them, settling onto the keys in between.
