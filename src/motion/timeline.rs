@@ -76,6 +76,16 @@ pub const SWING_SPEED: f64 = 3.0;
 /// relative to the hips. An arc drawn faster leaves the ground more slowly and rises in the air.
 const LIFTOFF_SPEED: f64 = 5.0;
 
+/// The fastest any joint moves relative to the hips, in character heights a second (about
+/// 14 m/s at 1.75 m): the upper body's swings give way where they would add up past it.
+pub const MAX_LIMB_SPEED: f64 = 8.0;
+
+/// Every node's position relative to `hips`, given every node's world transform.
+fn relative(world: &[glam::DAffine2], hips: usize) -> Vec<DVec2> {
+    let h = world[hips].translation;
+    world.iter().map(|w| w.translation - h).collect()
+}
+
 /// The share of a flight over which the legs settle from the push of the take-off onto the
 /// keys: gently, so a foot rises with the body before it swings towards the air pose, rather
 /// than skimming the ground.
@@ -768,6 +778,34 @@ impl<'c> Motion<'c> {
                 let prev = poses[k - 1].angles[n];
                 limited.angles[n] = prev + (keyed.angles[n] - prev).clamp(-rate * dt, rate * dt);
                 lagging |= limited.angles[n] != keyed.angles[n];
+            }
+            // Swings at once of several joints add up, and to the turn of a flip: where any
+            // joint would move faster than MAX_LIMB_SPEED relative to the hips, the upper body
+            // moves only as far towards its keys as keeps every joint under it.
+            let max_step = MAX_LIMB_SPEED * self.ch.height * dt;
+            let before = relative(&sk.world(&poses[k - 1]), i.hips);
+            let step = |p: &Pose| {
+                let now = relative(&sk.world(p), i.hips);
+                now.iter().zip(&before).map(|(a, b)| a.distance(*b)).fold(0.0, f64::max)
+            };
+            if step(&limited) > max_step {
+                let toward = |s: f64| {
+                    let mut p = limited.clone();
+                    for &(n, _) in &rates {
+                        let prev = poses[k - 1].angles[n];
+                        p.angles[n] = prev + (limited.angles[n] - prev) * s;
+                    }
+                    p
+                };
+                // The furthest share that keeps under the bound; if none does (a flip's turn
+                // alone is that fast), the one that moves least: tucking in may be the way.
+                let tried: Vec<(f64, f64)> =
+                    (0..=8).map(|j| f64::from(j) / 8.0).map(|s| (s, step(&toward(s)))).collect();
+                let best = tried.iter().rev().find(|(_, d)| *d <= max_step).copied().unwrap_or_else(|| {
+                    tried.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap_or((0.0, 0.0))
+                });
+                limited = toward(best.0);
+                lagging = true;
             }
             if !lagging {
                 continue;
