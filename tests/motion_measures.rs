@@ -3,12 +3,12 @@
 //! sketches (varied characters, random scripts, hurried and slow hands, overshooting
 //! landings; seed 2026 for tuning, seed 90_210 only ever evaluated).
 //!
-//! Asserted today: no toe slides more than 2 cm inside one ground contact, anywhere in the
-//! clip; the sole rests on the ground in the reference pose (0 ± 2 mm) everywhere; the body
-//! never sinks more than 5 mm on the examples and samples. On generated sketches the sink
-//! bound is today's worst plus a margin, a guard against regressions and not issue 13's 5 mm:
-//! a leg drawn as a wide outline, crouching into a leap 160 ms after a stomp, sinks 17 mm.
-//! Printed, not yet asserted: limb speed (bound 15 m/s), which flips and fast knees exceed.
+//! Asserted everywhere: no toe slides more than 2 cm inside one ground contact, anywhere in
+//! the clip; the sole rests on the ground in the reference pose (0 ± 2 mm); the body never
+//! sinks more than 5 mm. Limb speed (no joint faster than 15 m/s relative to the hips) is
+//! asserted on the examples and samples; on generated sketches the bound is today's worst
+//! plus a margin, a guard against regressions and not issue 13's 15 m/s: triple flips drawn
+//! in under a second turn the head faster than that, and fast leaps swing the toes.
 
 mod measure;
 
@@ -21,8 +21,9 @@ use std::path::PathBuf;
 const SLIDE_CM: f64 = 2.0;
 const REST_MM: f64 = 2.0;
 const SINK_MM: f64 = 5.0;
-/// Generated sketches, until fast crouches keep wide leg ink above the ground (see above).
-const GENERATED_SINK_MM: f64 = 20.0;
+const LIMB_SPEED: f64 = 15.0;
+/// Generated sketches, until flips drawn faster than a body turns stay under 15 m/s.
+const GENERATED_LIMB_SPEED: f64 = 35.0;
 
 fn glb_of(sketch: &doodle_import::Sketch) -> Vec<u8> {
     let done = convert(sketch, &ConvertOptions::default()).unwrap();
@@ -30,7 +31,7 @@ fn glb_of(sketch: &doodle_import::Sketch) -> Vec<u8> {
 }
 
 /// Checks the asserted measures and prints all four; returns the worst of each.
-fn report(name: &str, m: &measure::Measures, sink_mm: f64, worst: &mut [f64; 4]) {
+fn report(name: &str, m: &measure::Measures, limb_speed: f64, worst: &mut [f64; 4]) {
     println!(
         "{name:30} slide {:6.2} cm ({} at {:.2} s)  speed {:6.2} m/s ({} at {:.2} s)  rest {:5.2} mm  lowest {:6.2} mm at {:.2} s",
         m.slide.0 * 100.0,
@@ -52,7 +53,14 @@ fn report(name: &str, m: &measure::Measures, sink_mm: f64, worst: &mut [f64; 4])
     );
     assert!((m.lowest_at_rest * 1000.0).abs() <= REST_MM, "{name}: rest {:.2} mm", m.lowest_at_rest * 1000.0);
     assert!(
-        m.lowest.0 * 1000.0 >= -sink_mm,
+        m.limb_speed.0 <= limb_speed,
+        "{name}: {} moves {:.2} m/s relative to the hips at {:.2} s",
+        m.limb_speed.1,
+        m.limb_speed.0,
+        m.limb_speed.2
+    );
+    assert!(
+        m.lowest.0 * 1000.0 >= -SINK_MM,
         "{name}: sinks {:.2} mm at {:.2} s",
         m.lowest.0 * 1000.0,
         m.lowest.1
@@ -84,7 +92,7 @@ fn measures_on_every_example_and_sample() {
     for f in &files {
         let sketch = doodle_import::from_file(f, &doodle_import::Options::default()).unwrap();
         let m = measure::measure_glb(&glb_of(&sketch));
-        report(&f.file_name().unwrap().to_string_lossy(), &m, SINK_MM, &mut worst);
+        report(&f.file_name().unwrap().to_string_lossy(), &m, LIMB_SPEED, &mut worst);
     }
     println!(
         "worst: slide {:.2} cm, speed {:.2} m/s, rest {:.2} mm, lowest {:.2} mm",
@@ -96,6 +104,7 @@ fn generated(seed: u64, n: usize) {
     let mut rng = Rng::new(seed);
     let mut worst = [0.0, 0.0, 0.0, f64::INFINITY];
     let mut refused = 0;
+    let mut over = 0;
     for k in 0..n {
         // Hurried to slow hands.
         let slowness = [0.35, 0.7, 1.0, 1.5, 2.5][rng.below(5)];
@@ -111,11 +120,12 @@ fn generated(seed: u64, n: usize) {
             continue;
         };
         let m = measure::measure_glb(&doodle_export::to_glb(&done.scene));
-        report(&format!("seed {seed} case {k}"), &m, GENERATED_SINK_MM, &mut worst);
+        report(&format!("seed {seed} case {k}"), &m, GENERATED_LIMB_SPEED, &mut worst);
+        over += usize::from(m.limb_speed.0 > LIMB_SPEED);
     }
     assert!(refused * 10 <= n, "seed {seed}: {refused} of {n} generated sketches did not convert");
     println!(
-        "seed {seed}, {n} cases ({refused} refused), worst: slide {:.2} cm, speed {:.2} m/s, rest {:.2} mm, lowest {:.2} mm",
+        "seed {seed}, {n} cases ({refused} refused), worst: slide {:.2} cm, speed {:.2} m/s ({over} over {LIMB_SPEED} m/s), rest {:.2} mm, lowest {:.2} mm",
         worst[0], worst[1], worst[2], worst[3]
     );
 }
