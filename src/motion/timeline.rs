@@ -647,8 +647,15 @@ impl<'c> Motion<'c> {
                 // The legs leave the take-off as they were moving and arrive at the touch-down
                 // as the landing will move them, settling onto the keys in between.
                 let span = (t1 - t0).max(1e-9);
-                let w = 0.25 * span;
-                let w0 = TAKEOFF_SETTLE * span;
+                // Over at least the time that settles the largest leg offset without a foot
+                // moving faster than the limb bound, at most the whole flight (then the legs go
+                // from take-off to touch-down on one smooth curve).
+                let settle = |legs: &Legs, share: f64| {
+                    let largest = legs.offsets.iter().fold(0.0, |m: f64, o| m.max(o.abs()));
+                    let needed = 1.5 * largest * self.geo.leg / (MAX_LIMB_SPEED * self.ch.height / 1000.0);
+                    (share * span).max(needed).min(span)
+                };
+                let (w0, w) = (settle(&legs[0], TAKEOFF_SETTLE), settle(&legs[1], 0.25));
                 for (k, n) in i.legs().into_iter().enumerate() {
                     let mut off = 0.0;
                     if t - t0 < w0 {
