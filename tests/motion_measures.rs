@@ -12,7 +12,8 @@
 
 mod measure;
 
-use motion_doodles::gen::examples::random_sketch;
+use motion_doodles::gen::doodle::{Action, StepStyle, Travel};
+use motion_doodles::gen::examples::{random_sketch, scripted_sketch, Script};
 use motion_doodles::gen::write::{to_json, to_sketch};
 use motion_doodles::gen::Rng;
 use motion_doodles::pipeline::{convert, ConvertOptions};
@@ -139,6 +140,74 @@ fn measures_on_generated_sketches() {
 #[test]
 fn measures_on_held_out_generated_sketches() {
     generated(90_210, 40);
+}
+
+/// The situations issue 13 names, each drawn by a hurried, an ordinary and a slow hand on two
+/// random characters: in-place stomps after steps with the feet apart, stands after leaps and
+/// backward leaps, changes of direction, and the first segment of every kind.
+#[test]
+fn measures_on_named_situations() {
+    use Action::{Flip, Jump, Leap, Stand, Step, StompInPlace};
+    use StepStyle::{Normal, Stomp, Tiptoe};
+    use Travel::{Backward, Forward, InPlace};
+    let situations: Vec<(&str, Vec<Action>)> = vec![
+        (
+            "stomp in place after steps",
+            vec![Step(Normal, Forward), Step(Normal, Forward), StompInPlace, Step(Normal, Forward)],
+        ),
+        (
+            "stomp in place after backward steps",
+            vec![Step(Normal, Backward), Step(Stomp, Backward), StompInPlace, StompInPlace],
+        ),
+        ("stand after a leap", vec![Step(Normal, Forward), Leap(Forward), Stand, Step(Normal, Forward)]),
+        ("stand after a backward leap", vec![Step(Normal, Backward), Leap(Backward), Stand, Jump(InPlace)]),
+        (
+            "direction changes",
+            vec![
+                Step(Normal, Forward),
+                Step(Tiptoe, Backward),
+                Step(Stomp, Forward),
+                Leap(Backward),
+                Step(Normal, Forward),
+            ],
+        ),
+        ("jumps forward and back", vec![Jump(Forward), Jump(Backward), Jump(InPlace)]),
+        ("first: a tiptoe step", vec![Step(Tiptoe, Forward), Step(Normal, Forward)]),
+        ("first: a stomp", vec![Step(Stomp, Backward), Stand]),
+        ("first: a jump in place", vec![Jump(InPlace), Step(Normal, Forward)]),
+        (
+            "first: a front flip",
+            vec![Flip { front: true, rotations: 1, travel: Forward }, Step(Normal, Forward)],
+        ),
+        ("first: a back flip in place", vec![Flip { front: false, rotations: 1, travel: InPlace }, Stand]),
+        ("first: a stomp in place", vec![StompInPlace, Step(Normal, Forward)]),
+        (
+            "landing a double flip into steps",
+            vec![Flip { front: false, rotations: 2, travel: Forward }, Step(Normal, Backward), StompInPlace],
+        ),
+    ];
+    let mut rng = Rng::new(13);
+    let mut worst = [0.0, 0.0, 0.0, f64::INFINITY];
+    let mut over = 0;
+    let mut cases = 0;
+    for (name, script) in &situations {
+        for slowness in [0.35, 1.0, 2.5] {
+            for character in 0..2 {
+                let gen = scripted_sketch(&mut rng, Script::Actions(script.clone()), slowness);
+                let done = convert(&to_sketch(&gen), &ConvertOptions::default())
+                    .unwrap_or_else(|e| panic!("{name} at {slowness}x: {e}"));
+                let m = measure::measure_glb(&doodle_export::to_glb(&done.scene));
+                let label = format!("{name}, {slowness}x, character {character}");
+                report(&label, &m, GENERATED_LIMB_SPEED, &mut worst);
+                over += usize::from(m.limb_speed.0 > LIMB_SPEED);
+                cases += 1;
+            }
+        }
+    }
+    println!(
+        "{cases} situations, worst: slide {:.2} cm, speed {:.2} m/s ({over} over {LIMB_SPEED} m/s), rest {:.2} mm, lowest {:.2} mm",
+        worst[0], worst[1], worst[2], worst[3]
+    );
 }
 
 /// `MEASURE_GLB=FILE` measures one exported file (with `MEASURE_TRACE=JOINT`, its path).

@@ -180,6 +180,24 @@ pub fn files() -> Vec<(&'static str, String)> {
 /// in ten and an explicit ground half the time. The batch example and the motion measures
 /// use it.
 pub fn random_sketch(rng: &mut Rng, extra_actions: usize, slowness: f64) -> GenSketch {
+    scripted_sketch(rng, Script::Random { extra_actions }, slowness)
+}
+
+/// What a generated doodle performs.
+#[derive(Clone, Debug)]
+pub enum Script {
+    /// 3 to `3 + extra_actions - 1` random actions.
+    Random {
+        /// How many more than 3 at most (exclusive).
+        extra_actions: usize,
+    },
+    /// These actions.
+    Actions(Vec<Action>),
+}
+
+/// A sketch like [`random_sketch`]'s (a random character, annotations, the ground drawn half
+/// the time), performing `script` drawn `slowness` times as slowly as the generator's pace.
+pub fn scripted_sketch(rng: &mut Rng, script: Script, slowness: f64) -> GenSketch {
     let hand = Hand::default();
     let props = Proportions::random(rng);
     let leg = props.leg();
@@ -190,7 +208,10 @@ pub fn random_sketch(rng: &mut Rng, extra_actions: usize, slowness: f64) -> GenS
     let fig = figure(&props, &Pose::random(rng), &at, &style, &hand, rng);
     let mut strokes = fig.strokes;
     let t = strokes.last().and_then(|s| s.samples.last()).map_or(0.0, |p| p.1) + 500.0;
-    let script = random_script(3 + rng.below(extra_actions), rng);
+    let script = match script {
+        Script::Random { extra_actions } => random_script(3 + rng.below(extra_actions), rng),
+        Script::Actions(a) => a,
+    };
     let spec = DoodleSpec { start_x: 120.0, ground_y: ground, leg, slowness, overshoot: rng.chance(0.3) };
     let d = doodle(&script, &spec, &hand, rng);
     let samples = d.samples.into_iter().map(|(p, dt)| (p, dt + t)).collect();
