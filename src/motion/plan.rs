@@ -99,6 +99,9 @@ pub(super) struct Key {
 /// (about 13 m/s at 1.75 m), when the drawn time allows.
 const SPIN_SPEED: f64 = 7.5;
 
+/// How close (a share of the segment) the apex may come to a flight's start or end.
+const APEX_MARGIN: f64 = 0.2;
+
 /// Keys closer than this (ms) are merged into the later one: two poses a few ms apart would
 /// make the body snap from one to the other.
 pub(super) const MIN_KEY_GAP_MS: f64 = 60.0;
@@ -156,7 +159,10 @@ pub(super) fn plan(kf: &Keyframes, geo: Geometry, doodle: &Doodle, start_x: f64)
                 planner.step(t0, t1, beside, ground_h(s.peak), Style::Stomp, false);
             }
             _ => {
-                let tp = s.peak_ms.unwrap_or((t0 + t1) / 2.0).clamp(t0, t1);
+                // The apex inside the flight: a doodle that ends in the air (its peak its last
+                // point) still comes down.
+                let margin = APEX_MARGIN * (t1 - t0);
+                let tp = s.peak_ms.unwrap_or((t0 + t1) / 2.0).clamp(t0 + margin, t1 - margin);
                 let peak = DVec2::new(to_x(s.peak), ground_h(s.peak));
                 planner.airborne(s, t0, tp, t1, peak, to_x(s.landing));
             }
