@@ -12,6 +12,7 @@
 
 mod measure;
 
+use glam::DVec2;
 use motion_doodles::gen::doodle::{Action, StepStyle, Travel};
 use motion_doodles::gen::examples::{random_sketch, scripted_sketch, Script};
 use motion_doodles::gen::write::{to_json, to_sketch};
@@ -25,6 +26,12 @@ const SINK_MM: f64 = 5.0;
 const LIMB_SPEED: f64 = 15.0;
 /// Generated sketches, until flips drawn faster than a body turns stay under 15 m/s.
 const GENERATED_LIMB_SPEED: f64 = 35.0;
+/// Real pen input, until then: a tiny curl at the start of a squiggle reads as a back flip of
+/// 127 ms and turns the feet at 55 m/s.
+const PEN_LIMB_SPEED: f64 = 60.0;
+/// Real pen input, until a wide-outline shin bent over a planted foot in a landing crouch
+/// keeps its ink above the ground (a squiggle's first arc lands 11 mm deep).
+const PEN_SINK_MM: f64 = 12.0;
 
 fn glb_of(sketch: &doodle_import::Sketch) -> Vec<u8> {
     let done = convert(sketch, &ConvertOptions::default()).unwrap();
@@ -32,7 +39,7 @@ fn glb_of(sketch: &doodle_import::Sketch) -> Vec<u8> {
 }
 
 /// Checks the asserted measures and prints all four; returns the worst of each.
-fn report(name: &str, m: &measure::Measures, limb_speed: f64, worst: &mut [f64; 4]) {
+fn report(name: &str, m: &measure::Measures, (limb_speed, sink_mm): (f64, f64), worst: &mut [f64; 4]) {
     println!(
         "{name:30} slide {:6.2} cm ({} at {:.2} s)  speed {:6.2} m/s ({} at {:.2} s)  rest {:5.2} mm  lowest {:6.2} mm at {:.2} s",
         m.slide.0 * 100.0,
@@ -61,7 +68,7 @@ fn report(name: &str, m: &measure::Measures, limb_speed: f64, worst: &mut [f64; 
         m.limb_speed.2
     );
     assert!(
-        m.lowest.0 * 1000.0 >= -SINK_MM,
+        m.lowest.0 * 1000.0 >= -sink_mm,
         "{name}: sinks {:.2} mm at {:.2} s",
         m.lowest.0 * 1000.0,
         m.lowest.1
@@ -93,7 +100,7 @@ fn measures_on_every_example_and_sample() {
     for f in &files {
         let sketch = doodle_import::from_file(f, &doodle_import::Options::default()).unwrap();
         let m = measure::measure_glb(&glb_of(&sketch));
-        report(&f.file_name().unwrap().to_string_lossy(), &m, LIMB_SPEED, &mut worst);
+        report(&f.file_name().unwrap().to_string_lossy(), &m, (LIMB_SPEED, SINK_MM), &mut worst);
     }
     println!(
         "worst: slide {:.2} cm, speed {:.2} m/s, rest {:.2} mm, lowest {:.2} mm",
@@ -121,7 +128,7 @@ fn generated(seed: u64, n: usize) {
             continue;
         };
         let m = measure::measure_glb(&doodle_export::to_glb(&done.scene));
-        report(&format!("seed {seed} case {k}"), &m, GENERATED_LIMB_SPEED, &mut worst);
+        report(&format!("seed {seed} case {k}"), &m, (GENERATED_LIMB_SPEED, SINK_MM), &mut worst);
         over += usize::from(m.limb_speed.0 > LIMB_SPEED);
     }
     assert!(refused * 10 <= n, "seed {seed}: {refused} of {n} generated sketches did not convert");
@@ -194,11 +201,15 @@ fn measures_on_named_situations() {
         for slowness in [0.35, 1.0, 2.5] {
             for character in 0..2 {
                 let gen = scripted_sketch(&mut rng, Script::Actions(script.clone()), slowness);
+                if let Ok(dir) = std::env::var("MEASURE_DUMP") {
+                    let file = format!("{}-{slowness}x-{character}.json", name.replace([' ', ':'], "-"));
+                    std::fs::write(PathBuf::from(dir).join(file), to_json(&gen)).unwrap();
+                }
                 let done = convert(&to_sketch(&gen), &ConvertOptions::default())
                     .unwrap_or_else(|e| panic!("{name} at {slowness}x: {e}"));
                 let m = measure::measure_glb(&doodle_export::to_glb(&done.scene));
                 let label = format!("{name}, {slowness}x, character {character}");
-                report(&label, &m, GENERATED_LIMB_SPEED, &mut worst);
+                report(&label, &m, (GENERATED_LIMB_SPEED, SINK_MM), &mut worst);
                 over += usize::from(m.limb_speed.0 > LIMB_SPEED);
                 cases += 1;
             }
@@ -210,10 +221,90 @@ fn measures_on_named_situations() {
     );
 }
 
+/// Real people's timed pen strokes as motion doodles on random characters: raw Quick, Draw!
+/// drawings of waves, squiggles, zigzags, arcs and roller coasters (`tests/data/pen`, CC BY
+/// 4.0, Google), each drawing's widest left-to-right stroke at its own times, scaled to 0.4
+/// to 1.4 leg lengths high. Drawings that do not mostly run left to right are left out.
+#[test]
+fn measures_on_real_pen_input() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/pen");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&root)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "ndjson"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 5, "pen data missing: {files:?}");
+    let mut rng = Rng::new(2718);
+    let (mut used, mut refused, mut over) = (0, 0, 0);
+    let mut worst = [0.0, 0.0, 0.0, f64::INFINITY];
+    for file in &files {
+        let name = file.file_stem().unwrap().to_string_lossy().into_owned();
+        for (line_no, line) in std::fs::read_to_string(file).unwrap().lines().enumerate() {
+            let v: serde_json::Value = serde_json::from_str(line).unwrap();
+            let strokes: Vec<Vec<(f64, f64, f64)>> = v["drawing"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|s| {
+                    let axis = |k: usize| -> Vec<f64> {
+                        s[k].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+                    };
+                    let (xs, ys, ts) = (axis(0), axis(1), axis(2));
+                    (0..xs.len()).map(|i| (xs[i], ys[i], ts[i])).collect()
+                })
+                .collect();
+            let rightward = |s: &Vec<(f64, f64, f64)>| {
+                let steps = s.windows(2).filter(|w| w[1].0 != w[0].0).count().max(1);
+                s.windows(2).filter(|w| w[1].0 > w[0].0).count() as f64 / steps as f64
+            };
+            let width = |s: &Vec<(f64, f64, f64)>| {
+                s.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max)
+                    - s.iter().map(|p| p.0).fold(f64::INFINITY, f64::min)
+            };
+            let Some(stroke) = strokes
+                .iter()
+                .filter(|s| s.len() >= 8 && rightward(s) >= 0.7)
+                .max_by(|a, b| width(a).total_cmp(&width(b)))
+            else {
+                continue;
+            };
+            let low = stroke.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+            let high = stroke.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+            let scale = rng.range(0.4, 1.4) / (low - high).max(1.0);
+            let (x0, t0) = (stroke[0].0, stroke[0].2);
+            let points: Vec<(DVec2, f64)> = stroke
+                .iter()
+                .map(|&(x, y, t)| (DVec2::new((x - x0) * scale, (low - y) * scale), t - t0))
+                .collect();
+            let gen = scripted_sketch(&mut rng, Script::Pen(points), 1.0);
+            let label = format!("{name} line {line_no}");
+            if let Ok(dir) = std::env::var("MEASURE_DUMP") {
+                std::fs::write(PathBuf::from(dir).join(format!("pen-{name}-{line_no}.json")), to_json(&gen))
+                    .unwrap();
+            }
+            used += 1;
+            let Ok(done) = convert(&to_sketch(&gen), &ConvertOptions::default()) else {
+                refused += 1;
+                continue;
+            };
+            let m = measure::measure_glb(&doodle_export::to_glb(&done.scene));
+            report(&label, &m, (PEN_LIMB_SPEED, PEN_SINK_MM), &mut worst);
+            over += usize::from(m.limb_speed.0 > LIMB_SPEED);
+        }
+    }
+    println!(
+        "real pen input: {used} strokes ({refused} refused), worst: slide {:.2} cm, speed {:.2} m/s ({over} over {LIMB_SPEED} m/s), rest {:.2} mm, lowest {:.2} mm",
+        worst[0], worst[1], worst[2], worst[3]
+    );
+    assert!(used >= 60, "only {used} usable pen strokes");
+    assert!(refused * 10 <= used, "{refused} of {used} pen strokes did not convert");
+}
+
 /// `MEASURE_GLB=FILE` measures one exported file (with `MEASURE_TRACE=JOINT`, its path).
 #[test]
 fn measure_one_file() {
     let Ok(path) = std::env::var("MEASURE_GLB") else { return };
     let m = measure::measure_glb(&std::fs::read(&path).unwrap());
-    report(&path, &m, f64::INFINITY, &mut [0.0, 0.0, 0.0, f64::INFINITY]);
+    report(&path, &m, (f64::INFINITY, f64::INFINITY), &mut [0.0, 0.0, 0.0, f64::INFINITY]);
 }

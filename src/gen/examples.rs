@@ -193,6 +193,9 @@ pub enum Script {
     },
     /// These actions.
     Actions(Vec<Action>),
+    /// A pen stroke as it was drawn: points in leg lengths (x forward from the start, y up
+    /// from the ground) at their times (ms from its first point); `slowness` is not applied.
+    Pen(Vec<(DVec2, f64)>),
 }
 
 /// A sketch like [`random_sketch`]'s (a random character, annotations, the ground drawn half
@@ -211,6 +214,23 @@ pub fn scripted_sketch(rng: &mut Rng, script: Script, slowness: f64) -> GenSketc
     let script = match script {
         Script::Random { extra_actions } => random_script(3 + rng.below(extra_actions), rng),
         Script::Actions(a) => a,
+        Script::Pen(points) => {
+            // In leg lengths from the start on the ground, at the pen's own times.
+            let at = |p: DVec2| DVec2::new(120.0 + p.x * leg, ground - p.y * leg);
+            let samples = points.into_iter().map(|(p, ms)| (at(p), ms + t)).collect();
+            strokes.push(GenStroke {
+                samples,
+                layer: Layer::Motion,
+                link: None,
+                color: "#cc0000",
+                width: 1.5,
+            });
+            return GenSketch {
+                canvas: DVec2::new(1400.0, 700.0),
+                ground_y: rng.chance(0.5).then_some(ground),
+                strokes,
+            };
+        }
     };
     let spec = DoodleSpec { start_x: 120.0, ground_y: ground, leg, slowness, overshoot: rng.chance(0.3) };
     let d = doodle(&script, &spec, &hand, rng);
