@@ -3,6 +3,9 @@
 //! sketches (varied characters, random scripts, hurried and slow hands, overshooting
 //! landings; seed 2026 for tuning, seed 90_210 only ever evaluated).
 //!
+//! Also on real people's pen strokes (raw Quick, Draw! drawings, `tests/data/pen`) as motion
+//! doodles on generated characters.
+//!
 //! Asserted everywhere: no toe slides more than 2 cm inside one ground contact, anywhere in
 //! the clip; the sole rests on the ground in the reference pose (0 ± 2 mm); the body never
 //! sinks more than 5 mm. Limb speed (no joint faster than 15 m/s relative to the hips) is
@@ -29,9 +32,6 @@ const GENERATED_LIMB_SPEED: f64 = 35.0;
 /// Real pen input, until then: a tiny curl at the start of a squiggle reads as a back flip of
 /// 127 ms and turns the feet at 55 m/s.
 const PEN_LIMB_SPEED: f64 = 60.0;
-/// Real pen input, until a wide-outline shin bent over a planted foot in a landing crouch
-/// keeps its ink above the ground (a squiggle's first arc lands 11 mm deep).
-const PEN_SINK_MM: f64 = 12.0;
 
 fn glb_of(sketch: &doodle_import::Sketch) -> Vec<u8> {
     let done = convert(sketch, &ConvertOptions::default()).unwrap();
@@ -289,7 +289,7 @@ fn measures_on_real_pen_input() {
                 continue;
             };
             let m = measure::measure_glb(&doodle_export::to_glb(&done.scene));
-            report(&label, &m, (PEN_LIMB_SPEED, PEN_SINK_MM), &mut worst);
+            report(&label, &m, (PEN_LIMB_SPEED, SINK_MM), &mut worst);
             over += usize::from(m.limb_speed.0 > LIMB_SPEED);
         }
     }

@@ -558,7 +558,7 @@ impl<'c> Motion<'c> {
         // What touches the ground hardly rising with the hips (the end of a shin bent over a
         // planted foot), lifting would only straighten the legs: then, easing out, stay put.
         let rate = (sunk - s1) / (y1 - root.y).max(1e-12);
-        let worth = ((rate - 0.05) / 0.1).clamp(0.0, 1.0);
+        let worth = ((rate - 0.02) / 0.06).clamp(0.0, 1.0);
         let worth = worth * worth * (3.0 - 2.0 * worth);
         if worth <= 0.0 {
             solve(&mut pose, root.y);

@@ -147,7 +147,8 @@ impl Extent {
         (lo, hi)
     }
 
-    /// The ink that does not ride on any of `nodes`, even in part.
+    /// The ink that rides mostly on other nodes than `nodes` (blended ink with at most half
+    /// its weight on them).
     #[must_use]
     pub fn without(&self, nodes: &[usize]) -> Extent {
         Extent {
@@ -155,7 +156,9 @@ impl Extent {
             blended: self
                 .blended
                 .iter()
-                .filter(|(w, _, _)| !w.iter().any(|(n, x)| *x > 0.0 && nodes.contains(n)))
+                .filter(|(w, _, _)| {
+                    w.iter().filter(|(n, _)| nodes.contains(n)).map(|(_, x)| *x).sum::<f64>() <= 0.5
+                })
                 .cloned()
                 .collect(),
         }
