@@ -776,6 +776,10 @@ impl<'c> Motion<'c> {
                 (reach > 0.0).then(|| (n, SWING_SPEED * self.ch.height / reach))
             })
             .collect();
+        let body = |p: &Pose| relative(&sk.world(p), i.hips);
+        let step =
+            |a: &[DVec2], b: &[DVec2]| a.iter().zip(b).map(|(p, q)| p.distance(*q)).fold(0.0, f64::max);
+        let mut before = poses.first().map(body).unwrap_or_default();
         for k in 1..poses.len() {
             let dt = times[k] - times[k - 1];
             let keyed = poses[k].clone();
@@ -790,12 +794,8 @@ impl<'c> Motion<'c> {
             // joint would move faster than MAX_LIMB_SPEED relative to the hips, the upper body
             // moves only as far towards its keys as keeps every joint under it.
             let max_step = MAX_LIMB_SPEED * self.ch.height * dt;
-            let before = relative(&sk.world(&poses[k - 1]), i.hips);
-            let step = |p: &Pose| {
-                let now = relative(&sk.world(p), i.hips);
-                now.iter().zip(&before).map(|(a, b)| a.distance(*b)).fold(0.0, f64::max)
-            };
-            if step(&limited) > max_step {
+            let mut now = body(&limited);
+            if step(&now, &before) > max_step {
                 let toward = |s: f64| {
                     let mut p = limited.clone();
                     for &(n, _) in &rates {
@@ -806,15 +806,19 @@ impl<'c> Motion<'c> {
                 };
                 // The furthest share that keeps under the bound; if none does (a flip's turn
                 // alone is that fast), the one that moves least: tucking in may be the way.
-                let tried: Vec<(f64, f64)> =
-                    (0..=8).map(|j| f64::from(j) / 8.0).map(|s| (s, step(&toward(s)))).collect();
+                let tried: Vec<(f64, f64)> = (0..=8)
+                    .map(|j| f64::from(j) / 8.0)
+                    .map(|s| (s, step(&body(&toward(s)), &before)))
+                    .collect();
                 let best = tried.iter().rev().find(|(_, d)| *d <= max_step).copied().unwrap_or_else(|| {
                     tried.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap_or((0.0, 0.0))
                 });
                 limited = toward(best.0);
+                now = body(&limited);
                 lagging = true;
             }
             if !lagging {
+                before = now;
                 continue;
             }
             // A lagging arm must not reach under the ground the keyed pose keeps clear: where
@@ -838,8 +842,10 @@ impl<'c> Motion<'c> {
                     }
                 }
                 limited = mix(lo);
+                now = body(&limited);
             }
             poses[k] = limited;
+            before = now;
         }
     }
 
