@@ -207,7 +207,13 @@ pub fn doodle(actions: &[Action], spec: &DoodleSpec, hand: &Hand, rng: &mut Rng)
             Action::Stand => unreachable!("handled above"),
         };
         let sign = if dir == Travel::InPlace { 1.0 } else { dir.sign() };
-        let dur = dur * spec.slowness;
+        let mut dur = dur * spec.slowness;
+        if let Action::Flip { rotations, .. } = action {
+            // However hurried, people draw a loop in no less than about 450 ms (the fastest of
+            // the raw Quick, Draw! circles and spirals, tests/data/pen's source, take 444 to
+            // 550 ms a turn), and the arcs into and out of it take their time too.
+            dur = dur.max(MIN_LOOP_MS * f64::from(rotations) + MIN_ARCS_MS);
+        }
         let mut path: Vec<DVec2> = match action {
             Action::Flip { front, rotations, .. } => {
                 // Loops are drawn forward-travelling and mirrored for backward travel, which
@@ -327,6 +333,12 @@ fn flip_path(
     }
     path
 }
+
+/// The least time a hand takes to draw one loop of a flip, ms.
+const MIN_LOOP_MS: f64 = 450.0;
+
+/// The least time a hand takes to draw a flip's arcs up to its loops and down from them, ms.
+const MIN_ARCS_MS: f64 = 250.0;
 
 /// A random script of `n` actions that follows the feet rules: a jump-like arc is a `Jump`
 /// when the feet are together (at the start, after a stand, a jump, a stomp or a flip) and a
