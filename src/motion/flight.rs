@@ -217,15 +217,23 @@ impl Spin {
         self.total * (self.progress[k] + (self.progress[k + 1] - self.progress[k]) * f)
     }
 
-    /// Paces the turn by `reach(t)`, the distance of the farthest joint from the hips at `t`:
-    /// the turn's rate goes as the ease in and out over the reach.
-    pub(super) fn pace(&mut self, reach: impl Fn(f64) -> f64) {
-        let n = SPIN_SAMPLES;
-        let dt = (self.t1 - self.t0) / (n - 1) as f64;
+    /// The times (ms) at which [`Spin::pace`] takes the room to turn.
+    pub(super) fn sample_times(&self) -> Vec<f64> {
+        let dt = (self.t1 - self.t0) / (SPIN_SAMPLES - 1) as f64;
+        (0..SPIN_SAMPLES).map(|k| self.t0 + k as f64 * dt).collect()
+    }
+
+    /// Paces the turn by `room`, at each of [`Spin::sample_times`] how fast the body may turn
+    /// there (any unit; the inverse of the farthest joint's distance from the hips moves that
+    /// joint at one speed): the turn's rate goes as the ease in and out times the room.
+    pub(super) fn pace(&mut self, room: &[f64]) {
+        let n = room.len();
+        if n < 2 {
+            return;
+        }
         let rate = |k: usize| {
             let u = k as f64 / (n - 1) as f64;
-            let ease = super::ease::smooth(u / SPIN_EASE) * super::ease::smooth((1.0 - u) / SPIN_EASE);
-            ease / reach(self.t0 + k as f64 * dt).max(1e-6)
+            super::ease::smooth(u / SPIN_EASE) * super::ease::smooth((1.0 - u) / SPIN_EASE) * room[k]
         };
         let rates: Vec<f64> = (0..n).map(rate).collect();
         let mut progress = Vec::with_capacity(n);

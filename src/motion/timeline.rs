@@ -300,7 +300,7 @@ impl<'c> Motion<'c> {
             ),
         };
         motion.resolve_air();
-        motion.pace_spins();
+        motion.pace_spins(None);
         motion
     }
 
@@ -308,17 +308,32 @@ impl<'c> Motion<'c> {
     /// take-off and touch-down where the body is, the hips next to the flight moving so the
     /// centre of mass keeps the flight's velocity, and the legs' angles and rates there, so
     /// every joint moves on smoothly into and out of the air.
-    /// Paces each flip's turn by how far its joints reach from the hips as the keys pose them.
-    fn pace_spins(&mut self) {
+    /// Paces each flip's turn by how far its joints reach from the hips: as `baked` (a clip's
+    /// times in ms and poses) has them if given, else as the keys pose them.
+    fn pace_spins(&mut self, baked: Option<(&[f64], &[Pose])>) {
+        let hips = self.idx.hips;
+        let reach = |pose: &Pose| {
+            let world = self.ch.skeleton.world(pose);
+            let h = world[hips].translation;
+            world.iter().map(|w| w.translation.distance(h)).fold(0.0, f64::max).max(1e-6)
+        };
         for i in 0..self.phases.len() {
             let Phase::Air { spin: Some(spin), .. } = &self.phases[i] else { continue };
             let mut spin = spin.clone();
-            let hips = self.idx.hips;
-            spin.pace(|t| {
-                let world = self.ch.skeleton.world(&self.pose_at(t));
-                let h = world[hips].translation;
-                world.iter().map(|w| w.translation.distance(h)).fold(0.0, f64::max)
-            });
+            let room: Vec<f64> = spin
+                .sample_times()
+                .into_iter()
+                .map(|t| match baked {
+                    Some((times, poses)) if !poses.is_empty() => {
+                        let k = times.partition_point(|&x| x < t).min(poses.len() - 1);
+                        let k =
+                            if k > 0 && (times[k] - t).abs() > (t - times[k - 1]).abs() { k - 1 } else { k };
+                        1.0 / reach(&poses[k])
+                    }
+                    _ => 1.0 / reach(&self.pose_at(t)),
+                })
+                .collect();
+            spin.pace(&room);
             if let Phase::Air { spin: Some(s), .. } = &mut self.phases[i] {
                 *s = spin;
             }
@@ -685,9 +700,22 @@ impl<'c> Motion<'c> {
         }
     }
 
-    /// Bakes the clip at `fps` frames a second plus every stage boundary.
+    /// Bakes the clip at `fps` frames a second plus every stage boundary. A flip's turn is
+    /// paced once more by the poses as baked (where the swings' limits hold the arms out
+    /// longer than the keys would) and the clip baked again.
     #[must_use]
     pub fn bake(&self, fps: f64) -> Clip {
+        let clip = self.bake_once(fps);
+        if !self.phases.iter().any(|p| matches!(p, Phase::Air { spin: Some(_), .. })) {
+            return clip;
+        }
+        let mut again = self.clone();
+        let times: Vec<f64> = clip.times.iter().map(|t| self.span.0 + t * 1000.0).collect();
+        again.pace_spins(Some((&times, &clip.poses)));
+        again.bake_once(fps)
+    }
+
+    fn bake_once(&self, fps: f64) -> Clip {
         let (a, b) = self.span;
         let dur = (b - a) / 1000.0;
         let mut times: Vec<f64> = (0..=((dur * fps).floor() as usize)).map(|k| k as f64 / fps).collect();
