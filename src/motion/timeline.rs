@@ -705,23 +705,33 @@ impl<'c> Motion<'c> {
     /// longer than the keys would) and the clip baked again.
     #[must_use]
     pub fn bake(&self, fps: f64) -> Clip {
-        let clip = self.bake_once(fps);
-        if !self.phases.iter().any(|p| matches!(p, Phase::Air { spin: Some(_), .. })) {
-            return clip;
-        }
+        let raw = self.sample(fps, None);
+        let spins: Vec<f64> = self
+            .phases
+            .iter()
+            .filter_map(|p| match p {
+                Phase::Air { spin: Some(s), .. } => Some(s.t0),
+                _ => None,
+            })
+            .collect();
+        let Some(&first_spin) = spins.first() else { return self.finish(raw) };
+        let clip = self.finish(raw.clone());
         let mut again = self.clone();
         let times: Vec<f64> = clip.times.iter().map(|t| self.span.0 + t * 1000.0).collect();
         again.pace_spins(Some((&times, &clip.poses)));
-        again.bake_once(fps)
+        // Nothing before the first flip depends on how it turns: those samples stay.
+        let until = (first_spin - self.span.0) / 1000.0;
+        again.finish(again.sample(fps, Some((&raw, until))))
     }
 
-    fn bake_once(&self, fps: f64) -> Clip {
+    /// Every frame of `fps` and every stage boundary (seconds of the clip) with its pose, and
+    /// more samples where the body turns fast; the samples of `reuse` before its time are
+    /// taken as they are.
+    fn sample(&self, fps: f64, reuse: Option<(&[(f64, Pose)], f64)>) -> Vec<(f64, Pose)> {
         let (a, b) = self.span;
         let dur = (b - a) / 1000.0;
         let mut times: Vec<f64> = (0..=((dur * fps).floor() as usize)).map(|k| k as f64 / fps).collect();
-        let stage_times: Vec<f64> =
-            self.stage_times.iter().map(|&t| (t - a) / 1000.0).filter(|&t| t >= 0.0 && t <= dur).collect();
-        times.extend(stage_times.iter().copied());
+        times.extend(self.stage_times.iter().map(|&t| (t - a) / 1000.0).filter(|&t| t >= 0.0 && t <= dur));
         times.push(dur);
         times.sort_by(f64::total_cmp);
         times.dedup_by(|x, y| (*x - *y).abs() < 1e-6);
@@ -733,8 +743,13 @@ impl<'c> Motion<'c> {
             p.angles.iter().zip(&q.angles).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
         };
         let mut keys: Vec<(f64, Pose)> = Vec::with_capacity(times.len());
+        let mut from = 0;
+        if let Some((old, until)) = reuse {
+            keys.extend(old.iter().take_while(|(t, _)| *t < until).cloned());
+            from = times.partition_point(|&t| keys.last().is_some_and(|(k, _)| t <= *k));
+        }
         let mut pending: Vec<(f64, Pose)> = Vec::new();
-        for &t in &times {
+        for &t in &times[from..] {
             pending.push((t, self.pose_at(a + t * 1000.0)));
             while let Some((t1, p1)) = pending.pop() {
                 match keys.last() {
@@ -748,6 +763,15 @@ impl<'c> Motion<'c> {
                 }
             }
         }
+        keys
+    }
+
+    /// The clip of sampled `keys`: the swings limited, the segments' times in the clip's.
+    fn finish(&self, keys: Vec<(f64, Pose)>) -> Clip {
+        let a = self.span.0;
+        let dur = (self.span.1 - a) / 1000.0;
+        let stage_times: Vec<f64> =
+            self.stage_times.iter().map(|&t| (t - a) / 1000.0).filter(|&t| t >= 0.0 && t <= dur).collect();
         let (times, mut poses): (Vec<f64>, Vec<Pose>) = keys.into_iter().unzip();
         self.limit_swings(&times, &mut poses);
         let segments = self
