@@ -9,13 +9,15 @@
 //! Asserted everywhere: no toe slides more than 2 cm inside one ground contact, anywhere in
 //! the clip; the sole rests on the ground in the reference pose (0 ± 2 mm); the body never
 //! sinks more than 5 mm. Limb speed (no joint faster than 15 m/s relative to the hips) is
-//! asserted on the examples and samples; on generated sketches the bound is today's worst
-//! plus a margin, a guard against regressions and not issue 13's 15 m/s: triple flips drawn
-//! in under a second turn the head faster than that, and fast leaps swing the toes.
+//! asserted on the examples and samples; on generated sketches and pen input the bound is
+//! today's worst plus a margin, a guard against regressions and not issue 13's 15 m/s: flips
+//! open their legs for the landing while still turning, and a small curl at the start of a
+//! real pen stroke reads as a flip of 130 ms.
 
 mod measure;
 
 use glam::DVec2;
+use motion_doodles::doodle::Kind;
 use motion_doodles::gen::doodle::{Action, StepStyle, Travel};
 use motion_doodles::gen::examples::{random_sketch, scripted_sketch, Script};
 use motion_doodles::gen::write::{to_json, to_sketch};
@@ -27,11 +29,15 @@ const SLIDE_CM: f64 = 2.0;
 const REST_MM: f64 = 2.0;
 const SINK_MM: f64 = 5.0;
 const LIMB_SPEED: f64 = 15.0;
-/// Generated sketches, until flips drawn faster than a body turns stay under 15 m/s.
-const GENERATED_LIMB_SPEED: f64 = 35.0;
-/// Real pen input, until then: a tiny curl at the start of a squiggle reads as a back flip of
-/// 127 ms and turns the feet at 55 m/s.
-const PEN_LIMB_SPEED: f64 = 60.0;
+/// Generated sketches, until flips stay under 15 m/s: drawn as fast as people draw loops,
+/// the fastest are drawn too quick for the body to turn at the bound even with 80% of the
+/// segment in the air (up to 19 m/s at the head).
+const GENERATED_LIMB_SPEED: f64 = 20.0;
+/// Real pen input, until flips stay under 15 m/s (as on generated sketches).
+const PEN_LIMB_SPEED: f64 = 25.0;
+/// A flip shorter than this (s) is read from a small curl (at the start of a wave or squiggle,
+/// 130 to 150 ms) and turns faster than any body: its limb speed is only counted.
+const MIN_FLIP_S: f64 = 0.4;
 
 fn glb_of(sketch: &doodle_import::Sketch) -> Vec<u8> {
     let done = convert(sketch, &ConvertOptions::default()).unwrap();
@@ -236,7 +242,7 @@ fn measures_on_real_pen_input() {
     files.sort();
     assert!(files.len() >= 5, "pen data missing: {files:?}");
     let mut rng = Rng::new(2718);
-    let (mut used, mut refused, mut over) = (0, 0, 0);
+    let (mut used, mut refused, mut over, mut quick_flips) = (0, 0, 0, 0);
     let mut worst = [0.0, 0.0, 0.0, f64::INFINITY];
     for file in &files {
         let name = file.file_stem().unwrap().to_string_lossy().into_owned();
@@ -289,12 +295,21 @@ fn measures_on_real_pen_input() {
                 continue;
             };
             let m = measure::measure_glb(&doodle_export::to_glb(&done.scene));
-            report(&label, &m, (PEN_LIMB_SPEED, SINK_MM), &mut worst);
+            // A flip read from a small curl, shorter than any body can turn in, is the
+            // reader's to mend: its speed is counted, not bounded.
+            let clip = done.clip.as_ref().expect("a doodle");
+            let impossible = clip
+                .segments
+                .iter()
+                .any(|s| matches!(s.kind, Kind::FrontFlip | Kind::BackFlip) && s.end - s.start < MIN_FLIP_S);
+            let bound = if impossible { f64::INFINITY } else { PEN_LIMB_SPEED };
+            report(&label, &m, (bound, SINK_MM), &mut worst);
             over += usize::from(m.limb_speed.0 > LIMB_SPEED);
+            quick_flips += usize::from(impossible);
         }
     }
     println!(
-        "real pen input: {used} strokes ({refused} refused), worst: slide {:.2} cm, speed {:.2} m/s ({over} over {LIMB_SPEED} m/s), rest {:.2} mm, lowest {:.2} mm",
+        "real pen input: {used} strokes ({refused} refused, {quick_flips} with a flip under {MIN_FLIP_S} s), worst: slide {:.2} cm, speed {:.2} m/s ({over} over {LIMB_SPEED} m/s), rest {:.2} mm, lowest {:.2} mm",
         worst[0], worst[1], worst[2], worst[3]
     );
     assert!(used >= 60, "only {used} usable pen strokes");

@@ -102,6 +102,10 @@ const SPIN_SPEED: f64 = 7.5;
 /// How close (a share of the segment) the apex may come to a flight's start or end.
 const APEX_MARGIN: f64 = 0.2;
 
+/// A flip's average turning speed over its flight as a share of its fastest: the turn eases
+/// in and out and goes slower where the body is open.
+const SPIN_EFFICIENCY: f64 = 0.65;
+
 /// Keys closer than this (ms) are merged into the later one: two poses a few ms apart would
 /// make the body snap from one to the other.
 pub(super) const MIN_KEY_GAP_MS: f64 = 60.0;
@@ -339,7 +343,7 @@ impl Planner<'_> {
             ("jump_ascent", "jump_descent", "jump")
         };
         // A flip drawn too quick to turn in the air at a speed a body can turn at leaves the
-        // ground sooner and meets it later: the ground stages shrink, to a third at most.
+        // ground sooner and meets it later: the ground stages shrink, to a fifth at most.
         let ground_stages = ["anticipate", "crouch", "launch", "landing", "follow_through"];
         let mut scale = 1.0;
         if flip {
@@ -356,9 +360,9 @@ impl Planner<'_> {
             let ((a_air, a_ground), (d_air, d_ground)) = (air(up, tp - t0), air(down, t1 - tp));
             let turn = TAU * f64::from(s.rotations);
             let max_rate = SPIN_SPEED * g.height / g.reach.max(1e-9) / 1000.0;
-            let need = turn / (max_rate * (1.0 - super::flight::SPIN_EASE));
+            let need = turn / (max_rate * SPIN_EFFICIENCY);
             if need > a_air + d_air && a_ground + d_ground > 0.0 {
-                scale = (1.0 - (need - a_air - d_air) / (a_ground + d_ground)).clamp(1.0 / 3.0, 1.0);
+                scale = (1.0 - (need - a_air - d_air) / (a_ground + d_ground)).clamp(0.2, 1.0);
             }
         }
         let ascent = self.stage_bounds_scaled(up, t0, tp, &ground_stages, scale);

@@ -80,6 +80,10 @@ const LIFTOFF_SPEED: f64 = 5.0;
 /// 14 m/s at 1.75 m): the upper body's swings give way where they would add up past it.
 pub const MAX_LIMB_SPEED: f64 = 8.0;
 
+/// Per baked pose: how far its farthest joint reaches from the hips, and how fast its own
+/// change (the hips' turn aside) moves its fastest joint (px, px/ms).
+type Limits = (f64, f64);
+
 /// Every node's position relative to `hips`, given every node's world transform.
 fn relative(world: &[glam::DAffine2], hips: usize) -> Vec<DVec2> {
     let h = world[hips].translation;
@@ -308,29 +312,50 @@ impl<'c> Motion<'c> {
     /// take-off and touch-down where the body is, the hips next to the flight moving so the
     /// centre of mass keeps the flight's velocity, and the legs' angles and rates there, so
     /// every joint moves on smoothly into and out of the air.
-    /// Paces each flip's turn by how far its joints reach from the hips: as `baked` (a clip's
-    /// times in ms and poses) has them if given, else as the keys pose them.
+    /// Paces each flip's turn by how far its joints reach from the hips as the keys pose them,
+    /// or, given a baked clip (`times` in ms, poses), by how far they reach there and how fast
+    /// the pose itself moves them: the turn takes what the pose leaves of the limb bound.
     fn pace_spins(&mut self, baked: Option<(&[f64], &[Pose])>) {
         let hips = self.idx.hips;
-        let reach = |pose: &Pose| {
-            let world = self.ch.skeleton.world(pose);
-            let h = world[hips].translation;
-            world.iter().map(|w| w.translation.distance(h)).fold(0.0, f64::max).max(1e-6)
+        let max_speed = MAX_LIMB_SPEED * self.ch.height / 1000.0;
+        // Every joint relative to the hips in the hips' own frame.
+        let body = |pose: &Pose| {
+            let mut p = pose.clone();
+            p.angles[hips] = 0.0;
+            relative(&self.ch.skeleton.world(&p), hips)
         };
+        let reach = |rel: &[DVec2]| rel.iter().map(|p| p.length()).fold(0.0, f64::max).max(1e-6);
+        // Per baked pose: its reach and how fast its own change moves the fastest joint.
+        let baked: Option<(&[f64], Vec<Limits>)> =
+            baked.filter(|(_, p)| p.len() > 1).map(|(times, poses)| {
+                let rels: Vec<Vec<DVec2>> = poses.iter().map(body).collect();
+                let n = rels.len();
+                let limits = (0..n)
+                    .map(|k| {
+                        let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
+                        let moving =
+                            rels[a].iter().zip(&rels[b]).map(|(p, q)| p.distance(*q)).fold(0.0, f64::max)
+                                / (times[b] - times[a]).max(1e-9);
+                        (reach(&rels[k]), moving)
+                    })
+                    .collect();
+                (times, limits)
+            });
         for i in 0..self.phases.len() {
             let Phase::Air { spin: Some(spin), .. } = &self.phases[i] else { continue };
             let mut spin = spin.clone();
             let room: Vec<f64> = spin
                 .sample_times()
                 .into_iter()
-                .map(|t| match baked {
-                    Some((times, poses)) if !poses.is_empty() => {
-                        let k = times.partition_point(|&x| x < t).min(poses.len() - 1);
+                .map(|t| match &baked {
+                    Some((times, limits)) => {
+                        let k = times.partition_point(|&x| x < t).min(limits.len() - 1);
                         let k =
                             if k > 0 && (times[k] - t).abs() > (t - times[k - 1]).abs() { k - 1 } else { k };
-                        1.0 / reach(&poses[k])
+                        let (r, moving) = limits[k];
+                        (max_speed - moving).max(0.1 * max_speed) / r
                     }
-                    _ => 1.0 / reach(&self.pose_at(t)),
+                    None => 1.0 / reach(&body(&self.pose_at(t))),
                 })
                 .collect();
             spin.pace(&room);
@@ -828,7 +853,27 @@ impl<'c> Motion<'c> {
                 (reach > 0.0).then(|| (n, SWING_SPEED * self.ch.height / reach))
             })
             .collect();
-        let body = |p: &Pose| relative(&sk.world(p), i.hips);
+        // The joints the upper body carries, relative to the hips in their own frame: how the
+        // swings move them, whatever the hips do (a flip's turn is paced on its own, by how far
+        // and how fast these reach).
+        let upper: Vec<usize> = (0..sk.nodes.len())
+            .filter(|&d| {
+                let mut a = sk.nodes[d].parent;
+                while let Some(p) = a {
+                    if p == i.spine {
+                        return true;
+                    }
+                    a = sk.nodes[p].parent;
+                }
+                false
+            })
+            .collect();
+        let body = |p: &Pose| {
+            let mut p = p.clone();
+            p.angles[i.hips] = 0.0;
+            let rel = relative(&sk.world(&p), i.hips);
+            upper.iter().map(|&d| rel[d]).collect::<Vec<DVec2>>()
+        };
         let step =
             |a: &[DVec2], b: &[DVec2]| a.iter().zip(b).map(|(p, q)| p.distance(*q)).fold(0.0, f64::max);
         let mut before = poses.first().map(body).unwrap_or_default();
@@ -842,9 +887,9 @@ impl<'c> Motion<'c> {
                 limited.angles[n] = prev + (keyed.angles[n] - prev).clamp(-rate * dt, rate * dt);
                 lagging |= limited.angles[n] != keyed.angles[n];
             }
-            // Swings at once of several joints add up, and to the turn of a flip: where any
-            // joint would move faster than MAX_LIMB_SPEED relative to the hips, the upper body
-            // moves only as far towards its keys as keeps every joint under it.
+            // Swings at once of several joints add up: where a joint they carry would move
+            // faster than MAX_LIMB_SPEED relative to the hips, the upper body moves only as far
+            // towards its keys as keeps every such joint under it.
             let max_step = MAX_LIMB_SPEED * self.ch.height * dt;
             let mut now = body(&limited);
             if step(&now, &before) > max_step {
@@ -856,16 +901,12 @@ impl<'c> Motion<'c> {
                     }
                     p
                 };
-                // The furthest share that keeps under the bound; if none does (a flip's turn
-                // alone is that fast), the one that moves least: tucking in may be the way.
                 let tried: Vec<(f64, f64)> = (0..=8)
                     .map(|j| f64::from(j) / 8.0)
                     .map(|s| (s, step(&body(&toward(s)), &before)))
                     .collect();
-                let best = tried.iter().rev().find(|(_, d)| *d <= max_step).copied().unwrap_or_else(|| {
-                    tried.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap_or((0.0, 0.0))
-                });
-                limited = toward(best.0);
+                let best = tried.iter().rev().find(|(_, d)| *d <= max_step).map_or(0.0, |b| b.0);
+                limited = toward(best);
                 now = body(&limited);
                 lagging = true;
             }
