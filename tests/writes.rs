@@ -40,7 +40,7 @@ fn s(p: &Path) -> &str {
 }
 
 #[test]
-fn kill_9_mid_write_leaves_old_or_new_files_and_no_temporaries() {
+fn kill_9_mid_write_leaves_old_or_new_files_and_the_next_run_no_temporaries() {
     let d = scratch("kill");
     let inputs = d.join("in");
     std::fs::create_dir_all(&inputs).unwrap();
@@ -59,15 +59,37 @@ fn kill_9_mid_write_leaves_old_or_new_files_and_no_temporaries() {
             .spawn()
             .unwrap();
         std::thread::sleep(Duration::from_millis(ms));
+        let pid = child.id();
         let _ = child.kill(); // SIGKILL
         let _ = child.wait();
         if !out.exists() {
             continue;
         }
         for name in names(&out) {
-            assert!(!name.starts_with('.'), "round {round}: a temporary file is left: {name}");
+            // Killed between naming a replacement and renaming it in, the child leaves that
+            // one name (the next write into the folder removes it); nothing else.
+            if name.starts_with('.') {
+                assert!(
+                    name.ends_with(".tmp") && name.contains(&format!(".{pid}.")),
+                    "round {round}: a file not the killed writer's temporary: {name}"
+                );
+                continue;
+            }
             check_ok(&out.join(&name));
         }
+    }
+    // A whole run afterwards leaves every output whole and no temporary behind.
+    let status = Command::new(env!("CARGO_BIN_EXE_doodle"))
+        .args(&args)
+        .stdout(std::process::Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let left = names(&out);
+    assert!(left.iter().all(|n| !n.starts_with('.')), "temporaries left after a whole run: {left:?}");
+    assert_eq!(left.len(), 24);
+    for name in left {
+        check_ok(&out.join(&name));
     }
 }
 

@@ -6,6 +6,10 @@
 //! when whole and synced: killed before that, nothing is left behind. Elsewhere, or where the
 //! filesystem has no anonymous files, a temporary name with a random part is created
 //! exclusively (`O_EXCL`) and removed on every error path.
+//!
+//! Replacing a file takes a name for a moment (linked, then renamed over the old one), and a
+//! process killed in that moment leaves it: `.NAME.PID.RANDOM.tmp`. The next write into that
+//! folder removes the temporaries of processes that are gone.
 
 use std::fs::{File, OpenOptions};
 use std::hash::{BuildHasher, Hasher};
@@ -15,6 +19,7 @@ use std::path::{Path, PathBuf};
 /// Writes `bytes` to `path` atomically, replacing the file (or symlink) there by a rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
     let (dir, name) = split(path)?;
+    remove_stale_temporaries(dir);
     #[cfg(target_os = "linux")]
     if let Some(done) = linux::write_anonymous(dir, name, path, bytes) {
         return done;
@@ -32,14 +37,67 @@ fn split(path: &Path) -> io::Result<(&Path, &str)> {
     Ok((dir, name))
 }
 
-/// A temporary name beside the output nobody can guess: `.NAME.RANDOM.tmp`.
+/// A temporary name beside the output nobody can guess, with the writer's process id:
+/// `.NAME.PID.RANDOM.tmp`.
 fn temp_name(dir: &Path, name: &str) -> PathBuf {
     let mut h = std::collections::hash_map::RandomState::new().build_hasher();
     h.write_u32(std::process::id());
     if let Ok(t) = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH) {
         h.write_u128(t.as_nanos());
     }
-    dir.join(format!(".{name}.{:016x}.tmp", h.finish()))
+    dir.join(format!(".{name}.{}.{:016x}.tmp", std::process::id(), h.finish()))
+}
+
+/// The process id in a temporary name made by [`temp_name`], if it is one.
+fn temp_owner(file_name: &str) -> Option<u32> {
+    let rest = file_name.strip_prefix('.')?.strip_suffix(".tmp")?;
+    let (before, random) = rest.rsplit_once('.')?;
+    if random.len() != 16 || !random.bytes().all(|b| b.is_ascii_hexdigit()) {
+        return None;
+    }
+    let (_, pid) = before.rsplit_once('.')?;
+    pid.parse().ok()
+}
+
+/// Whether a process with this id runs (unknown counts as running).
+fn alive(pid: u32) -> bool {
+    #[cfg(target_os = "linux")]
+    {
+        if Path::new("/proc/self").exists() {
+            Path::new(&format!("/proc/{pid}")).exists()
+        } else {
+            true
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    {
+        let _ = pid;
+        true
+    }
+}
+
+/// Removes, once per folder and process, the temporaries that processes now gone left in
+/// `dir` (killed between naming a replacement and renaming it in).
+fn remove_stale_temporaries(dir: &Path) {
+    use std::sync::{Mutex, OnceLock};
+    static DONE: OnceLock<Mutex<Vec<PathBuf>>> = OnceLock::new();
+    let key = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
+    {
+        let mut done = DONE.get_or_init(|| Mutex::new(Vec::new())).lock().unwrap_or_else(|e| e.into_inner());
+        if done.contains(&key) {
+            return;
+        }
+        done.push(key);
+    }
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let Some(owner) = name.to_str().and_then(temp_owner) else { continue };
+        let is_file = e.file_type().is_ok_and(|t| t.is_file());
+        if is_file && owner != std::process::id() && !alive(owner) {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
 }
 
 /// Moves a complete temporary file over `path`; removes it if that fails.
@@ -237,6 +295,30 @@ mod tests {
     fn temporary_names_are_not_predictable() {
         let d = Path::new("/x");
         assert_ne!(temp_name(d, "a.glb"), temp_name(d, "a.glb"));
+    }
+
+    #[test]
+    fn temporary_names_carry_their_writer() {
+        let t = temp_name(Path::new("/x"), "a.b.glb");
+        let name = t.file_name().unwrap().to_str().unwrap();
+        assert_eq!(temp_owner(name), Some(std::process::id()));
+        assert_eq!(temp_owner(".a.glb.tmp"), None);
+        assert_eq!(temp_owner("a.glb"), None);
+        assert_eq!(temp_owner(".a.glb.123.nothex!nothex!.tmp"), None);
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_dead_writers_temporary_goes_at_the_next_write() {
+        let d = scratch("stale");
+        // A process id no process has (the kernel's maximum is below 2^22).
+        let stale = d.join(".w.glb.4194399.0123456789abcdef.tmp");
+        std::fs::write(&stale, b"half").unwrap();
+        let other = d.join(".notes.tmp");
+        std::fs::write(&other, b"not ours").unwrap();
+        write_atomic(&d.join("w.glb"), b"new").unwrap();
+        assert!(!stale.exists(), "the dead writer's temporary stays");
+        assert!(other.exists(), "a file that is not a temporary of ours went");
     }
 
     #[test]
