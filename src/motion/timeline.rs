@@ -84,10 +84,14 @@ pub const MAX_LIMB_SPEED: f64 = 8.0;
 /// change (the hips' turn aside) moves its fastest joint (px, px/ms).
 type Limits = (f64, f64);
 
-/// Every node's position relative to `hips`, given every node's world transform.
-fn relative(world: &[glam::DAffine2], hips: usize) -> Vec<DVec2> {
-    let h = world[hips].translation;
-    world.iter().map(|w| w.translation - h).collect()
+/// The positions of `nodes` (every node if none), given every node's world transform, in the
+/// frame of node `frame`: where they are relative to it, however it is turned.
+fn in_frame_of(world: &[glam::DAffine2], frame: usize, nodes: Option<&[usize]>) -> Vec<DVec2> {
+    let inv = world[frame].inverse();
+    match nodes {
+        Some(ns) => ns.iter().map(|&n| inv.transform_point2(world[n].translation)).collect(),
+        None => world.iter().map(|w| inv.transform_point2(w.translation)).collect(),
+    }
 }
 
 /// The share of a flight over which the legs settle from the push of the take-off onto the
@@ -319,19 +323,28 @@ impl<'c> Motion<'c> {
         let hips = self.idx.hips;
         let max_speed = MAX_LIMB_SPEED * self.ch.height / 1000.0;
         // Every joint relative to the hips in the hips' own frame.
-        let body = |pose: &Pose| {
-            let mut p = pose.clone();
-            p.angles[hips] = 0.0;
-            relative(&self.ch.skeleton.world(&p), hips)
-        };
+        let body = |pose: &Pose| in_frame_of(&self.ch.skeleton.world(pose), hips, None);
         let reach = |rel: &[DVec2]| rel.iter().map(|p| p.length()).fold(0.0, f64::max).max(1e-6);
         // Per baked pose: its reach and how fast its own change moves the fastest joint.
         let baked: Option<(&[f64], Vec<Limits>)> =
             baked.filter(|(_, p)| p.len() > 1).map(|(times, poses)| {
-                let rels: Vec<Vec<DVec2>> = poses.iter().map(body).collect();
-                let n = rels.len();
+                // Only the poses in a flip's turn (and their neighbours) are looked at.
+                let turning = |t: f64| {
+                    self.phases
+                        .iter()
+                        .any(|p| matches!(p, Phase::Air { spin: Some(s), .. } if t >= s.t0 && t <= s.t1))
+                };
+                let n = poses.len();
+                let wanted: Vec<bool> = (0..n)
+                    .map(|k| (k.saturating_sub(1)..=(k + 1).min(n - 1)).any(|j| turning(times[j])))
+                    .collect();
+                let rels: Vec<Vec<DVec2>> =
+                    poses.iter().zip(&wanted).map(|(p, w)| if *w { body(p) } else { Vec::new() }).collect();
                 let limits = (0..n)
                     .map(|k| {
+                        if rels[k].is_empty() {
+                            return (1.0, 0.0);
+                        }
                         let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
                         let moving =
                             rels[a].iter().zip(&rels[b]).map(|(p, q)| p.distance(*q)).fold(0.0, f64::max)
@@ -868,12 +881,7 @@ impl<'c> Motion<'c> {
                 false
             })
             .collect();
-        let body = |p: &Pose| {
-            let mut p = p.clone();
-            p.angles[i.hips] = 0.0;
-            let rel = relative(&sk.world(&p), i.hips);
-            upper.iter().map(|&d| rel[d]).collect::<Vec<DVec2>>()
-        };
+        let body = |p: &Pose| in_frame_of(&sk.world(p), i.hips, Some(&upper));
         let step =
             |a: &[DVec2], b: &[DVec2]| a.iter().zip(b).map(|(p, q)| p.distance(*q)).fold(0.0, f64::max);
         let mut before = poses.first().map(body).unwrap_or_default();
