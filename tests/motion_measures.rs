@@ -29,10 +29,9 @@ const SLIDE_CM: f64 = 2.0;
 const REST_MM: f64 = 2.0;
 const SINK_MM: f64 = 5.0;
 const LIMB_SPEED: f64 = 15.0;
-/// Generated sketches, until flips stay under 15 m/s: drawn as fast as people draw loops,
-/// the fastest are drawn too quick for the body to turn at the bound even with 80% of the
-/// segment in the air (up to 19 m/s at the head).
-const GENERATED_LIMB_SPEED: f64 = 20.0;
+/// Generated sketches, until flips stay under 15 m/s: the quickest, drawn as fast as people
+/// draw loops and tucked tight with 80% of their segment in the air, turn the head at 16.6.
+const GENERATED_LIMB_SPEED: f64 = 18.0;
 /// Real pen input, until flips stay under 15 m/s (as on generated sketches).
 const PEN_LIMB_SPEED: f64 = 25.0;
 /// A flip shorter than this (s) is read from a small curl (at the start of a wave or squiggle,

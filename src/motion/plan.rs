@@ -106,6 +106,21 @@ const APEX_MARGIN: f64 = 0.2;
 /// in and out and goes slower where the body is open.
 const SPIN_EFFICIENCY: f64 = 0.65;
 
+/// The tightest tuck of a flip drawn too quick to turn open: the back rounded and the head
+/// down to the knees, the hands on the shins (degrees of flexion per channel).
+const TIGHT_TUCK: [(Ch, f64); 6] = [
+    (Ch::Spine, 60.0),
+    (Ch::Chest, 50.0),
+    (Ch::Neck, 30.0),
+    (Ch::Head, 20.0),
+    (Ch::SwingShoulder, 45.0),
+    (Ch::SwingElbow, 115.0),
+];
+
+/// About how far the farthest joint reaches from the hips in [`TIGHT_TUCK`], as a share of
+/// the reference pose's reach.
+const TIGHT_TUCK_REACH: f64 = 0.6;
+
 /// Keys closer than this (ms) are merged into the later one: two poses a few ms apart would
 /// make the body snap from one to the other.
 pub(super) const MIN_KEY_GAP_MS: f64 = 60.0;
@@ -345,7 +360,9 @@ impl Planner<'_> {
         // A flip drawn too quick to turn in the air at a speed a body can turn at leaves the
         // ground sooner and meets it later: the ground stages shrink, to a fifth at most.
         let ground_stages = ["anticipate", "crouch", "launch", "landing", "follow_through"];
-        let mut scale = 1.0;
+        // And if even that air is too short, it tucks tighter in the curl and the spin,
+        // bringing the head and hands in towards the hips.
+        let (mut scale, mut tuck) = (1.0, 0.0);
         if flip {
             let air = |phase: &str, d: f64| {
                 let t = self.kf.timing(phase);
@@ -359,10 +376,15 @@ impl Planner<'_> {
             };
             let ((a_air, a_ground), (d_air, d_ground)) = (air(up, tp - t0), air(down, t1 - tp));
             let turn = TAU * f64::from(s.rotations);
-            let max_rate = SPIN_SPEED * g.height / g.reach.max(1e-9) / 1000.0;
-            let need = turn / (max_rate * SPIN_EFFICIENCY);
+            let max_speed = SPIN_SPEED * g.height / 1000.0;
+            let need = turn * g.reach.max(1e-9) / (max_speed * SPIN_EFFICIENCY);
             if need > a_air + d_air && a_ground + d_ground > 0.0 {
                 scale = (1.0 - (need - a_air - d_air) / (a_ground + d_ground)).clamp(0.2, 1.0);
+            }
+            let in_air = a_air + d_air + (a_ground + d_ground) * (1.0 - scale);
+            let speed = turn * g.reach / (SPIN_EFFICIENCY * in_air.max(1e-9));
+            if speed > max_speed {
+                tuck = ((speed - max_speed) / (speed * (1.0 - TIGHT_TUCK_REACH))).clamp(0.0, 1.0);
             }
         }
         let ascent = self.stage_bounds_scaled(up, t0, tp, &ground_stages, scale);
@@ -376,7 +398,13 @@ impl Planner<'_> {
         let fall = (peak.y - 0.0).max(0.0) / g.leg;
         let far_offset = self.kf.far_offset;
         for (name, _, b) in ascent.iter().chain(descent.iter()) {
-            let pose = self.kf.pose_or_stand(&format!("{prefix}.{name}")).clone();
+            let mut pose = self.kf.pose_or_stand(&format!("{prefix}.{name}")).clone();
+            if tuck > 0.0 && (name == "curl" || name == "spin") {
+                for (c, deg) in TIGHT_TUCK {
+                    let a = &mut pose.angles[c as usize];
+                    *a += (deg - *a) * tuck;
+                }
+            }
             let extra = -pose.crouch_per_leg * fall;
             self.keys.push(Key { t: *b, pose, swing: None, far_offset, extra_height: extra });
         }
