@@ -84,6 +84,18 @@ pub const MAX_LIMB_SPEED: f64 = 8.0;
 /// change (the hips' turn aside) moves its fastest joint (px, px/ms).
 type Limits = (f64, f64);
 
+/// Whether node `d` hangs below node `n` (`n` carries it, however many joints down).
+fn carries(sk: &crate::rig::Skeleton, n: usize, d: usize) -> bool {
+    let mut a = sk.nodes[d].parent;
+    while let Some(p) = a {
+        if p == n {
+            return true;
+        }
+        a = sk.nodes[p].parent;
+    }
+    false
+}
+
 /// The positions of `nodes` (every node if none), given every node's world transform, in the
 /// frame of node `frame`: where they are relative to it, however it is turned.
 fn in_frame_of(world: &[glam::DAffine2], frame: usize, nodes: Option<&[usize]>) -> Vec<DVec2> {
@@ -849,16 +861,7 @@ impl<'c> Motion<'c> {
         let rates: Vec<(usize, f64)> = swinging
             .iter()
             .filter_map(|&n| {
-                let carried = |d: usize| {
-                    let mut a = sk.nodes[d].parent;
-                    while let Some(p) = a {
-                        if p == n {
-                            return true;
-                        }
-                        a = sk.nodes[p].parent;
-                    }
-                    false
-                };
+                let carried = |d: usize| carries(sk, n, d);
                 let reach = (n + 1..sk.nodes.len())
                     .filter(|&d| carried(d))
                     .map(|d| sk.nodes[d].rest.distance(sk.nodes[n].rest))
@@ -869,18 +872,7 @@ impl<'c> Motion<'c> {
         // The joints the upper body carries, relative to the hips in their own frame: how the
         // swings move them, whatever the hips do (a flip's turn is paced on its own, by how far
         // and how fast these reach).
-        let upper: Vec<usize> = (0..sk.nodes.len())
-            .filter(|&d| {
-                let mut a = sk.nodes[d].parent;
-                while let Some(p) = a {
-                    if p == i.spine {
-                        return true;
-                    }
-                    a = sk.nodes[p].parent;
-                }
-                false
-            })
-            .collect();
+        let upper: Vec<usize> = (0..sk.nodes.len()).filter(|&d| carries(sk, i.spine, d)).collect();
         let body = |p: &Pose| in_frame_of(&sk.world(p), i.hips, Some(&upper));
         let step =
             |a: &[DVec2], b: &[DVec2]| a.iter().zip(b).map(|(p, q)| p.distance(*q)).fold(0.0, f64::max);
