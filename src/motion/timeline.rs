@@ -324,10 +324,6 @@ impl<'c> Motion<'c> {
         motion
     }
 
-    /// Fills in each flight's ends from the ground phases around it: the centre of mass at
-    /// take-off and touch-down where the body is, the hips next to the flight moving so the
-    /// centre of mass keeps the flight's velocity, and the legs' angles and rates there, so
-    /// every joint moves on smoothly into and out of the air.
     /// Paces each flip's turn by how far its joints reach from the hips as the keys pose them,
     /// or, given a baked clip (`times` in ms, poses), by how far they reach there and how fast
     /// the pose itself moves them: the turn takes what the pose leaves of the limb bound.
@@ -390,6 +386,10 @@ impl<'c> Motion<'c> {
         }
     }
 
+    /// Fills in each flight's ends from the ground phases around it: the centre of mass at
+    /// take-off and touch-down where the body is, the hips next to the flight moving so the
+    /// centre of mass keeps the flight's velocity, and the legs' angles and rates there, so
+    /// every joint moves on smoothly into and out of the air.
     fn resolve_air(&mut self) {
         for i in 0..self.phases.len() {
             let Phase::Air { flight: Flight { times: [t0, _, t1], .. }, .. } = self.phases[i] else {
