@@ -77,9 +77,8 @@ impl Channels {
         }
         let i = self.times.partition_point(|&k| k <= t) - 1;
         let h = self.times[i + 1] - self.times[i];
-        let s = (t - self.times[i]) / h;
-        let (s2, s3) = (s * s, s * s * s);
-        Some((i, [2.0 * s3 - 3.0 * s2 + 1.0, s3 - 2.0 * s2 + s, -2.0 * s3 + 3.0 * s2, s3 - s2, h]))
+        let [a, b, c, d] = super::ease::hermite_weights((t - self.times[i]) / h);
+        Some((i, [a, b, c, d, h]))
     }
 
     /// Channel `k` at key `i` with the weights and interval length `w` from [`Self::locate`].

@@ -42,3 +42,10 @@ pub(super) fn wrap(a: f64) -> f64 {
     }
     a
 }
+
+/// The cubic Hermite weights at `s` in [0, 1] of the start value, the start slope (per unit of
+/// `s`), the end value and the end slope.
+pub(super) fn hermite_weights(s: f64) -> [f64; 4] {
+    let (s2, s3) = (s * s, s * s * s);
+    [2.0 * s3 - 3.0 * s2 + 1.0, s3 - 2.0 * s2 + s, -2.0 * s3 + 3.0 * s2, s3 - s2]
+}

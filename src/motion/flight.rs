@@ -1,6 +1,7 @@
 //! Flights: the centre of mass on its arc, the hips' blends into a take-off and out of a
 //! touch-down, and the legs' angles where the air meets the ground.
 
+use super::ease::hermite_weights;
 use glam::DVec2;
 
 /// A stretch of a ground phase where the hips leave the keyed path for a cubic between two
@@ -32,14 +33,8 @@ impl Blend {
             return None;
         }
         let h = self.t1 - self.t0;
-        let s = (t - self.t0) / h;
-        let (s2, s3) = (s * s, s * s * s);
-        Some(
-            p0 * (2.0 * s3 - 3.0 * s2 + 1.0)
-                + v0 * (h * (s3 - 2.0 * s2 + s))
-                + p1 * (3.0 * s2 - 2.0 * s3)
-                + v1 * (h * (s3 - s2)),
-        )
+        let w = hermite_weights((t - self.t0) / h);
+        Some(p0 * w[0] + v0 * (h * w[1]) + p1 * w[2] + v1 * (h * w[3]))
     }
 }
 
@@ -70,11 +65,9 @@ fn rise_slope(u: f64, s: f64) -> f64 {
 /// A cubic Hermite over `[0, h]` from `(x0, v0)` to `(x1, v1)`, at `t`: value and slope.
 fn hermite(t: f64, h: f64, (x0, v0): (f64, f64), (x1, v1): (f64, f64)) -> (f64, f64) {
     let s = (t / h).clamp(0.0, 1.0);
-    let (s2, s3) = (s * s, s * s * s);
-    let x = x0 * (2.0 * s3 - 3.0 * s2 + 1.0)
-        + v0 * h * (s3 - 2.0 * s2 + s)
-        + x1 * (3.0 * s2 - 2.0 * s3)
-        + v1 * h * (s3 - s2);
+    let w = hermite_weights(s);
+    let x = x0 * w[0] + v0 * h * w[1] + x1 * w[2] + v1 * h * w[3];
+    let s2 = s * s;
     let v =
         (x0 - x1) * (6.0 * s2 - 6.0 * s) / h + v0 * (3.0 * s2 - 4.0 * s + 1.0) + v1 * (3.0 * s2 - 2.0 * s);
     (x, v)

@@ -109,6 +109,14 @@ pub struct Timing {
     pub stages: Vec<(String, f64)>,
 }
 
+impl Timing {
+    /// The share of the phase taken by the stages named in `names`.
+    #[must_use]
+    pub fn share(&self, names: &[&str]) -> f64 {
+        self.stages.iter().filter(|(n, _)| names.contains(&n.as_str())).map(|(_, s)| *s).sum()
+    }
+}
+
 /// The database.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Keyframes {

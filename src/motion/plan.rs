@@ -271,7 +271,7 @@ impl Planner<'_> {
     ) -> Vec<(String, f64, f64)> {
         let timing = self.kf.timing(phase).clone();
         let is_scaled = |name: &str| scaled.contains(&name);
-        let shrunk: f64 = timing.stages.iter().filter(|(n, _)| is_scaled(n)).map(|(_, s)| *s).sum();
+        let shrunk = timing.share(scaled);
         let others = (1.0 - shrunk).max(1e-9);
         let grow = (others + shrunk * (1.0 - scale)) / others;
         let mut out = Vec::new();
@@ -365,13 +365,7 @@ impl Planner<'_> {
         let (mut scale, mut tuck) = (1.0, 0.0);
         if flip {
             let air = |phase: &str, d: f64| {
-                let t = self.kf.timing(phase);
-                let on_ground: f64 = t
-                    .stages
-                    .iter()
-                    .filter(|(n, _)| ground_stages.contains(&n.as_str()))
-                    .map(|(_, s)| *s)
-                    .sum();
+                let on_ground = self.kf.timing(phase).share(&ground_stages);
                 (d * (1.0 - on_ground), d * on_ground)
             };
             let ((a_air, a_ground), (d_air, d_ground)) = (air(up, tp - t0), air(down, t1 - tp));
