@@ -143,17 +143,21 @@ impl Flight {
 
     /// Slows the ends so that the body leaves and meets the ground at no more than
     /// `max_speed` (px/ms): the foot is still there, so that is how fast it moves relative to
-    /// the hips.
-    pub(super) fn limit_end_speeds(&mut self, max_speed: f64) {
+    /// the hips. `hips(end, v)` is how fast the hips move at end 0 (take-off) or 1 (touch-down)
+    /// when the centre of mass moves at `v`: the bound holds for both.
+    pub(super) fn limit_end_speeds(&mut self, max_speed: f64, hips: impl Fn(usize, DVec2) -> f64) {
         self.ends = [[1.0, 1.0]; 2];
         let [t0, _, t1] = self.times;
         for (k, t) in [t0, t1].into_iter().enumerate() {
             let v = self.velocity(t);
-            if v.length() <= max_speed {
+            // Horizontal share `s`, vertical `√s`: the speed falls as `s` does.
+            let speed = |s: f64| {
+                let v = v * DVec2::new(s, s.sqrt());
+                v.length().max(hips(k, v))
+            };
+            if speed(1.0) <= max_speed {
                 continue;
             }
-            // Horizontal share `s`, vertical `√s`: the speed falls as `s` does.
-            let speed = |s: f64| (v * DVec2::new(s, s.sqrt())).length();
             let (mut lo, mut hi) = (0.0, 1.0);
             for _ in 0..40 {
                 let mid = (lo + hi) / 2.0;

@@ -76,6 +76,11 @@ pub const SWING_SPEED: f64 = 3.0;
 /// relative to the hips. An arc drawn faster leaves the ground more slowly and rises in the air.
 const LIFTOFF_SPEED: f64 = 5.0;
 
+/// The fastest the hips move where a foot leaves or meets the ground (character heights a
+/// second, about 11 m/s at 1.75 m): the planted legs hold the centre of mass back, so the
+/// hips move faster than it, and the foot and knee move that fast relative to them.
+const LIFTOFF_HIPS_SPEED: f64 = 6.5;
+
 /// The fastest any joint moves relative to the hips, in character heights a second (about
 /// 14 m/s at 1.75 m): the upper body's swings give way where they would add up past it.
 pub const MAX_LIMB_SPEED: f64 = 8.0;
@@ -401,6 +406,11 @@ impl<'c> Motion<'c> {
             let com1 = self.ch.centre_of_mass(&self.hips_at(t1, feet.1, roots.1));
             let mut speeds = (DVec2::ZERO, DVec2::ZERO);
             let max_speed = LIFTOFF_SPEED * self.ch.height / 1000.0;
+            // The planted legs hold the centre of mass back: the hips move faster than it.
+            let maps = [
+                i.checked_sub(1).and_then(|j| self.hips_from_com(j, true, roots.0)),
+                self.hips_from_com(i + 1, false, roots.1),
+            ];
             if let Phase::Air { flight, .. } = &mut self.phases[i] {
                 flight.com[0] = com0;
                 flight.com[2] = com1;
@@ -409,15 +419,22 @@ impl<'c> Motion<'c> {
                 if flight.com[1].y < top {
                     flight.com[1].y = top;
                 }
-                flight.limit_end_speeds(max_speed);
+                let ratio = LIFTOFF_SPEED / LIFTOFF_HIPS_SPEED;
+                let hips = |end: usize, v: DVec2| {
+                    maps[end].as_ref().map_or(0.0, |m: &HipsFromCom| ratio * m.velocity(v).length())
+                };
+                flight.limit_end_speeds(max_speed, hips);
                 speeds = (flight.velocity(t0), flight.velocity(t1));
             }
             let mut legs = [Legs::default(); 2];
-            if let Some(j) = i.checked_sub(1) {
-                self.resolve_blend(j, true, roots.0, speeds.0);
+            let [before, after] = maps;
+            if let (Some(j), Some(m)) = (i.checked_sub(1), before) {
+                self.set_blend(j, &m, speeds.0);
                 legs[0] = self.legs_at(t0, j, -1.0);
             }
-            self.resolve_blend(i + 1, false, roots.1, speeds.1);
+            if let Some(m) = after {
+                self.set_blend(i + 1, &m, speeds.1);
+            }
             legs[1] = self.legs_at(t1, i + 1, 1.0);
             if let Phase::Air { legs: l, .. } = &mut self.phases[i] {
                 **l = legs;
@@ -448,14 +465,13 @@ impl<'c> Motion<'c> {
         out
     }
 
-    /// Sets the ends of ground phase `j`'s take-off (or touch-down) blend: the keyed hips at
-    /// its far end, and at the flight's end the hips at `contact`, moving so that the centre of
-    /// mass moves at `com_velocity` (px/ms).
-    fn resolve_blend(&mut self, j: usize, takeoff: bool, contact: DVec2, com_velocity: DVec2) {
-        let Some(Phase::Ground { feet, blends, .. }) = self.phases.get(j) else { return };
+    /// How the hips of ground phase `j`'s take-off (or touch-down) blend must move at the
+    /// flight's end, at `contact`, for the centre of mass to move at a given velocity.
+    fn hips_from_com(&self, j: usize, takeoff: bool, contact: DVec2) -> Option<HipsFromCom> {
+        let Some(Phase::Ground { feet, blends, .. }) = self.phases.get(j) else { return None };
         let feet = *feet;
-        let Some(k) = blends.iter().position(|b| b.takeoff == takeoff) else { return };
-        let b = blends[k];
+        let blend = blends.iter().position(|b| b.takeoff == takeoff)?;
+        let b = blends[blend];
         let h = 0.5;
         let root = |t: f64| self.keyed_root(t, feet);
         let (t_keyed, t_flight) = if takeoff { (b.t0, b.t1) } else { (b.t1, b.t0) };
@@ -469,12 +485,17 @@ impl<'c> Motion<'c> {
         let e = 1e-3 * self.geo.leg;
         let jx = (com(t_flight, p + DVec2::X * e) - c) / e;
         let jy = (com(t_flight, p + DVec2::Y * e) - c) / e;
-        let want = com_velocity - turning;
-        let det = jx.perp_dot(jy);
-        let v = if det.abs() > 1e-6 { DVec2::new(want.perp_dot(jy), jx.perp_dot(want)) / det } else { want };
-        let ends = if takeoff { [keyed, (p, v)] } else { [(p, v), keyed] };
+        Some(HipsFromCom { blend, takeoff, keyed, contact, turning, jx, jy })
+    }
+
+    /// Sets the ends of ground phase `j`'s blend `m` describes: the keyed hips at its far
+    /// end, and at the flight's end the hips at the contact, moving so that the centre of mass
+    /// moves at `com_velocity` (px/ms).
+    fn set_blend(&mut self, j: usize, m: &HipsFromCom, com_velocity: DVec2) {
+        let hips = (m.contact, m.velocity(com_velocity));
+        let ends = if m.takeoff { [m.keyed, hips] } else { [hips, m.keyed] };
         if let Some(Phase::Ground { blends, .. }) = self.phases.get_mut(j) {
-            blends[k].ends = Some(ends);
+            blends[m.blend].ends = Some(ends);
         }
     }
 
@@ -971,5 +992,34 @@ impl<'c> Motion<'c> {
 fn phase_start(p: &Phase) -> f64 {
     match p {
         Phase::Ground { t0, .. } | Phase::Air { flight: Flight { times: [t0, ..], .. }, .. } => *t0,
+    }
+}
+
+/// A take-off's or touch-down's blend and how the hips there move the centre of mass.
+struct HipsFromCom {
+    /// Which blend of its ground phase.
+    blend: usize,
+    takeoff: bool,
+    /// The keyed hips (position, velocity) at the blend's far end.
+    keyed: (DVec2, DVec2),
+    /// The hips at the flight's end.
+    contact: DVec2,
+    /// The centre of mass's velocity with the hips held still.
+    turning: DVec2,
+    /// Its change per unit of hip movement along x and along y.
+    jx: DVec2,
+    jy: DVec2,
+}
+
+impl HipsFromCom {
+    /// The hips' velocity that moves the centre of mass at `com_velocity`.
+    fn velocity(&self, com_velocity: DVec2) -> DVec2 {
+        let want = com_velocity - self.turning;
+        let det = self.jx.perp_dot(self.jy);
+        if det.abs() > 1e-6 {
+            DVec2::new(want.perp_dot(self.jy), self.jx.perp_dot(want)) / det
+        } else {
+            want
+        }
     }
 }
