@@ -416,7 +416,7 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
         } else {
             doodle_export::write_atomic(out, &doodle_export::to_glb(&done.scene)).map_err(cannot)?;
         }
-        for w in sketch.warnings() {
+        for w in sketch.warnings().iter().chain(&done.warnings) {
             eprintln!("warning: {}: {w}", input.display());
         }
         let what = done.doodle.as_ref().map_or(0, |d| d.segments.len());

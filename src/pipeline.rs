@@ -42,6 +42,9 @@ pub struct Converted {
     pub start_x: f64,
     /// The ground's canvas y.
     pub ground_y: f64,
+    /// What the user should know of how the sketch was taken (the sketch's own warnings are
+    /// its own): flips given more time than drawn.
+    pub warnings: Vec<String>,
 }
 
 /// Converts a sketch. Its work is bounded by the sketch's limits (`doodle_import`'s), by
@@ -60,6 +63,7 @@ pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, Erro
     let ground_y = doodle::ground_y(sketch, &path, lowest);
     let start_x = path.first().map_or(rig.joints[rig::Joint::Hip].x, |p| p.0.x);
     let fps = if opts.fps > 0.0 { opts.fps } else { 30.0 };
+    let mut warnings = Vec::new();
     let (doodle, clip) = if sketch.layer(Layer::Motion).next().is_some() && !path.is_empty() {
         let d = doodle::read(&path, opts.thresholds.params(character.leg_length, ground_y));
         let passed =
@@ -79,6 +83,16 @@ pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, Erro
             (Some(d), None)
         } else {
             let m = Motion::new(&character, &d, start_x, &opts.motion);
+            for &(k, drawn, given) in m.slowed() {
+                let s = &d.segments[k];
+                warnings.push(format!(
+                    "segment {k} ({} ×{} at {:.0} ms) is drawn in {drawn:.0} ms, quicker than a body turns it: the motion gives it {given:.0} ms, and what follows comes {:.0} ms later",
+                    s.kind.as_str().replace('_', " "),
+                    s.rotations,
+                    s.start_ms,
+                    given - drawn
+                ));
+            }
             let clip = m.bake(fps);
             (Some(d), Some(clip))
         }
@@ -97,5 +111,5 @@ pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, Erro
     if let Some(place) = scene.first_non_finite() {
         return Err(Error::NonFinite { place });
     }
-    Ok(Converted { rig, character, doodle, clip, scene, start_x, ground_y })
+    Ok(Converted { rig, character, doodle, clip, scene, start_x, ground_y, warnings })
 }

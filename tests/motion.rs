@@ -2,7 +2,7 @@
 //! character, with the figures printed.
 
 use glam::DVec2;
-use motion_doodles::doodle::{read, Direction, Kind, Style as DoodleStyle, Thresholds};
+use motion_doodles::doodle::{read, Direction, Doodle, Kind, Style as DoodleStyle, Thresholds};
 use motion_doodles::gen::doodle::{doodle, random_script, DoodleSpec};
 use motion_doodles::gen::figure::{figure, Placement, Pose as GenPose, Proportions, Style};
 use motion_doodles::gen::hand::Hand;
@@ -217,8 +217,11 @@ fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
     let spec =
         DoodleSpec { start_x: 150.0, ground_y: GROUND, leg: ch.leg_length, slowness: 1.0, overshoot: false };
     let d = doodle(&script, &spec, &Hand::default(), rng);
-    let read = read(&d.samples, Thresholds::default().params(ch.leg_length, GROUND));
-    let m = Motion::new(ch, &read, d.samples[0].0.x, &MotionOptions::default());
+    let drawn = read(&d.samples, Thresholds::default().params(ch.leg_length, GROUND));
+    let m = Motion::new(ch, &drawn, d.samples[0].0.x, &MotionOptions::default());
+    // The segments at the times the motion gives them (later than drawn after a flip drawn
+    // quicker than a body turns).
+    let read = Doodle { params: drawn.params.clone(), segments: m.segments().cloned().collect() };
     let metres = 1.75 / ch.height;
     let leg = ch.leg_length;
     let sk = &ch.skeleton;
@@ -502,8 +505,9 @@ fn motion_quality_on_every_example() {
         let ch = build(&sketch, &rig, &CharacterOptions::default());
         let path = pen_path(&sketch);
         let g = ground_y(&sketch, &path, 0.0);
-        let read = read(&path, Thresholds::default().params(ch.leg_length, g));
-        let m = Motion::new(&ch, &read, path[0].0.x, &MotionOptions::default());
+        let drawn = read(&path, Thresholds::default().params(ch.leg_length, g));
+        let m = Motion::new(&ch, &drawn, path[0].0.x, &MotionOptions::default());
+        let read = Doodle { params: drawn.params.clone(), segments: m.segments().cloned().collect() };
         let metres = 1.75 / ch.height;
         let slide = contact_slide(&m, metres);
         let mut below = 0.0f64;

@@ -103,8 +103,26 @@ const SPIN_SPEED: f64 = 7.5;
 const APEX_MARGIN: f64 = 0.2;
 
 /// A flip's average turning speed over its flight as a share of its fastest: the turn eases
-/// in and out and goes slower where the body is open.
+/// in and out and goes slower where the body is open. Its ground stages shrink for air
+/// enough to turn at it, and a flip that would need them shorter still is given more time.
 const SPIN_EFFICIENCY: f64 = 0.65;
+
+/// [`SPIN_EFFICIENCY`] as the tuck of a quick flip is worked out: lower, so that it tucks
+/// tight enough for the turn's uneven pace.
+const TUCK_SPIN_EFFICIENCY: f64 = 0.5;
+
+/// The stages of a jump or flip spent on the ground.
+const FLIP_GROUND_STAGES: [&str; 5] = ["anticipate", "crouch", "launch", "landing", "follow_through"];
+
+/// The least share of their drawn time a quick flip's ground stages keep.
+const MIN_GROUND_SCALE: f64 = 0.2;
+
+/// A flip given more time than drawn gets this much more than it takes tucked tight, for the
+/// turn's uneven pace…
+const QUICK_FLIP_MARGIN: f64 = 1.1;
+
+/// …and its apex comes no nearer than this share of its time to either end.
+const SLOWED_APEX_MARGIN: f64 = 0.4;
 
 /// The tightest tuck of a flip drawn too quick to turn open: the back rounded and the head
 /// down to the knees, the hands on the shins (degrees of flexion per channel).
@@ -134,6 +152,9 @@ pub(super) struct Plan {
     pub spans: Vec<(Segment, f64, f64)>,
     /// Clip start and end, ms.
     pub span: (f64, f64),
+    /// The flips drawn quicker than a body can turn them: segment index, the time drawn and
+    /// the time given (ms). Everything after such a flip comes the difference later.
+    pub slowed: Vec<(usize, f64, f64)>,
 }
 
 /// Plans `doodle` (whose first point is at canvas x `start_x`) for a body of geometry `geo`.
@@ -151,20 +172,24 @@ pub(super) fn plan(kf: &Keyframes, geo: Geometry, doodle: &Doodle, start_x: f64)
     };
     let segs = &doodle.segments;
     let t_start = segs.first().map_or(0.0, |s| s.start_ms);
-    let t_end = segs.last().map_or(0.0, |s| s.end_ms).max(t_start);
     // The clip starts standing in the reference pose, as drawn.
     let reference = StagePose { height: 0.0, crouch_per_leg: 0.0, angles: [0.0; 16] };
     planner.key(t_start, reference, None, 0.0);
     let mut spans = Vec::new();
     let mut cursor = t_start;
-    for s in segs {
-        let (t0, t1) = (s.start_ms.max(cursor), s.end_ms.max(s.start_ms.max(cursor)));
+    // How much later than drawn the segments come, after flips given the time they need.
+    let mut delay = 0.0;
+    let mut slowed = Vec::new();
+    for (index, s) in segs.iter().enumerate() {
+        let start = s.start_ms + delay;
+        let (t0, mut t1) = (start.max(cursor), (s.end_ms + delay).max(start.max(cursor)));
         if t0 > cursor {
             // A gap between segments: stand where we are.
             planner.ground(cursor, t0);
         }
         let to_x = |p: Option<DVec2>| p.map_or(0.0, |p| p.x - start_x);
         let ground_h = |p: Option<DVec2>| p.map_or(0.0, |p| doodle.params.ground_y - p.y);
+        let mut apex = None;
         match s.kind {
             Kind::Stand => planner.stand(t0, t1),
             Kind::Step => {
@@ -181,14 +206,25 @@ pub(super) fn plan(kf: &Keyframes, geo: Geometry, doodle: &Doodle, start_x: f64)
                 // The apex inside the flight: a doodle that ends in the air (its peak its last
                 // point) still comes down.
                 let margin = APEX_MARGIN * (t1 - t0);
-                let tp = s.peak_ms.unwrap_or((t0 + t1) / 2.0).clamp(t0 + margin, t1 - margin);
+                let mut tp = s.peak_ms.map_or((t0 + t1) / 2.0, |t| t + delay).clamp(t0 + margin, t1 - margin);
+                // A flip drawn quicker than a body turns, even tucked tight, takes the time it
+                // needs; what follows comes later.
+                if let Some((needs, share)) = planner.flip_needs(s, t0, tp, t1) {
+                    let drawn = t1 - t0;
+                    tp = t0 + needs * share;
+                    t1 = t0 + needs;
+                    delay += needs - drawn;
+                    slowed.push((index, drawn, needs));
+                }
                 let peak = DVec2::new(to_x(s.peak), ground_h(s.peak));
                 planner.airborne(s, t0, tp, t1, peak, to_x(s.landing));
+                apex = Some(tp);
             }
         }
-        spans.push((s.clone(), t0, t1));
+        spans.push((given_times(s, t0, apex, t1), t0, t1));
         cursor = t1;
     }
+    let t_end = segs.last().map_or(0.0, |s| s.end_ms + delay).max(cursor).max(t_start);
     // The clip ends holding the last key as it was, roles and all (the foot that came down
     // last stays on its heel or ball).
     match planner.keys.last() {
@@ -217,7 +253,39 @@ pub(super) fn plan(kf: &Keyframes, geo: Geometry, doodle: &Doodle, start_x: f64)
         keys.extend(later.into_iter().filter(|k| k.t > t1));
     }
 
-    Plan { keys, phases, stages, spans, span: (t_start, t_end) }
+    Plan { keys, phases, stages, spans, span: (t_start, t_end), slowed }
+}
+
+/// `s` with the times the motion gives it: start `t0`, apex `tp` (airborne segments) and end
+/// `t1` (ms), every drawn time in between moved in proportion.
+fn given_times(s: &Segment, t0: f64, tp: Option<f64>, t1: f64) -> Segment {
+    let drawn_peak = s.peak_ms.unwrap_or((s.start_ms + s.end_ms) / 2.0);
+    let peak = tp.unwrap_or(t0 + (drawn_peak - s.start_ms).clamp(0.0, t1 - t0));
+    let map = |t: f64| {
+        let lerp = |(a, b): (f64, f64), (c, d): (f64, f64)| {
+            if b - a > 1e-9 {
+                c + (t - a) / (b - a) * (d - c)
+            } else {
+                c
+            }
+        };
+        if t <= drawn_peak {
+            lerp((s.start_ms, drawn_peak), (t0, peak))
+        } else {
+            lerp((drawn_peak, s.end_ms), (peak, t1))
+        }
+    };
+    let mut given = s.clone();
+    given.start_ms = t0;
+    given.end_ms = t1;
+    given.peak_ms = s.peak_ms.map(|_| peak);
+    if let Some((up, down)) = &mut given.flight {
+        for half in [up, down] {
+            half.from.0 = map(half.from.0);
+            half.to.0 = map(half.to.0);
+        }
+    }
+    given
 }
 
 /// A step that starts within this long (ms) of the last one's end starts with the front foot
@@ -349,6 +417,51 @@ impl Planner<'_> {
         self.after_step = true;
     }
 
+    /// How long (ms) flip `s` takes to turn in the air with its body open: its farthest
+    /// joint at [`SPIN_SPEED`] on average `efficiency` of the time.
+    fn flip_turn_time(&self, s: &Segment, efficiency: f64) -> f64 {
+        let g = self.geo;
+        let turn = TAU * f64::from(s.rotations);
+        turn * g.reach.max(1e-9) / (SPIN_SPEED * g.height.max(1e-9) / 1000.0 * efficiency)
+    }
+
+    /// A flip's time (ms) from `t0` over its apex at `tp` to `t1`: in the air, and on the
+    /// ground in the stages that may shrink.
+    fn flip_air(&self, t0: f64, tp: f64, t1: f64) -> (f64, f64) {
+        let air = |phase: &str, d: f64| {
+            let on_ground = self.kf.timing(phase).share(&FLIP_GROUND_STAGES);
+            (d * (1.0 - on_ground), d * on_ground)
+        };
+        let ((a_air, a_ground), (d_air, d_ground)) =
+            (air("flip_ascent", tp - t0), air("flip_descent", t1 - tp));
+        (a_air + d_air, a_ground + d_ground)
+    }
+
+    /// How long (ms) flip `s`, drawn from `t0` over its apex at `tp` to `t1`, must last for
+    /// the body to turn it tucked tight, if that is longer than drawn; and the share of that
+    /// time its apex comes at.
+    fn flip_needs(&self, s: &Segment, t0: f64, tp: f64, t1: f64) -> Option<(f64, f64)> {
+        if !matches!(s.kind, Kind::FrontFlip | Kind::BackFlip) {
+            return None;
+        }
+        let need = self.flip_turn_time(s, SPIN_EFFICIENCY) * TIGHT_TUCK_REACH;
+        let drawn = t1 - t0;
+        // Drawn in time enough, its ground stages as short as they go.
+        let (air, ground) = self.flip_air(t0, tp, t1);
+        if air + ground * (1.0 - MIN_GROUND_SCALE) >= need {
+            return None;
+        }
+        let need = need * QUICK_FLIP_MARGIN;
+        // Else its drawn timing is given up for a body's own: the apex no nearer either end
+        // than a flip has it, and air enough with the ground stages at their full share (the
+        // planning shrinks them as it needs; given less, the legs fold and push faster than
+        // the limb bound). The air scales with the length.
+        let share = if drawn > 1e-6 { (tp - t0) / drawn } else { 0.5 };
+        let share = share.clamp(SLOWED_APEX_MARGIN, 1.0 - SLOWED_APEX_MARGIN);
+        let (air, _) = self.flip_air(0.0, share, 1.0);
+        (air > 0.0).then(|| ((need / air).max(drawn), share))
+    }
+
     fn airborne(&mut self, s: &Segment, t0: f64, tp: f64, t1: f64, peak: DVec2, landing_x: f64) {
         let g = self.geo;
         let flip = matches!(s.kind, Kind::FrontFlip | Kind::BackFlip);
@@ -359,24 +472,19 @@ impl Planner<'_> {
         };
         // A flip drawn too quick to turn in the air at a speed a body can turn at leaves the
         // ground sooner and meets it later: the ground stages shrink, to a fifth at most.
-        let ground_stages = ["anticipate", "crouch", "launch", "landing", "follow_through"];
+        let ground_stages = FLIP_GROUND_STAGES;
         // And if even that air is too short, it tucks tighter in the curl and the spin,
         // bringing the head and hands in towards the hips.
         let (mut scale, mut tuck) = (1.0, 0.0);
         if flip {
-            let air = |phase: &str, d: f64| {
-                let on_ground = self.kf.timing(phase).share(&ground_stages);
-                (d * (1.0 - on_ground), d * on_ground)
-            };
-            let ((a_air, a_ground), (d_air, d_ground)) = (air(up, tp - t0), air(down, t1 - tp));
-            let turn = TAU * f64::from(s.rotations);
+            let (air, ground) = self.flip_air(t0, tp, t1);
             let max_speed = SPIN_SPEED * g.height / 1000.0;
-            let need = turn * g.reach.max(1e-9) / (max_speed * SPIN_EFFICIENCY);
-            if need > a_air + d_air && a_ground + d_ground > 0.0 {
-                scale = (1.0 - (need - a_air - d_air) / (a_ground + d_ground)).clamp(0.2, 1.0);
+            let need = self.flip_turn_time(s, SPIN_EFFICIENCY);
+            if need > air && ground > 0.0 {
+                scale = (1.0 - (need - air) / ground).clamp(MIN_GROUND_SCALE, 1.0);
             }
-            let in_air = a_air + d_air + (a_ground + d_ground) * (1.0 - scale);
-            let speed = turn * g.reach / (SPIN_EFFICIENCY * in_air.max(1e-9));
+            let in_air = air + ground * (1.0 - scale);
+            let speed = max_speed * self.flip_turn_time(s, TUCK_SPIN_EFFICIENCY) / in_air.max(1e-9);
             if speed > max_speed {
                 tuck = ((speed - max_speed) / (speed * (1.0 - TIGHT_TUCK_REACH))).clamp(0.0, 1.0);
             }
@@ -391,12 +499,29 @@ impl Planner<'_> {
         let (launch_end, touch) = (launch.1, landing.0);
         let fall = (peak.y - 0.0).max(0.0) / g.leg;
         let far_offset = self.kf.far_offset;
+        let tucked = |name: &str| {
+            let mut pose = self.kf.pose_or_stand(&format!("{prefix}.{name}")).clone();
+            for (c, deg) in TIGHT_TUCK {
+                let a = &mut pose.angles[c as usize];
+                *a += (deg - *a) * tuck;
+            }
+            pose
+        };
         for (name, _, b) in ascent.iter().chain(descent.iter()) {
             let mut pose = self.kf.pose_or_stand(&format!("{prefix}.{name}")).clone();
-            if tuck > 0.0 && (name == "curl" || name == "spin") {
-                for (c, deg) in TIGHT_TUCK {
-                    let a = &mut pose.angles[c as usize];
-                    *a += (deg - *a) * tuck;
+            if tuck > 0.0 {
+                // The ascent's reach up and the uncurl's opening out go towards the tuck too:
+                // a hurried flip goes straight into its tuck and opens late.
+                let toward = match name.as_str() {
+                    "curl" | "spin" => Some((tucked(name), 1.0)),
+                    "ascent" => Some((tucked("curl"), tuck)),
+                    "uncurl" => Some((tucked("spin"), 0.5 * tuck)),
+                    _ => None,
+                };
+                if let Some((target, w)) = toward {
+                    for (a, b) in pose.angles.iter_mut().zip(target.angles) {
+                        *a += (b - *a) * w;
+                    }
                 }
             }
             let extra = -pose.crouch_per_leg * fall;

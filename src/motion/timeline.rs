@@ -54,6 +54,8 @@ pub struct Motion<'c> {
     stage_times: Vec<f64>,
     /// Clip start and end, ms.
     pub span: (f64, f64),
+    /// Flips given more time than drawn: segment index, drawn and given ms.
+    slowed: Vec<(usize, f64, f64)>,
     /// The clip's start and its second key: the straight legs of the reference pose bend
     /// between them.
     unbend: (f64, f64),
@@ -242,7 +244,7 @@ impl<'c> Motion<'c> {
             reach: sk.nodes.iter().map(|n| n.rest.distance(hip)).fold(0.0, f64::max),
             height: ch.height,
         };
-        let Plan { keys, phases, stages, spans, span } = plan(&opts.keyframes, geo, doodle, start_x);
+        let Plan { keys, phases, stages, spans, span, slowed } = plan(&opts.keyframes, geo, doodle, start_x);
         let (t_start, t_end) = span;
         // Channels from the keys: every node's angle (0 for the unkeyed) and the hip height;
         // both heels on their own.
@@ -313,6 +315,7 @@ impl<'c> Motion<'c> {
             segments: spans,
             stage_times: stages,
             span: (t_start, t_end),
+            slowed,
             unbend: (t_start, keys.get(1).map_or(t_start + MIN_KEY_GAP_MS, |k| k.t)),
             start_x,
             idx,
@@ -974,6 +977,20 @@ impl<'c> Motion<'c> {
             }),
             _ => [false, false],
         }
+    }
+
+    /// The segments with the times the motion gives them (ms): as drawn, but later after a
+    /// flip given more time than drawn (see [`Motion::slowed`]).
+    pub fn segments(&self) -> impl Iterator<Item = &Segment> {
+        self.segments.iter().map(|(s, _, _)| s)
+    }
+
+    /// The flips drawn quicker than a body can turn them, tucked tight: each one's segment
+    /// index, the time it was drawn in and the time it was given (ms). Everything after it in
+    /// the clip comes the difference later than drawn.
+    #[must_use]
+    pub fn slowed(&self) -> &[(usize, f64, f64)] {
+        &self.slowed
     }
 
     /// The canvas x the motion's x = 0 stands for.
