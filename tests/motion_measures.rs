@@ -7,12 +7,8 @@
 //! doodles on generated characters.
 //!
 //! Asserted everywhere: no toe slides more than 2 cm inside one ground contact, anywhere in
-//! the clip; the sole rests on the ground in the reference pose (0 ± 2 mm); the body never
-//! sinks more than 5 mm. Limb speed (no joint faster than 15 m/s relative to the hips) is
-//! asserted on the examples and samples; on generated sketches and pen input the bound is
-//! today's worst plus a margin, a guard against regressions and not issue 13's 15 m/s: flips
-//! open their legs for the landing while still turning, and a small curl at the start of a
-//! real pen stroke reads as a flip of 130 ms.
+//! the clip; no joint moves faster than 15 m/s relative to the hips; the sole rests on the
+//! ground in the reference pose (0 ± 2 mm); the body never sinks more than 5 mm.
 
 mod measure;
 
@@ -29,14 +25,6 @@ const SLIDE_CM: f64 = 2.0;
 const REST_MM: f64 = 2.0;
 const SINK_MM: f64 = 5.0;
 const LIMB_SPEED: f64 = 15.0;
-/// Generated sketches, until flips stay under 15 m/s: the quickest, drawn as fast as people
-/// draw loops and tucked tight with 80% of their segment in the air, turn the head at 16.6.
-const GENERATED_LIMB_SPEED: f64 = 18.0;
-/// Real pen input, until flips stay under 15 m/s (as on generated sketches).
-const PEN_LIMB_SPEED: f64 = 25.0;
-/// A flip shorter than this (s) is read from a small curl (at the start of a wave or squiggle,
-/// 130 to 150 ms) and turns faster than any body: its limb speed is only counted.
-const MIN_FLIP_S: f64 = 0.4;
 
 fn glb_of(sketch: &doodle_import::Sketch) -> Vec<u8> {
     let done = convert(sketch, &ConvertOptions::default()).unwrap();
@@ -117,7 +105,7 @@ fn generated(seed: u64, n: usize) {
     let mut rng = Rng::new(seed);
     let mut worst = [0.0, 0.0, 0.0, f64::INFINITY];
     let mut refused = 0;
-    let mut over = 0;
+    let mut slowed = 0;
     for k in 0..n {
         // Hurried to slow hands.
         let slowness = [0.35, 0.7, 1.0, 1.5, 2.5][rng.below(5)];
@@ -133,12 +121,12 @@ fn generated(seed: u64, n: usize) {
             continue;
         };
         let m = measure::measure_glb(&doodle_export::to_glb(&done.scene));
-        report(&format!("seed {seed} case {k}"), &m, (GENERATED_LIMB_SPEED, SINK_MM), &mut worst);
-        over += usize::from(m.limb_speed.0 > LIMB_SPEED);
+        report(&format!("seed {seed} case {k}"), &m, (LIMB_SPEED, SINK_MM), &mut worst);
+        slowed += usize::from(!done.warnings.is_empty());
     }
     assert!(refused * 10 <= n, "seed {seed}: {refused} of {n} generated sketches did not convert");
     println!(
-        "seed {seed}, {n} cases ({refused} refused), worst: slide {:.2} cm, speed {:.2} m/s ({over} over {LIMB_SPEED} m/s), rest {:.2} mm, lowest {:.2} mm",
+        "seed {seed}, {n} cases ({refused} refused, {slowed} with a flip given more time than drawn), worst: slide {:.2} cm, speed {:.2} m/s, rest {:.2} mm, lowest {:.2} mm",
         worst[0], worst[1], worst[2], worst[3]
     );
 }
@@ -200,7 +188,7 @@ fn measures_on_named_situations() {
     ];
     let mut rng = Rng::new(13);
     let mut worst = [0.0, 0.0, 0.0, f64::INFINITY];
-    let mut over = 0;
+    let mut slowed = 0;
     let mut cases = 0;
     for (name, script) in &situations {
         for slowness in [0.35, 1.0, 2.5] {
@@ -214,14 +202,14 @@ fn measures_on_named_situations() {
                     .unwrap_or_else(|e| panic!("{name} at {slowness}x: {e}"));
                 let m = measure::measure_glb(&doodle_export::to_glb(&done.scene));
                 let label = format!("{name}, {slowness}x, character {character}");
-                report(&label, &m, (GENERATED_LIMB_SPEED, SINK_MM), &mut worst);
-                over += usize::from(m.limb_speed.0 > LIMB_SPEED);
+                report(&label, &m, (LIMB_SPEED, SINK_MM), &mut worst);
+                slowed += usize::from(!done.warnings.is_empty());
                 cases += 1;
             }
         }
     }
     println!(
-        "{cases} situations, worst: slide {:.2} cm, speed {:.2} m/s ({over} over {LIMB_SPEED} m/s), rest {:.2} mm, lowest {:.2} mm",
+        "{cases} situations ({slowed} with a flip given more time than drawn), worst: slide {:.2} cm, speed {:.2} m/s, rest {:.2} mm, lowest {:.2} mm",
         worst[0], worst[1], worst[2], worst[3]
     );
 }
@@ -241,7 +229,7 @@ fn measures_on_real_pen_input() {
     files.sort();
     assert!(files.len() >= 5, "pen data missing: {files:?}");
     let mut rng = Rng::new(2718);
-    let (mut used, mut refused, mut over, mut quick_flips) = (0, 0, 0, 0);
+    let (mut used, mut refused, mut slowed) = (0, 0, 0);
     let mut worst = [0.0, 0.0, 0.0, f64::INFINITY];
     for file in &files {
         let name = file.file_stem().unwrap().to_string_lossy().into_owned();
@@ -294,21 +282,14 @@ fn measures_on_real_pen_input() {
                 continue;
             };
             let m = measure::measure_glb(&doodle_export::to_glb(&done.scene));
-            // A flip read from a small curl, shorter than any body can turn in, is the
-            // reader's to mend: its speed is counted, not bounded.
-            let clip = done.clip.as_ref().expect("a doodle");
-            let impossible = clip
-                .segments
-                .iter()
-                .any(|s| matches!(s.kind, Kind::FrontFlip | Kind::BackFlip) && s.end - s.start < MIN_FLIP_S);
-            let bound = if impossible { f64::INFINITY } else { PEN_LIMB_SPEED };
-            report(&label, &m, (bound, SINK_MM), &mut worst);
-            over += usize::from(m.limb_speed.0 > LIMB_SPEED);
-            quick_flips += usize::from(impossible);
+            report(&label, &m, (LIMB_SPEED, SINK_MM), &mut worst);
+            // A flip drawn quicker than a body turns (a small curl at the start of a wave)
+            // is given the time it needs.
+            slowed += usize::from(done.warnings.iter().any(|w| w.contains("quicker than a body")));
         }
     }
     println!(
-        "real pen input: {used} strokes ({refused} refused, {quick_flips} with a flip under {MIN_FLIP_S} s), worst: slide {:.2} cm, speed {:.2} m/s ({over} over {LIMB_SPEED} m/s), rest {:.2} mm, lowest {:.2} mm",
+        "real pen input: {used} strokes ({refused} refused, {slowed} with a flip given more time than drawn), worst: slide {:.2} cm, speed {:.2} m/s, rest {:.2} mm, lowest {:.2} mm",
         worst[0], worst[1], worst[2], worst[3]
     );
     assert!(used >= 60, "only {used} usable pen strokes");
@@ -321,4 +302,77 @@ fn measure_one_file() {
     let Ok(path) = std::env::var("MEASURE_GLB") else { return };
     let m = measure::measure_glb(&std::fs::read(&path).unwrap());
     report(&path, &m, (f64::INFINITY, f64::INFINITY), &mut [0.0, 0.0, 0.0, f64::INFINITY]);
+}
+
+/// A back flip (and a step after it) whose motion stroke is drawn at a fifth of its time.
+fn quick_flip(rng: &mut Rng, hurry: f64) -> motion_doodles::gen::write::GenSketch {
+    use Action::{Flip, Step};
+    let script = vec![
+        Flip { front: false, rotations: 1, travel: Travel::Forward },
+        Step(StepStyle::Normal, Travel::Forward),
+    ];
+    let mut gen = scripted_sketch(rng, Script::Actions(script), 1.0);
+    let motion = gen.strokes.last_mut().expect("a motion stroke");
+    let t0 = motion.samples[0].1;
+    for p in &mut motion.samples {
+        p.1 = t0 + (p.1 - t0) * hurry;
+    }
+    gen
+}
+
+/// A flip drawn quicker than a body can turn it, even tucked tight, is given the time it
+/// needs, with a warning that names it; what follows keeps its drawn timing, later by the
+/// difference; the measures hold. Drawn at its own pace, it keeps the drawn times.
+#[test]
+fn a_flip_drawn_too_quick_is_given_the_time_it_needs() {
+    let mut rng = Rng::new(15);
+    for character in 0..4 {
+        let (hurried, calm) = (quick_flip(&mut rng, 0.2), quick_flip(&mut rng, 1.0));
+        for (gen, quick) in [(hurried, true), (calm, false)] {
+            let done = convert(&to_sketch(&gen), &ConvertOptions::default()).unwrap();
+            let drawn = &done.doodle.as_ref().unwrap().segments;
+            let given = &done.clip.as_ref().unwrap().segments;
+            assert_eq!(drawn.len(), given.len());
+            assert!(matches!(drawn[0].kind, Kind::BackFlip), "character {character}: {:?}", drawn[0].kind);
+            let drawn_s = (drawn[0].end_ms - drawn[0].start_ms) / 1000.0;
+            let given_s = given[0].end - given[0].start;
+            println!(
+                "character {character}, quick {quick}: drawn {drawn_s:.3} s, given {given_s:.3} s, {:?}",
+                done.warnings
+            );
+            if quick {
+                assert!(drawn_s < 0.45, "the hurried flip is drawn in {drawn_s:.3} s");
+                assert!(given_s > 0.5 && given_s < 1.2, "the hurried flip is given {given_s:.3} s");
+                assert_eq!(done.warnings.len(), 1, "{:?}", done.warnings);
+                let w = &done.warnings[0];
+                assert!(
+                    w.starts_with("segment 0 (back flip ×1 at ")
+                        && w.contains(&format!("drawn in {:.0} ms", drawn_s * 1000.0)),
+                    "{w}"
+                );
+            } else {
+                assert!((given_s - drawn_s).abs() < 1e-9, "drawn {drawn_s} s, given {given_s} s");
+                assert!(done.warnings.is_empty(), "{:?}", done.warnings);
+            }
+            // The step after it: drawn length and gap kept, later by what the flip was given.
+            let later = given_s - drawn_s;
+            let t = |ms: f64| (ms - drawn[0].start_ms) / 1000.0;
+            for (d, g) in drawn.iter().zip(given).skip(1) {
+                assert!(
+                    (g.start - (t(d.start_ms) + later)).abs() < 1e-6,
+                    "{} starts at {}",
+                    d.kind.as_str(),
+                    g.start
+                );
+                assert!((g.end - (t(d.end_ms) + later)).abs() < 1e-6);
+            }
+            let m = measure::measure_glb(&doodle_export::to_glb(&done.scene));
+            report(
+                &format!("quick flip, character {character}, quick {quick}"),
+                &m,
+                (LIMB_SPEED, SINK_MM),
+                &mut [0.0, 0.0, 0.0, f64::INFINITY],
+            );
+        }
+    }
 }
