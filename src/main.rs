@@ -68,11 +68,16 @@ enum Command {
         #[arg(long, value_enum, default_value = "glb")]
         format: OutFormat,
         /// Animation frames a second.
-        #[arg(long, default_value_t = 30.0)]
+        #[arg(long, default_value_t = motion_doodles::pipeline::DEFAULT_FPS)]
         fps: f64,
         /// The character's height, sole to head top, metres.
         #[arg(long, default_value_t = 1.75)]
         height: f64,
+        /// Where the animation's keys fall: on the whole frames of --fps only (the clip a
+        /// whole number of frames long), or also on stage boundaries and between frames
+        /// where the body turns fast.
+        #[arg(long, value_enum, default_value = "frames")]
+        keys: KeysArg,
         /// How annotations follow the skeleton.
         #[arg(long, value_enum, default_value = "per-vertex")]
         binding: BindingArg,
@@ -100,7 +105,7 @@ enum Command {
         #[arg(long, default_value_t = 1600)]
         width: u32,
         /// Frames a second of the clip.
-        #[arg(long, default_value_t = 30.0)]
+        #[arg(long, default_value_t = motion_doodles::pipeline::DEFAULT_FPS)]
         fps: f64,
     },
     /// Reload an output and check it: names and hierarchy, inverse bind matrices, weights, key
@@ -189,6 +194,24 @@ impl From<BindingArg> for Binding {
     }
 }
 
+/// `--keys`.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum KeysArg {
+    /// On the whole frames of --fps only.
+    Frames,
+    /// Also on stage boundaries and between frames where the body turns fast.
+    Adaptive,
+}
+
+impl From<KeysArg> for motion_doodles::scene::Keys {
+    fn from(k: KeysArg) -> Self {
+        match k {
+            KeysArg::Frames => Self::Frames,
+            KeysArg::Adaptive => Self::Adaptive,
+        }
+    }
+}
+
 /// A failure with the code for `--json` output.
 struct Failure {
     code: &'static str,
@@ -230,11 +253,12 @@ fn main() -> ExitCode {
         Command::Motion { input, json, thresholds } => {
             (json, motion_command(&input, json, &thresholds.into()))
         }
-        Command::Convert { inputs, output, format, fps, height, binding, keyframes, thresholds } => {
+        Command::Convert { inputs, output, format, fps, height, keys, binding, keyframes, thresholds } => {
             let settings = ConvertSettings {
                 format,
                 fps,
                 height,
+                keys: keys.into(),
                 binding: binding.into(),
                 keyframes,
                 thresholds: thresholds.into(),
@@ -322,6 +346,7 @@ struct ConvertSettings {
     format: OutFormat,
     fps: f64,
     height: f64,
+    keys: motion_doodles::scene::Keys,
     binding: Binding,
     keyframes: Option<PathBuf>,
     thresholds: Thresholds,
@@ -353,7 +378,7 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
         character: CharacterOptions { binding: s.binding, ..CharacterOptions::default() },
         thresholds: s.thresholds.clone(),
         motion: MotionOptions { keyframes },
-        scene: SceneOptions { height: s.height, ..SceneOptions::default() },
+        scene: SceneOptions { height: s.height, keys: s.keys, ..SceneOptions::default() },
         fps: s.fps,
         ..ConvertOptions::default()
     };

@@ -21,9 +21,14 @@ pub struct ConvertOptions {
     pub motion: MotionOptions,
     /// Export (height, key reduction).
     pub scene: SceneOptions,
-    /// Frames a second of the baked animation. Default (when 0): 30.
+    /// Frames a second of the baked animation. Default (when 0): [`DEFAULT_FPS`].
     pub fps: f64,
 }
+
+/// The frames a second a clip is baked at unless told: the keys fall on its whole frames, and
+/// at 60 a player that interpolates between them (a game engine, a reader sampling at 60 fps)
+/// sees the motion as baked; at 30 the limbs' arcs between keys cut up to 11 mm under the floor.
+pub const DEFAULT_FPS: f64 = 60.0;
 
 /// What a conversion made, for reports and previews.
 #[derive(Clone, Debug)]
@@ -62,7 +67,7 @@ pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, Erro
         rig.links.iter().flat_map(|l| l.fit.samples.iter().map(|p| p.y)).fold(f64::NEG_INFINITY, f64::max);
     let ground_y = doodle::ground_y(sketch, &path, lowest);
     let start_x = path.first().map_or(rig.joints[rig::Joint::Hip].x, |p| p.0.x);
-    let fps = if opts.fps > 0.0 { opts.fps } else { 30.0 };
+    let fps = if opts.fps > 0.0 { opts.fps } else { DEFAULT_FPS };
     let mut warnings = Vec::new();
     let (doodle, clip) = if sketch.layer(Layer::Motion).next().is_some() && !path.is_empty() {
         let d = doodle::read(&path, opts.thresholds.params(character.leg_length, ground_y));

@@ -10,6 +10,18 @@ use doodle_export::{Animation, Joint, Material, MeshNode, OrthoCamera, Primitive
 use doodle_import::{Color, Layer, Sketch};
 use glam::{DVec2, Quat, Vec2, Vec3};
 
+/// Where the animation's keys may fall.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Keys {
+    /// On the whole frames of the clip's frame rate only, the clip a whole number of frames
+    /// long: an application that samples at whole frames (Blender, game engines) loses
+    /// nothing.
+    #[default]
+    Frames,
+    /// Also on every stage boundary and between frames where the body turns fast.
+    Adaptive,
+}
+
 /// Export settings.
 #[derive(Clone, Debug)]
 pub struct SceneOptions {
@@ -17,11 +29,13 @@ pub struct SceneOptions {
     pub height: f64,
     /// Key reduction tolerances. Default: 0.05° and 0.5 mm.
     pub tolerance: Tolerance,
+    /// Where the keys fall. Default: on whole frames.
+    pub keys: Keys,
 }
 
 impl Default for SceneOptions {
     fn default() -> Self {
-        Self { height: 1.75, tolerance: Tolerance::default() }
+        Self { height: 1.75, tolerance: Tolerance::default(), keys: Keys::default() }
     }
 }
 
@@ -91,19 +105,24 @@ pub fn build(
         Some(Side::Far) => side_depth,
         None => 0.0,
     };
+    let aim = rest_aims(ch);
     let joints: Vec<Joint> = sk
         .nodes
         .iter()
-        .map(|n| {
+        .enumerate()
+        .map(|(i, n)| {
             let here = frame.point(n.rest, depth_of(n.id.side));
             let parent = n.parent.map(|p| {
                 let pn = &sk.nodes[p];
                 frame.point(pn.rest, depth_of(pn.id.side))
             });
+            // In the parent's frame, which its rest rotation turned.
+            let turned = Frame::rotation(n.parent.map_or(0.0, |p| aim[p])).inverse();
             Joint {
                 name: n.id.to_string(),
                 parent: n.parent,
-                translation: here - parent.unwrap_or(Vec3::ZERO),
+                translation: turned * (here - parent.unwrap_or(Vec3::ZERO)),
+                rotation: Frame::rotation(aim[i] - n.parent.map_or(0.0, |p| aim[p])),
             }
         })
         .collect();
@@ -185,7 +204,7 @@ pub fn build(
         }
     }
 
-    let animation = clip.map(|c| animation(ch, c, &frame, &joints, opts.tolerance));
+    let animation = clip.map(|c| animation(ch, &on_keys(c, opts.keys), &frame, &joints, opts.tolerance));
     let mut scene = Scene {
         joints,
         skinned,
@@ -196,6 +215,53 @@ pub fn build(
     };
     scene.camera = Some(camera(&scene, ch, clip, &frame));
     scene
+}
+
+/// The clip's samples where `keys` lets keys fall: for [`Keys::Frames`], those on whole frames
+/// (at their exact times), and a last one on the first whole frame at or after the clip's end,
+/// holding its last pose.
+fn on_keys(clip: &Clip, keys: Keys) -> std::borrow::Cow<'_, Clip> {
+    if keys == Keys::Adaptive || !(clip.fps.is_finite() && clip.fps > 0.0) || clip.times.is_empty() {
+        return std::borrow::Cow::Borrowed(clip);
+    }
+    let fps = clip.fps;
+    let mut times = Vec::new();
+    let mut poses = Vec::new();
+    for (t, p) in clip.times.iter().zip(&clip.poses) {
+        // Within the microsecond in which baking merges a stage boundary with a frame.
+        let f = (t * fps).round();
+        let on_frame = (t - f / fps).abs() < 2e-6 && times.last().is_none_or(|&l: &f64| f / fps > l + 1e-9);
+        if on_frame {
+            times.push(f / fps);
+            poses.push(p.clone());
+        }
+    }
+    let end = (clip.duration() * fps - 1e-6).ceil() / fps;
+    if times.last().is_none_or(|&l| end > l + 1e-9) {
+        times.push(end);
+        poses.push(clip.poses.last().expect("not empty").clone());
+    }
+    std::borrow::Cow::Owned(Clip { times, poses, stage_times: Vec::new(), ..clip.clone() })
+}
+
+/// Each joint's rest orientation in the character frame (counterclockwise from up): the
+/// direction to its child on the same side of the body (the spine for the hips, the neck for
+/// the chest), so that its +Y points along its bone; a joint without a child keeps its
+/// parent's.
+fn rest_aims(ch: &Character) -> Vec<f64> {
+    let sk = &ch.skeleton;
+    let mut aim = vec![0.0; sk.nodes.len()];
+    for (i, n) in sk.nodes.iter().enumerate() {
+        let children: Vec<usize> = (0..sk.nodes.len()).filter(|&c| sk.nodes[c].parent == Some(i)).collect();
+        let child = children.iter().find(|&&c| sk.nodes[c].id.side == n.id.side).or(children.first());
+        let d = child.map(|&c| sk.nodes[c].rest - n.rest);
+        aim[i] = match (d, n.parent) {
+            (Some(d), _) if d.length() > 1e-9 => f64::atan2(-d.x, d.y),
+            (_, Some(p)) => aim[p],
+            _ => 0.0,
+        };
+    }
+    aim
 }
 
 /// The primitive of material `m`, made when there is none yet: one primitive per material.
@@ -215,8 +281,14 @@ fn animation(ch: &Character, clip: &Clip, frame: &Frame, joints: &[Joint], tol: 
     let n = sk.nodes.len();
     let animated: Vec<usize> =
         (0..n).filter(|&i| clip.poses.iter().any(|p: &Pose| p.angles[i].abs() > 1e-9)).collect();
-    let mut rotations: Vec<Vec<Quat>> =
-        animated.iter().map(|&i| clip.poses.iter().map(|p| Frame::rotation(p.angles[i])).collect()).collect();
+    // Against the rest rotations: each joint's angle from its rest, plus its rest turn from
+    // its parent's.
+    let aim = rest_aims(ch);
+    let rest = |i: usize| aim[i] - sk.nodes[i].parent.map_or(0.0, |p| aim[p]);
+    let mut rotations: Vec<Vec<Quat>> = animated
+        .iter()
+        .map(|&i| clip.poses.iter().map(|p| Frame::rotation(p.angles[i] + rest(i))).collect())
+        .collect();
     // Neighbouring quaternions in one hemisphere, so interpolation takes the short way.
     for ch in &mut rotations {
         for k in 1..ch.len() {
@@ -261,7 +333,7 @@ fn animation(ch: &Character, clip: &Clip, frame: &Frame, joints: &[Joint], tol: 
         times: kept.iter().map(|&k| times[k]).collect(),
         rotations: animated.iter().zip(&rotations).map(|(&i, qs)| (i, pick(qs))).collect(),
         translations: vec![(0, kept.iter().map(|&k| translations[k]).collect())],
-        extras: serde_json::json!({ "segments": segments }),
+        extras: serde_json::json!({ "segments": segments, "fps": clip.fps }),
     }
 }
 

@@ -13,39 +13,70 @@ fn example(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples").join(name)
 }
 
+/// Every key on a whole frame (the default), or also where the clip has samples between them
+/// (`--keys adaptive`): the file's joints match the clip's at every frame, and at every sample
+/// of the clip in the adaptive file.
 #[test]
 fn round_trip_matches_the_clip_at_every_frame() {
+    use motion_doodles::scene::{Keys, SceneOptions};
     for name in ["walker.json", "leaper.json", "flipper.quickdraw.ndjson"] {
-        let sketch = from_file(&example(name), &Options::default()).unwrap();
-        let done = convert(&sketch, &ConvertOptions::default()).unwrap();
-        let glb = doodle_export::to_glb(&done.scene);
-        let loaded = load_bytes(&glb, None).unwrap();
-        let report = check(&loaded);
-        assert!(report.problems.is_empty(), "{name}: {:?}", report.problems);
-        assert_eq!(report.joints, 22);
-        let clip = done.clip.as_ref().unwrap();
-        assert!((report.duration - clip.duration()).abs() < 1e-4, "{name}: duration");
-        assert_eq!(report.segments, clip.segments.len());
-        // Our own forward kinematics in glTF coordinates, against the reloaded file's.
-        let frame = Frame { scale: 1.75 / done.character.height };
-        let rest = done.scene.rest_world();
-        let sk = &done.character.skeleton;
-        let names: BTreeMap<String, usize> =
-            loaded.doc.nodes().filter_map(|n| n.name().map(|s| (s.to_string(), n.index()))).collect();
-        let mut worst = 0.0f32;
-        for (t, pose) in clip.times.iter().zip(&clip.poses) {
-            let ours = sk.world(pose);
-            let theirs = world_matrices(&loaded.doc, &sample(&loaded, *t as f32));
-            for (i, n) in sk.nodes.iter().enumerate() {
-                let p = frame.point(ours[i].translation, rest[i].x);
-                let q = theirs[names[&n.id.to_string()]].transform_point3(Vec3::ZERO);
-                worst = worst.max(p.distance(q));
+        for keys in [Keys::Frames, Keys::Adaptive] {
+            let sketch = from_file(&example(name), &Options::default()).unwrap();
+            let opts = ConvertOptions {
+                scene: SceneOptions { keys, ..SceneOptions::default() },
+                ..Default::default()
+            };
+            let done = convert(&sketch, &opts).unwrap();
+            let glb = doodle_export::to_glb(&done.scene);
+            let loaded = load_bytes(&glb, None).unwrap();
+            let report = check(&loaded);
+            assert!(report.problems.is_empty(), "{name}: {:?}", report.problems);
+            assert_eq!(report.joints, 22);
+            let clip = done.clip.as_ref().unwrap();
+            let fps = clip.fps;
+            let on_frame = |t: f64| (t * fps - (t * fps).round()).abs() < 1e-4;
+            let anim = done.scene.animation.as_ref().unwrap();
+            if keys == Keys::Frames {
+                // A whole number of frames long, every key on a frame.
+                let frames = (clip.duration() * fps - 1e-6).ceil();
+                assert!(
+                    (report.duration - frames / fps).abs() < 1e-4,
+                    "{name}: duration {}",
+                    report.duration
+                );
+                let off: Vec<f32> = anim.times.iter().copied().filter(|&t| !on_frame(f64::from(t))).collect();
+                assert!(off.is_empty(), "{name}: keys between frames at {off:?}");
+            } else {
+                assert!((report.duration - clip.duration()).abs() < 1e-4, "{name}: duration");
             }
+            assert_eq!(report.segments, clip.segments.len());
+            // Our own forward kinematics in glTF coordinates, against the reloaded file's.
+            let frame = Frame { scale: 1.75 / done.character.height };
+            let rest = done.scene.rest_world();
+            let sk = &done.character.skeleton;
+            let names: BTreeMap<String, usize> =
+                loaded.doc.nodes().filter_map(|n| n.name().map(|s| (s.to_string(), n.index()))).collect();
+            let mut worst = 0.0f32;
+            let mut compared = 0;
+            for (t, pose) in clip.times.iter().zip(&clip.poses) {
+                if keys == Keys::Frames && !on_frame(*t) {
+                    continue;
+                }
+                compared += 1;
+                let ours = sk.world(pose);
+                let theirs = world_matrices(&loaded.doc, &sample(&loaded, *t as f32));
+                for (i, n) in sk.nodes.iter().enumerate() {
+                    let p = frame.point(ours[i].translation, rest[i].x);
+                    let q = theirs[names[&n.id.to_string()]].transform_point3(Vec3::ZERO);
+                    worst = worst.max(p.distance(q));
+                }
+            }
+            println!("{name}, {keys:?}: worst joint {:.3} mm over {compared} samples", worst * 1000.0);
+            assert!(compared as f64 >= clip.duration() * fps, "{name}: {compared} samples compared");
+            // Key reduction drops keys reproduced within 0.05° and 0.5 mm; along a chain of a
+            // few bones that is at most a couple of millimetres.
+            assert!(worst < 0.003, "{name}: {:.3} mm", worst * 1000.0);
         }
-        println!("{name}: worst joint {:.3} mm over {} frames", worst * 1000.0, clip.times.len());
-        // Key reduction drops keys reproduced within 0.05° and 0.5 mm; along a chain of a few
-        // bones that is at most a couple of millimetres.
-        assert!(worst < 0.003, "{name}: {:.3} mm", worst * 1000.0);
     }
 }
 

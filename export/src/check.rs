@@ -7,11 +7,12 @@ use glam::{Mat4, Quat, Vec3};
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// The joint names of the contract and each one's parent (`docs/formats.md` §6).
+/// The joint names of the contract and each one's parent (`docs/formats.md` §6): the skeleton's
+/// root `hips` is a child of the character's node, [`crate::write::ARMATURE`].
 #[must_use]
 pub fn contract_hierarchy() -> Vec<(String, Option<String>)> {
     let mut out: Vec<(String, Option<String>)> = vec![
-        ("hips".into(), None),
+        ("hips".into(), Some(crate::write::ARMATURE.into())),
         ("spine".into(), Some("hips".into())),
         ("chest".into(), Some("spine".into())),
         ("neck".into(), Some("chest".into())),
@@ -211,17 +212,37 @@ pub fn check(loaded: &Loaded) -> Report {
             }
         }
     }
+    // The character is one scene root: the armature, holding the skeleton and the skinned
+    // mesh; everything else (camera, world layers) is a root apart.
     let scene = doc.default_scene().or_else(|| doc.scenes().next());
     let roots: Vec<gltf::Node> = scene.map(|s| s.nodes().collect()).unwrap_or_default();
-    if !roots.iter().any(|n| n.name() == Some("hips")) {
-        r.problems.push("scene: the armature root hips is not a root node".into());
+    let armature = crate::write::ARMATURE;
+    let parent_name = |n: &gltf::Node| {
+        parent_of.get(&n.index()).and_then(|p| doc.nodes().nth(*p)).and_then(|p| p.name().map(str::to_string))
+    };
+    match roots.iter().find(|n| n.name() == Some(armature)) {
+        None => r.problems.push(format!("scene: no root node named {armature} holds the character")),
+        Some(a) if a.transform().matrix() != Mat4::IDENTITY.to_cols_array_2d() => {
+            r.problems.push(format!("nodes: {armature} has a transform"));
+        }
+        Some(_) => {}
+    }
+    for n in doc.nodes().filter(|n| n.camera().is_some() || (n.mesh().is_some() && n.skin().is_none())) {
+        if parent_of.contains_key(&n.index()) {
+            let what = n.name().unwrap_or("unnamed");
+            r.problems.push(format!(
+                "nodes[{}] {what}: not a root node (a child of {:?})",
+                n.index(),
+                parent_name(&n)
+            ));
+        }
     }
     let Some(body) = by_name.get("body") else {
         r.problems.push("nodes: no mesh node named body".into());
         return r;
     };
-    if !roots.iter().any(|n| n.index() == body.index()) {
-        r.problems.push("nodes: body is not at the scene root".into());
+    if parent_name(body).as_deref() != Some(armature) {
+        r.problems.push(format!("nodes: body is not in {armature} (its parent is {:?})", parent_name(body)));
     }
     if body.transform().matrix() != Mat4::IDENTITY.to_cols_array_2d() {
         r.problems.push("nodes: body has a transform".into());

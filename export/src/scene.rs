@@ -1,7 +1,7 @@
 //! The neutral scene `doodle-export` writes: joints, skinned and static meshes, materials, one
 //! animation and a camera, already in glTF conventions (metres, +Y up, right-handed).
 
-use glam::{Quat, Vec3};
+use glam::{Mat4, Quat, Vec3};
 
 /// A joint node.
 #[derive(Clone, Debug, PartialEq)]
@@ -10,8 +10,11 @@ pub struct Joint {
     pub name: String,
     /// Index of the parent joint; none for the root.
     pub parent: Option<usize>,
-    /// Rest translation relative to the parent (rest rotations are the identity).
+    /// Rest translation relative to the parent, in the parent's frame.
     pub translation: Vec3,
+    /// Rest rotation relative to the parent: turns the joint's +Y towards its child (the
+    /// convention of Blender's exporter, which its importer's bone heuristic reads back).
+    pub rotation: Quat,
 }
 
 /// Triangles of one material.
@@ -47,7 +50,8 @@ pub struct Material {
     pub color: [f32; 4],
 }
 
-/// The animation: one shared time base, rotations for joints, translations for the root.
+/// The animation: one shared time base, rotations for joints (local, against the parent, as
+/// glTF's node rotations are: the rest rotation included), translations for the root.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Animation {
     /// Name (`doodle`).
@@ -103,8 +107,8 @@ impl Scene {
     pub fn first_non_finite(&self) -> Option<String> {
         let v3 = |v: &Vec3| v.is_finite();
         for (k, j) in self.joints.iter().enumerate() {
-            if !v3(&j.translation) {
-                return Some(format!("joint {} ({}): rest translation", k, j.name));
+            if !(v3(&j.translation) && j.rotation.is_finite()) {
+                return Some(format!("joint {} ({}): rest transform", k, j.name));
             }
         }
         for m in self.skinned.iter().chain(&self.statics) {
@@ -141,14 +145,21 @@ impl Scene {
         None
     }
 
-    /// World rest translation of every joint.
+    /// World rest transform of every joint.
     #[must_use]
-    pub fn rest_world(&self) -> Vec<Vec3> {
-        let mut out: Vec<Vec3> = Vec::with_capacity(self.joints.len());
+    pub fn rest_world_matrices(&self) -> Vec<Mat4> {
+        let mut out: Vec<Mat4> = Vec::with_capacity(self.joints.len());
         for j in &self.joints {
-            let base = j.parent.map_or(Vec3::ZERO, |p| out[p]);
-            out.push(base + j.translation);
+            let local = Mat4::from_rotation_translation(j.rotation, j.translation);
+            let world = j.parent.map_or(local, |p| out[p] * local);
+            out.push(world);
         }
         out
+    }
+
+    /// World rest position of every joint.
+    #[must_use]
+    pub fn rest_world(&self) -> Vec<Vec3> {
+        self.rest_world_matrices().iter().map(|m| m.w_axis.truncate()).collect()
     }
 }

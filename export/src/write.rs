@@ -2,10 +2,14 @@
 //! with every view 4-byte aligned, and the `.glb` container.
 
 use crate::scene::{MeshNode, Scene};
+use glam::Quat;
 use gltf_json as json;
 use json::validation::{Checked::Valid, USize64};
 use json::Index;
 use std::collections::BTreeMap;
+
+/// The name of the node that holds the character: the skeleton and the skinned mesh.
+pub const ARMATURE: &str = "armature";
 
 /// The generator string written into every file.
 pub const GENERATOR: &str = concat!("motion-doodles ", env!("CARGO_PKG_VERSION"));
@@ -210,6 +214,9 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
     for j in &scene.joints {
         let mut nd = node(&j.name);
         nd.translation = Some(j.translation.to_array());
+        if j.rotation != Quat::IDENTITY {
+            nd.rotation = Some(json::scene::UnitQuaternion(j.rotation.normalize().to_array()));
+        }
         doc.root.push(nd);
     }
     for (i, j) in scene.joints.iter().enumerate() {
@@ -217,17 +224,27 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
             doc.root.nodes[p].children.get_or_insert_with(Vec::new).push(Index::new(i as u32));
         }
     }
-    let mut scene_nodes: Vec<Index<json::Node>> = Vec::new();
+    // The character is one scene root of its own, the armature: the skeleton and the skinned
+    // mesh beside it. The camera and the world layers are roots apart, so that moving the
+    // character moves nothing else.
+    let mut character: Vec<Index<json::Node>> = Vec::new();
     if n > 0 {
-        scene_nodes.push(Index::new(0));
+        character.push(Index::new(0));
     }
     if let Some(body) = &scene.skinned {
-        // Inverse bind matrices: the inverse of each joint's world rest transform, a pure
-        // translation, so the fourth row is exactly 0 0 0 1.
-        let world = scene.rest_world();
-        let ibm: Vec<f32> = world
+        // Inverse bind matrices: the inverse of each joint's world rest transform, with the
+        // fourth row written exactly 0 0 0 1.
+        let ibm: Vec<f32> = scene
+            .rest_world_matrices()
             .iter()
-            .flat_map(|t| [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, -t.x, -t.y, -t.z, 1.0])
+            .flat_map(|m| {
+                let mut c = m.inverse().to_cols_array();
+                for k in [3, 7, 11] {
+                    c[k] = 0.0;
+                }
+                c[15] = 1.0;
+                c
+            })
             .collect();
         let ibm = doc.floats(&ibm, 16, None, false);
         let skin = doc.root.push(json::Skin {
@@ -242,6 +259,12 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
         let mut nd = node(&body.name);
         nd.mesh = Some(mesh);
         nd.skin = Some(skin);
+        character.push(doc.root.push(nd));
+    }
+    let mut scene_nodes: Vec<Index<json::Node>> = Vec::new();
+    if !character.is_empty() {
+        let mut nd = node(ARMATURE);
+        nd.children = Some(character);
         scene_nodes.push(doc.root.push(nd));
     }
     for m in &scene.statics {

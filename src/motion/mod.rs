@@ -57,6 +57,8 @@ pub struct Clip {
     pub segments: Vec<SegmentSpan>,
     /// Every stage boundary, seconds.
     pub stage_times: Vec<f64>,
+    /// The frames a second it was baked at: every whole frame's time is among `times`.
+    pub fps: f64,
 }
 
 impl Clip {

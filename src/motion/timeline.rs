@@ -788,14 +788,14 @@ impl<'c> Motion<'c> {
                 _ => None,
             })
             .collect();
-        let Some(&first_spin) = spins.first() else { return self.finish(raw) };
-        let clip = self.finish(raw.clone());
+        let Some(&first_spin) = spins.first() else { return self.finish(raw, fps) };
+        let clip = self.finish(raw.clone(), fps);
         let mut again = self.clone();
         let times: Vec<f64> = clip.times.iter().map(|t| self.span.0 + t * 1000.0).collect();
         again.pace_spins(Some((&times, &clip.poses)));
         // Nothing before the first flip depends on how it turns: those samples stay.
         let until = (first_spin - self.span.0) / 1000.0;
-        again.finish(again.sample(fps, Some((&raw, until))))
+        again.finish(again.sample(fps, Some((&raw, until))), fps)
     }
 
     /// Every frame of `fps` and every stage boundary (seconds of the clip) with its pose, and
@@ -841,7 +841,7 @@ impl<'c> Motion<'c> {
     }
 
     /// The clip of sampled `keys`: the swings limited, the segments' times in the clip's.
-    fn finish(&self, keys: Vec<(f64, Pose)>) -> Clip {
+    fn finish(&self, keys: Vec<(f64, Pose)>, fps: f64) -> Clip {
         let a = self.span.0;
         let dur = (self.span.1 - a) / 1000.0;
         let stage_times: Vec<f64> =
@@ -860,7 +860,7 @@ impl<'c> Motion<'c> {
                 end: (t1 - a) / 1000.0,
             })
             .collect();
-        Clip { times, poses, segments, stage_times }
+        Clip { times, poses, segments, stage_times, fps }
     }
 
     /// Arm and trunk swings with their own timing and a speed a person has: each keyed
