@@ -212,8 +212,8 @@ pub fn check(loaded: &Loaded) -> Report {
             }
         }
     }
-    // The character is one scene root: the armature, holding the skeleton and the skinned
-    // mesh; everything else (camera, world layers) is a root apart.
+    // The skeleton is under one scene root, the armature; the skinned mesh, the camera and the
+    // world layers are roots apart.
     let scene = doc.default_scene().or_else(|| doc.scenes().next());
     let roots: Vec<gltf::Node> = scene.map(|s| s.nodes().collect()).unwrap_or_default();
     let armature = crate::write::ARMATURE;
@@ -227,7 +227,7 @@ pub fn check(loaded: &Loaded) -> Report {
         }
         Some(_) => {}
     }
-    for n in doc.nodes().filter(|n| n.camera().is_some() || (n.mesh().is_some() && n.skin().is_none())) {
+    for n in doc.nodes().filter(|n| n.camera().is_some() || n.mesh().is_some()) {
         if parent_of.contains_key(&n.index()) {
             let what = n.name().unwrap_or("unnamed");
             r.problems.push(format!(
@@ -241,8 +241,8 @@ pub fn check(loaded: &Loaded) -> Report {
         r.problems.push("nodes: no mesh node named body".into());
         return r;
     };
-    if parent_name(body).as_deref() != Some(armature) {
-        r.problems.push(format!("nodes: body is not in {armature} (its parent is {:?})", parent_name(body)));
+    if !roots.iter().any(|n| n.index() == body.index()) {
+        r.problems.push(format!("nodes: body is not a scene root (its parent is {:?})", parent_name(body)));
     }
     if body.transform().matrix() != Mat4::IDENTITY.to_cols_array_2d() {
         r.problems.push("nodes: body has a transform".into());

@@ -224,13 +224,16 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
             doc.root.nodes[p].children.get_or_insert_with(Vec::new).push(Index::new(i as u32));
         }
     }
-    // The character is one scene root of its own, the armature: the skeleton and the skinned
-    // mesh beside it. The camera and the world layers are roots apart, so that moving the
-    // character moves nothing else.
+    // The skeleton is under one scene root of its own, the armature, so that moving the
+    // character moves nothing else: the camera and the world layers are roots apart. The
+    // skinned mesh is a root beside it, not inside: glTF skins it by its joints alone, and the
+    // Khronos validator warns of a skinned mesh with a parent (Blender's importer parents it
+    // to the armature object all the same).
     let mut character: Vec<Index<json::Node>> = Vec::new();
     if n > 0 {
         character.push(Index::new(0));
     }
+    let mut body_node = None;
     if let Some(body) = &scene.skinned {
         // Inverse bind matrices: the inverse of each joint's world rest transform, with the
         // fourth row written exactly 0 0 0 1.
@@ -259,7 +262,7 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
         let mut nd = node(&body.name);
         nd.mesh = Some(mesh);
         nd.skin = Some(skin);
-        character.push(doc.root.push(nd));
+        body_node = Some(doc.root.push(nd));
     }
     let mut scene_nodes: Vec<Index<json::Node>> = Vec::new();
     if !character.is_empty() {
@@ -267,6 +270,7 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
         nd.children = Some(character);
         scene_nodes.push(doc.root.push(nd));
     }
+    scene_nodes.extend(body_node);
     for m in &scene.statics {
         let mesh = doc.mesh(m, false);
         let mut nd = node(&m.name);
