@@ -5,6 +5,7 @@
 //! infers the rig, reads the doodle and synthesizes the motion; `doodle-export` writes glTF and
 //! previews. The `doodle` binary is thin glue over these.
 
+pub mod addon;
 mod approx;
 pub mod check;
 pub mod doodle;

@@ -87,6 +87,13 @@ enum Command {
         #[command(flatten)]
         thresholds: ThresholdArgs,
     },
+    /// Write the Blender add-on (File > Import > Motion Doodle sketch; Object > Animate Grease
+    /// Pencil drawing) as a .zip to install in Blender 3.4 to 5.x.
+    BlenderAddon {
+        /// The .zip to write.
+        #[arg(short, long, default_value = "motion_doodles.zip")]
+        output: PathBuf,
+    },
     /// Draw a preview sheet: the inferred rig on the sketch, the reference pose, the read
     /// doodle, and a filmstrip of the motion — from the same rig and clip `convert` exports.
     Preview {
@@ -270,6 +277,7 @@ fn main() -> ExitCode {
                 (blender || blender_python.is_some()).then(|| Blender::find(blender_python.as_deref()));
             (json, check_command(&file, json, blender.as_ref()))
         }
+        Command::BlenderAddon { output } => (false, addon_command(&output)),
         Command::Preview { input, output, frames, every, width, fps } => {
             (false, preview_command(&input, &output, frames.as_deref(), every, width, fps))
         }
@@ -447,6 +455,16 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
         let what = done.doodle.as_ref().map_or(0, |d| d.segments.len());
         println!("{} -> {} ({what} segments)", input.display(), out.display());
     }
+    Ok(())
+}
+
+fn addon_command(output: &std::path::Path) -> Result<(), Failure> {
+    doodle_export::write_atomic(output, &motion_doodles::addon::zip())
+        .map_err(|e| Failure::new("io", format!("{}: cannot write: {e}", output.display())))?;
+    println!(
+        "{}: the Motion Doodles add-on for Blender 3.4 to 5.x (Edit > Preferences > Add-ons > Install from Disk)",
+        output.display()
+    );
     Ok(())
 }
 

@@ -358,3 +358,51 @@ fn convert_warns_of_a_flip_given_more_time_than_drawn() {
     assert!(w.contains("quicker than a body turns it: the motion gives it "), "{w}");
     assert!(out.exists());
 }
+
+/// `doodle blender-addon` writes the add-on as a zip Blender installs: one folder with the
+/// add-on's files, each whole (its CRC right), `bl_info` for 3.4 to 4.1 and a manifest for 4.2
+/// and later; the same bytes on every run.
+#[test]
+fn blender_addon_writes_an_installable_zip() {
+    let dir = temp_file("addon-dir-marker", b"").with_file_name("");
+    let out = dir.join("motion_doodles.zip");
+    let run = doodle(&["blender-addon", "-o", out.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let zip = std::fs::read(&out).unwrap();
+    let u16_at = |k: usize| u16::from_le_bytes([zip[k], zip[k + 1]]) as usize;
+    let u32_at = |k: usize| u32::from_le_bytes(zip[k..k + 4].try_into().unwrap()) as usize;
+    let end = zip.len() - 22;
+    assert_eq!(u32_at(end), 0x0605_4b50, "no end of central directory");
+    let (count, mut at) = (u16_at(end + 10), u32_at(end + 16));
+    let mut names = Vec::new();
+    for _ in 0..count {
+        assert_eq!(u32_at(at), 0x0201_4b50);
+        let (crc, size, name_len, local) =
+            (u32_at(at + 16), u32_at(at + 24), u16_at(at + 28), u32_at(at + 42));
+        let name = String::from_utf8(zip[at + 46..at + 46 + name_len].to_vec()).unwrap();
+        assert_eq!(u32_at(local), 0x0403_4b50);
+        let data_at = local + 30 + u16_at(local + 26) + u16_at(local + 28);
+        let data = &zip[data_at..data_at + size];
+        assert_eq!(crc32fast::hash(data) as usize, crc, "{name}: CRC");
+        let text = String::from_utf8(data.to_vec()).unwrap();
+        if name.ends_with("__init__.py") {
+            assert!(text.contains("bl_info = {") && text.contains("\"blender\": (3, 4, 0)"), "{name}");
+        }
+        if name.ends_with("blender_manifest.toml") {
+            assert!(
+                text.contains("id = \"motion_doodles\"") && text.contains("blender_version_min"),
+                "{name}"
+            );
+        }
+        names.push(name);
+        at += 46 + name_len + u16_at(at + 30) + u16_at(at + 32);
+    }
+    names.sort();
+    assert_eq!(
+        names,
+        ["motion_doodles/__init__.py", "motion_doodles/blender_manifest.toml", "motion_doodles/bridge.py"]
+    );
+    let again = doodle(&["blender-addon", "-o", out.to_str().unwrap()]);
+    assert!(again.status.success());
+    assert_eq!(std::fs::read(&out).unwrap(), zip, "not the same bytes twice");
+}

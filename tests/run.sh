@@ -188,6 +188,33 @@ for b in "${blenders[@]}"; do
 done
 echo "walker.blend saved by each of: ${versions[*]}"
 
+# The Blender add-on as `doodle blender-addon` writes it, installed from its zip in every
+# Blender (an extension from 4.2, a legacy add-on before), each in user folders of its own:
+# the import operator on every example, the Grease Pencil operator on a drawing made from the
+# walker's strokes, and the scenes they set up (tests/blender/addon_test.py).
+echo "== the Blender add-on: install, import every example, animate a Grease Pencil drawing"
+python3 "$repo/tests/blender/bridge_test.py" "$doodle" "$repo/examples/walker.json"
+"$doodle" blender-addon -o "$out/motion_doodles.zip" > /dev/null
+sketches=("$repo/examples/walker.json")
+for f in "$repo"/examples/*.json "$repo"/examples/*.svg "$repo"/examples/*.ndjson; do
+  [ "$f" = "$repo/examples/walker.json" ] || sketches+=("$f")
+done
+for b in "${blenders[@]}"; do
+  kind=${b%% *} path=${b#* }
+  resources=$(mktemp -d)
+  if [ "$kind" = python ]; then
+    run=("$path" "$repo/tests/blender/addon_test.py")
+  else
+    run=("$path" -b --factory-startup --python "$repo/tests/blender/addon_test.py" --)
+  fi
+  BLENDER_USER_RESOURCES=$resources "${run[@]}" "$out/motion_doodles.zip" "$doodle" "${sketches[@]}" \
+    > "$out/addon.txt" 2>&1 || { cat "$out/addon.txt"; exit 1; }
+  grep -h '^ADDON ' "$out/addon.txt" | sed 's/^ADDON /Blender /'
+  grep -q '^ADDON .*; ok$' "$out/addon.txt" || { cat "$out/addon.txt"; exit 1; }
+  rm -rf "$resources"
+  checked=$((checked + 1))
+done
+
 echo "== Blender versions checked: ${versions[*]}"
 cd "$repo"
 rm -rf "$suite/repo"
