@@ -67,8 +67,13 @@ def _import_glb(path):
     kwargs = {"filepath": path}
     # Our meshes carry no normals: flat shading costs nothing, and Debian's Blender 3.4 needs
     # it with Debian's numpy.
-    if "import_shading" in bpy.ops.import_scene.gltf.get_rna_type().properties.keys():
+    options = bpy.ops.import_scene.gltf.get_rna_type().properties.keys()
+    if "import_shading" in options:
         kwargs["import_shading"] = "FLAT"
+    # Bones drawn as bones: from 4.2 the importer would give them an icosphere as custom shape,
+    # a stray object in the scene.
+    if "disable_bone_shape" in options:
+        kwargs["disable_bone_shape"] = True
     result = bpy.ops.import_scene.gltf(**kwargs)
     if "FINISHED" not in result:
         raise bridge.DoodleError(f"{path}: Blender's glTF importer did not finish ({result})")

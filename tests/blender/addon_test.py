@@ -108,6 +108,10 @@ def check_scene(where, sketch, name):
         if o.type in {"CAMERA"} or o.name in {"background", "foreground", "water"}:
             if o.parent is not None:
                 problem(where, f"{o.name} is parented to {o.parent.name}")
+    stray = sorted(o.name for o in bpy.data.objects
+                   if o.name not in {"armature", "body", "camera", "background", "foreground", "water", "drawing"})
+    if stray:
+        problem(where, f"objects the file does not hold: {stray}")
     body = bpy.data.objects.get("body")
     if body is None or body.parent != arm:
         problem(where, "body is not in the armature")
