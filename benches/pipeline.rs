@@ -41,7 +41,9 @@ fn bench(c: &mut Criterion) {
             b.iter(|| Motion::new(ch, black_box(&d), done.start_x, &conv.motion))
         });
         let m = Motion::new(ch, &d, done.start_x, &conv.motion);
-        c.bench_function(&format!("{name}: motion baking"), |b| b.iter(|| black_box(&m).bake(30.0)));
+        c.bench_function(&format!("{name}: motion baking"), |b| {
+            b.iter(|| black_box(&m).bake(motion_doodles::pipeline::DEFAULT_FPS))
+        });
         let scene = done.scene;
         c.bench_function(&format!("{name}: glb bytes"), |b| {
             b.iter(|| doodle_export::to_glb(black_box(&scene)))
