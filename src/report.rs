@@ -242,6 +242,25 @@ pub struct SegmentReport {
     /// Present and true when the drawn peak was too low for an airborne motion and was raised.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub raised: bool,
+    /// Why it was labelled so (absent for stands).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub why: Option<WhyReport>,
+}
+
+/// What a segment's label was decided from: its peak's place along the travel against the
+/// tip-toe and stomp thresholds, its height against the walk height, its travel against the
+/// longest step and the in-place ratio, and the loops drawn in the air.
+#[derive(Debug, Serialize)]
+pub struct WhyReport {
+    /// The peak's place along the travel, 0 at take-off, 1 at landing (absent in place).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_fraction: Option<f64>,
+    /// The peak's height above the ground, px, as drawn.
+    pub peak_height: f64,
+    /// Horizontal travel, px (negative backward).
+    pub travel: f64,
+    /// Turns drawn in the air, clockwise positive (a plain arc forward turns about a quarter).
+    pub loop_turns: f64,
 }
 
 impl MotionReport {
@@ -267,6 +286,12 @@ impl MotionReport {
                     peak: pt(s.peak),
                     landing: pt(s.landing),
                     raised: s.raised,
+                    why: s.reading.map(|r| WhyReport {
+                        peak_fraction: r.peak_fraction.map(round3),
+                        peak_height: round3(r.peak_height),
+                        travel: round3(r.travel),
+                        loop_turns: round3(r.loop_turns),
+                    }),
                 })
                 .collect(),
         }
@@ -292,6 +317,15 @@ impl MotionReport {
             let _ = write!(out, "  {:>9.1} – {:>9.1} ms  {what}", s.start_ms, s.end_ms);
             if let (Some(a), Some(b)) = (s.takeoff, s.landing) {
                 let _ = write!(out, "  ({:.0}, {:.0}) → ({:.0}, {:.0})", a[0], a[1], b[0], b[1]);
+            }
+            if let Some(w) = &s.why {
+                if let Some(f) = w.peak_fraction {
+                    let _ = write!(out, "  peak at {:.0}% of the travel", 100.0 * f);
+                }
+                let _ = write!(out, ", {:.0} px high", w.peak_height);
+                if w.loop_turns.abs() >= 0.75 {
+                    let _ = write!(out, ", {:.2} turns in the air", w.loop_turns);
+                }
             }
             if s.raised {
                 out.push_str("  (peak raised to clear the ground)");

@@ -205,9 +205,26 @@ fn motion_json_has_the_contract_shape() {
                     "rotations",
                     "start_ms",
                     "style",
-                    "takeoff"
+                    "takeoff",
+                    "why"
                 ]
             );
+            // Why it was labelled so: the figures the thresholds are applied to.
+            let why = &s["why"];
+            assert!(why["peak_height"].as_f64().unwrap() > 0.0, "{why}");
+            assert!(why["travel"].is_number() && why["loop_turns"].is_number(), "{why}");
+            if s["kind"] == "step" {
+                let f = why["peak_fraction"].as_f64().unwrap();
+                let style = s["style"].as_str().unwrap();
+                let by_threshold = if f < 0.35 {
+                    "tiptoe"
+                } else if f > 0.65 {
+                    "stomp"
+                } else {
+                    "normal"
+                };
+                assert_eq!(style, by_threshold, "{s}");
+            }
         }
     }
     assert_eq!(segs[6]["rotations"], 1);

@@ -304,3 +304,73 @@ fn a_doodle_minutes_long() {
     let wrong = got.iter().zip(&d.expected).filter(|(g, w)| !same(g, w)).count();
     assert!(wrong * 50 <= d.expected.len(), "{wrong} of {} segments wrong", d.expected.len());
 }
+
+/// Issue 15's first class: tip-toe steps whose arc peaks early (12–25% of the travel) with a
+/// broad top that falls slowly, drawn with a small wobble on the top. The peak the reader
+/// reports must be the one that decides the style, so these read as tip-toes, and every step's
+/// peak point sits where its `peak_fraction` says. Today the style is decided by the centre of
+/// the top, pulled towards the broad side, and the check fails. Deciding it by the reported peak
+/// (the highest point of the heights averaged over a sixteenth of the arc) reads 120 of 120
+/// and the generated doodles as before, but turns the 6 px step ending one pen stroke
+/// (Quick, Draw! ocean line 20) from a tip-toe into a stomp, and that stomp ends the clip on
+/// its heel with its ink 6 mm under the floor: that comes first.
+#[test]
+#[ignore = "issue 15, class 1: the style is still decided by the top's centre, not the reported peak"]
+fn early_peaked_broad_topped_steps_are_tiptoes() {
+    let mut rng = Rng::new(1515);
+    let p = params(GROUND);
+    let (mut tiptoes, mut steps) = (0, 0);
+    for case in 0..40 {
+        let mut pts: Vec<(DVec2, f64)> = Vec::new();
+        let (mut x, mut t) = (100.0, 0.0);
+        let n_steps = 3;
+        for _ in 0..n_steps {
+            let (len, h) = (LEG * rng.range(0.45, 0.8), LEG * rng.range(0.15, 0.32));
+            let f = rng.range(0.12, 0.25);
+            let wobble = rng.range(0.0, 0.002) * h;
+            let end = rng.range(0.7, 0.85);
+            let dur = rng.range(380.0, 560.0);
+            let n = 90;
+            for k in 0..=n {
+                let u = f64::from(k) / f64::from(n);
+                // Up fast to the peak, then a broad top falling slowly (3% of the height by
+                // `end`), then down.
+                let shape = if u < f {
+                    (u / f * std::f64::consts::FRAC_PI_2).sin()
+                } else if u < end {
+                    1.0 - 0.03 * (u - f) / (end - f)
+                } else {
+                    0.97 * ((u - end) / (1.0 - end) * std::f64::consts::FRAC_PI_2).cos()
+                };
+                let top = if shape > 0.9 { wobble * (u * 40.0).sin() } else { 0.0 };
+                pts.push((DVec2::new(x + len * u, GROUND - (h * shape + top).max(0.0)), t + dur * u));
+            }
+            x += len;
+            t += dur + 40.0;
+        }
+        let got = read(&pts, p.clone()).segments;
+        for s in &got {
+            let r = s.reading.expect("a step has its reading");
+            let frac = r.peak_fraction.expect("a step travels");
+            let by_threshold = if frac < p.tiptoe_below {
+                "tiptoe"
+            } else if frac > p.stomp_above {
+                "stomp"
+            } else {
+                "normal"
+            };
+            assert_eq!(s.style.as_str(), by_threshold, "case {case}: peak at {frac:.2} of the travel");
+            // The reported peak is where the fraction says.
+            let (a, b, pk) = (s.takeoff.unwrap(), s.landing.unwrap(), s.peak.unwrap());
+            assert!(
+                ((pk.x - a.x) / (b.x - a.x) - frac).abs() < 0.05,
+                "case {case}: peak point and fraction disagree"
+            );
+            steps += 1;
+            tiptoes += usize::from(s.style.as_str() == "tiptoe");
+        }
+        assert_eq!(got.len(), n_steps, "case {case}: {}", describe(&got));
+    }
+    println!("{tiptoes} of {steps} early-peaked, broad-topped steps read as tip-toes");
+    assert!(tiptoes * 100 >= steps * 98, "only {tiptoes} of {steps} read as tip-toes");
+}

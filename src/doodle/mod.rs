@@ -6,7 +6,7 @@ mod online;
 mod segment;
 
 pub use online::Segmenter;
-pub use segment::{Direction, HalfParabola, Kind, Segment, Style};
+pub use segment::{Direction, HalfParabola, Kind, Reading, Segment, Style};
 
 use doodle_import::{Layer, Sketch};
 use glam::DVec2;

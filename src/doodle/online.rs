@@ -3,7 +3,7 @@
 //! rested for a stand. Batch reading is a loop over it. Every step is amortized O(1).
 
 use super::encode::Encoder;
-use super::segment::{Direction, HalfParabola, Kind, Segment, Style};
+use super::segment::{Direction, HalfParabola, Kind, Reading, Segment, Style};
 use super::Params;
 use glam::DVec2;
 
@@ -179,6 +179,7 @@ impl Segmenter {
             landing: None,
             flight: None,
             raised: false,
+            reading: None,
         });
         self.standing = false;
         self.feet_together = true;
@@ -415,6 +416,12 @@ impl Segmenter {
             }
         };
         let peak_h = peak.pos.y;
+        // The top's place along the travel: what decides a step's style (the centre of the top,
+        // not the highest point reported as the peak).
+        let peak_fraction =
+            (direction != Direction::InPlace).then(|| ((peak_x - takeoff.pos.x) / dx).clamp(-1.0, 2.0));
+        let reading =
+            Reading { peak_fraction, peak_height: peak_h, travel: dx, loop_turns: f64::from(quarters) / 4.0 };
         // Loops below the walk height are a hand's hairpin, not a somersault.
         let extra = if peak.pos.y < p.h_walk { 0 } else { extra };
         let (kind, style) = if extra != 0 {
@@ -422,7 +429,7 @@ impl Segmenter {
         } else if direction == Direction::InPlace {
             (if peak_h < p.h_walk { Kind::StompInPlace } else { Kind::Jump }, Style::Normal)
         } else if peak_h < p.h_walk && dx.abs() <= p.max_step {
-            let f = (peak_x - takeoff.pos.x) / dx;
+            let f = peak_fraction.unwrap_or(0.5);
             let style = if f < p.tiptoe_below {
                 Style::Tiptoe
             } else if f > p.stomp_above {
@@ -470,6 +477,7 @@ impl Segmenter {
             landing: Some(self.to_canvas(landing.pos)),
             flight,
             raised,
+            reading: Some(reading),
         }
     }
 }

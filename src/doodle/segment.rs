@@ -145,4 +145,22 @@ pub struct Segment {
     /// The drawn peak was too low for an airborne motion and was raised to the lowest feasible
     /// height.
     pub raised: bool,
+    /// What the label was decided from (none for a stand).
+    pub reading: Option<Reading>,
+}
+
+/// What a segment's label was decided from, in the doodle's own measures, so that a user can
+/// see what to redraw.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Reading {
+    /// Where the peak is along the travel, from take-off (0) to landing (1): below the tip-toe
+    /// threshold a tip-toe step, above the stomp threshold a stomp. None in place.
+    pub peak_fraction: Option<f64>,
+    /// The peak's height above the ground, px (as drawn, before any raise).
+    pub peak_height: f64,
+    /// Horizontal travel from take-off to landing, px (signed: negative backward).
+    pub travel: f64,
+    /// Loops drawn in the air, in turns (clockwise positive): each whole loop beyond the arc's
+    /// own turn is a flip's rotation.
+    pub loop_turns: f64,
 }
