@@ -241,7 +241,13 @@ fn on_keys(clip: &Clip, keys: Keys) -> std::borrow::Cow<'_, Clip> {
         times.push(end);
         poses.push(clip.poses.last().expect("not empty").clone());
     }
-    std::borrow::Cow::Owned(Clip { times, poses, stage_times: Vec::new(), ..clip.clone() })
+    std::borrow::Cow::Owned(Clip {
+        times,
+        poses,
+        segments: clip.segments.clone(),
+        stage_times: Vec::new(),
+        fps,
+    })
 }
 
 /// Each joint's rest orientation in the character frame (counterclockwise from up): the

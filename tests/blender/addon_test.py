@@ -63,8 +63,8 @@ def clear():
     bpy.context.scene.camera = None
 
 
-def glb_extras(sketch):
-    """What the doodle binary says the clip is (converted again here, outside the add-on)."""
+def converted(sketch):
+    """The glTF JSON of `sketch` as the doodle binary converts it, outside the add-on."""
     import subprocess
     import struct
 
@@ -73,7 +73,12 @@ def glb_extras(sketch):
         subprocess.run([doodle, "convert", sketch, "-o", out], check=True, capture_output=True)
         with open(out, "rb") as f:
             head = f.read(20)
-            doc = json.loads(f.read(struct.unpack("<I", head[12:16])[0]))
+            return json.loads(f.read(struct.unpack("<I", head[12:16])[0]))
+
+
+def glb_extras(sketch):
+    """What the file says the clip is: its extras and duration (none without a doodle)."""
+    doc = converted(sketch)
     if not doc.get("animations"):
         return None, 0.0
     a = doc["animations"][0]
@@ -83,16 +88,7 @@ def glb_extras(sketch):
 
 def camera_aspect(sketch):
     """The file's camera's width over height."""
-    import subprocess
-    import struct
-
-    with tempfile.TemporaryDirectory() as tmp:
-        out = os.path.join(tmp, "x.glb")
-        subprocess.run([doodle, "convert", sketch, "-o", out], check=True, capture_output=True)
-        with open(out, "rb") as f:
-            head = f.read(20)
-            doc = json.loads(f.read(struct.unpack("<I", head[12:16])[0]))
-    o = doc["cameras"][0]["orthographic"]
+    o = converted(sketch)["cameras"][0]["orthographic"]
     return o["xmag"] / o["ymag"]
 
 
