@@ -307,15 +307,11 @@ fn a_doodle_minutes_long() {
 
 /// Issue 15's first class: tip-toe steps whose arc peaks early (12–25% of the travel) with a
 /// broad top that falls slowly, drawn with a small wobble on the top. The peak the reader
-/// reports must be the one that decides the style, so these read as tip-toes, and every step's
-/// peak point sits where its `peak_fraction` says. Today the style is decided by the centre of
-/// the top, pulled towards the broad side, and the check fails. Deciding it by the reported peak
-/// (the highest point of the heights averaged over a sixteenth of the arc) reads 120 of 120
-/// and the generated doodles as before, but turns the 6 px step ending one pen stroke
-/// (Quick, Draw! ocean line 20) from a tip-toe into a stomp, and that stomp ends the clip on
-/// its heel with its ink 6 mm under the floor: that comes first.
+/// reports is the one that decides the style (the highest point of the heights averaged over a
+/// sixteenth of the arc), so these read as tip-toes, and every step's peak point sits where its
+/// `peak_fraction` says. (A weighted centre of the top, pulled towards the broad side, used to
+/// decide it and read them as normal steps.)
 #[test]
-#[ignore = "issue 15, class 1: the style is still decided by the top's centre, not the reported peak"]
 fn early_peaked_broad_topped_steps_are_tiptoes() {
     let mut rng = Rng::new(1515);
     let p = params(GROUND);

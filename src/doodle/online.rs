@@ -296,8 +296,7 @@ impl Segmenter {
         recent.sort_by(f64::total_cmp);
         let typical = recent[recent.len() / 2].min(0.05 * self.p.leg);
         let level = floor.max(0.0).max(typical) + 0.005 * self.p.leg;
-        let peak_k =
-            (start..=end).max_by(|&a, &b| self.smooth[a].total_cmp(&self.smooth[b])).unwrap_or(start);
+        let peak_k = self.peak_index(start, end);
         let last = self.samples.len().min(end + 2 * SMOOTH_HALF + 1);
         let landing_k = (peak_k..last).find(|&j| self.samples[j].pos.y <= level).unwrap_or(end);
         let landing = self.crossing(landing_k, level, -1);
@@ -307,8 +306,7 @@ impl Segmenter {
         let real = peak.pos.y - takeoff.pos.y.min(landing.pos.y) > 0.03 * self.p.leg;
         if real {
             let quarters = self.loop_quarters(start, end, peak.pos.y);
-            let centre = self.peak_centre(start, end, peak.pos.y);
-            let seg = self.classify(takeoff, peak, landing, height, quarters, centre);
+            let seg = self.classify(takeoff, peak, landing, height, quarters);
             self.last_end = seg.end_ms;
             self.out.push(seg);
         }
@@ -365,27 +363,22 @@ impl Segmenter {
         self.samples[lo..=hi].iter().map(|q| q.pos.x).sum::<f64>() / (hi - lo + 1) as f64
     }
 
-    /// Where the top of the arc is along x: the centroid of the part within 5% of the peak,
-    /// which a wobbling hand moves far less than the single highest sample.
-    fn peak_centre(&self, start: usize, end: usize, peak_h: f64) -> f64 {
-        let base = self.smooth[start].min(self.smooth[end]).max(0.0).min(peak_h);
-        let level = peak_h - 0.05 * (peak_h - base);
-        let (mut wsum, mut xsum) = (0.0, 0.0);
+    /// The arc's peak: the sample where the heights averaged over a sixteenth of the arc are
+    /// highest, so a flat or wobbling top peaks where the hand's arc does, not at one tremor.
+    fn peak_index(&self, start: usize, end: usize) -> usize {
+        let half = SMOOTH_HALF.max((end - start) / 32);
+        let mut prefix = Vec::with_capacity(end - start + 2);
+        prefix.push(0.0);
         for j in start..=end {
-            let w = (self.smooth[j] - level).max(0.0).powi(2);
-            if w > 0.0 {
-                wsum += w;
-                xsum += w * self.samples[j].pos.x;
-            }
+            prefix.push(prefix[j - start] + self.samples[j].pos.y);
         }
-        if wsum > 0.0 {
-            xsum / wsum
-        } else {
-            self.samples[(start + end) / 2].pos.x
-        }
+        let mean = |k: usize| {
+            let (lo, hi) = (k.saturating_sub(half).max(start), (k + half).min(end));
+            (prefix[hi + 1 - start] - prefix[lo - start]) / (hi - lo + 1) as f64
+        };
+        (start..=end).max_by(|&a, &b| mean(a).total_cmp(&mean(b)).then(b.cmp(&a))).unwrap_or(start)
     }
 
-    #[allow(clippy::too_many_arguments)]
     fn classify(
         &mut self,
         takeoff: Sample,
@@ -393,7 +386,6 @@ impl Segmenter {
         landing: Sample,
         height: f64,
         quarters: i32,
-        peak_x: f64,
     ) -> Segment {
         let p = &self.p;
         // Travel from the smoothed ends, so a trembling hand does not make an up-and-down move.
@@ -416,10 +408,9 @@ impl Segmenter {
             }
         };
         let peak_h = peak.pos.y;
-        // The top's place along the travel: what decides a step's style (the centre of the top,
-        // not the highest point reported as the peak).
-        let peak_fraction =
-            (direction != Direction::InPlace).then(|| ((peak_x - takeoff.pos.x) / dx).clamp(-1.0, 2.0));
+        // The peak's place along the travel: what decides a step's style.
+        let peak_fraction = (direction != Direction::InPlace)
+            .then(|| ((self.smooth_x_near(peak) - takeoff.pos.x) / dx).clamp(-1.0, 2.0));
         let reading =
             Reading { peak_fraction, peak_height: peak_h, travel: dx, loop_turns: f64::from(quarters) / 4.0 };
         // Loops below the walk height are a hand's hairpin, not a somersault.

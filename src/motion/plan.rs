@@ -292,6 +292,10 @@ fn given_times(s: &Segment, t0: f64, tp: Option<f64>, t1: f64) -> Segment {
 /// as it came down.
 const STRIKE_HOLD_MS: f64 = 150.0;
 
+/// How far ahead of the standing foot (leg lengths) a step must land for the full heel strike
+/// of its contact pose; nearer, the strike is that much flatter.
+const STRIKE_FULL_REACH: f64 = 0.3;
+
 struct Planner<'k> {
     kf: &'k Keyframes,
     geo: Geometry,
@@ -404,11 +408,15 @@ impl Planner<'_> {
             self.key(*a, pose, Some(swing), 0.0);
         }
         let mut contact = self.kf.pose_or_stand(&format!("{prefix}.contact")).clone();
+        let heel = &mut contact.angles[Ch::StanceHeel as usize];
         // Stepping backward the foot comes down toes first: a heel strike turned round.
         if backward {
-            let heel = &mut contact.angles[Ch::StanceHeel as usize];
             *heel = heel.abs();
         }
+        // A foot put down close beside the other comes down nearly flat: only a foot reaching
+        // ahead lands on its heel (or, backward, its toes).
+        let reach = (landing_x - self.feet[stance]).abs() / (STRIKE_FULL_REACH * g.leg);
+        *heel *= reach.clamp(0.0, 1.0);
         self.last_strike = (t1, contact.get(Ch::StanceHeel));
         // The next contact is keyed with the legs' roles swapped.
         self.key(t1, contact, Some(stance), 0.0);

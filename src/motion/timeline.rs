@@ -37,6 +37,10 @@ const GROUND_TOLERANCE: f64 = 0.002;
 /// `GROUND_TOLERANCE + LIFT_SOFTNESS / 2` below the ground where lifting helps.
 const LIFT_SOFTNESS: f64 = 0.004;
 
+/// Over how much heel strike (radians, toes up) a foot's sinking blended ink comes to be
+/// lifted out of the ground in full.
+const HEEL_EASE: f64 = 0.05;
+
 /// The synthesized motion, evaluable at any time.
 #[derive(Clone, Debug)]
 pub struct Motion<'c> {
@@ -66,6 +70,8 @@ pub struct Motion<'c> {
     /// the ground.
     all: LowPoints,
     body: LowPoints,
+    /// Each foot's own ink (near, far): what rides mostly on its foot and toes.
+    feet_low: [LowPoints; 2],
 }
 
 /// The fastest an upper-body joint's swing moves the farthest joint it carries, in character
@@ -326,6 +332,11 @@ impl<'c> Motion<'c> {
                 &ch.extent.without(&feet),
                 (0..n).filter(|i| !feet.contains(i)).collect(),
             ),
+            feet_low: [0, 1].map(|s| {
+                let own = [idx.foot[s], idx.toes[s], toes_end[s]];
+                let others: Vec<usize> = (0..n).filter(|i| !own.contains(i)).collect();
+                LowPoints::new(sk, &ch.extent.without(&others), Vec::new())
+            }),
         };
         motion.resolve_air();
         motion.pace_spins(None);
@@ -623,6 +634,7 @@ impl<'c> Motion<'c> {
             for (s, &at) in foot_at.iter().enumerate() {
                 self.solve_leg(pose, s, at, pitch[s]);
             }
+            self.keep_heels_up(pose, foot_at, pitch);
         };
         solve(&mut pose, root.y);
         if root.y >= max_y {
@@ -683,6 +695,27 @@ impl<'c> Motion<'c> {
         } else {
             let heel = DVec2::new(x + g.heel_back, lift);
             heel + DVec2::from_angle(-pitch).rotate(DVec2::new(-g.heel_back, g.ankle_y))
+        }
+    }
+
+    /// A foot on its heel turns about the heel's rigid ink, but the skinned ink blended
+    /// between the shin and the foot folds below it as the ankle flexes: each such foot is
+    /// raised by what its own ink sinks (easing in from flat, where the feet stay put).
+    fn keep_heels_up(&self, pose: &mut Pose, foot_at: [(f64, f64); 2], pitch: [f64; 2]) {
+        if pitch.iter().all(|&p| p >= 0.0) {
+            return;
+        }
+        let world = self.ch.skeleton.world(pose);
+        for s in 0..2 {
+            let on_heel = smooth(-pitch[s] / HEEL_EASE);
+            if on_heel <= 0.0 {
+                continue;
+            }
+            let sunk = -self.feet_low[s].lowest(&world) - GROUND_TOLERANCE * self.geo.leg;
+            if sunk > 0.0 {
+                let (x, lift) = foot_at[s];
+                self.solve_leg(pose, s, (x, lift + on_heel * sunk), pitch[s]);
+            }
         }
     }
 
