@@ -5,10 +5,13 @@
 use glam::DVec2;
 use motion_doodles::doodle::{read, Params, Segment, Segmenter, Thresholds};
 use motion_doodles::gen::doodle::{
-    doodle, random_script, Action, Doodle, DoodleSpec, Expected, StepStyle, Travel,
+    doodle, random_script, random_script_turning, Action, Doodle, DoodleSpec, Expected, StepStyle, Travel,
 };
+use motion_doodles::gen::examples::{scripted_sketch, Script};
 use motion_doodles::gen::hand::Hand;
+use motion_doodles::gen::write::to_json;
 use motion_doodles::gen::Rng;
+use std::collections::BTreeMap;
 
 const LEG: f64 = 110.0;
 const GROUND: f64 = 500.0;
@@ -30,6 +33,7 @@ fn draw(script: &[Action], rng: &mut Rng, hard: bool) -> Doodle {
         leg: LEG,
         slowness: if hard { rng.range(0.4, 2.5) } else { 1.0 },
         overshoot: hard && rng.chance(0.5),
+        variety: false,
     };
     doodle(script, &spec, &hand, rng)
 }
@@ -369,4 +373,202 @@ fn early_peaked_broad_topped_steps_are_tiptoes() {
     }
     println!("{tiptoes} of {steps} early-peaked, broad-topped steps read as tip-toes");
     assert!(tiptoes * 100 >= steps * 98, "only {tiptoes} of {steps} read as tip-toes");
+}
+
+/// How many of `want` a reading `got` has right, matched in order (the longest common
+/// subsequence of right segments), and which of `want` those are.
+fn matched(got: &[Segment], want: &[Expected]) -> Vec<bool> {
+    let (n, m) = (got.len(), want.len());
+    let mut best = vec![vec![0usize; m + 1]; n + 1];
+    for i in (0..n).rev() {
+        for j in (0..m).rev() {
+            best[i][j] = if same(&got[i], &want[j]) {
+                best[i + 1][j + 1] + 1
+            } else {
+                best[i + 1][j].max(best[i][j + 1])
+            };
+        }
+    }
+    let mut right = vec![false; m];
+    let (mut i, mut j) = (0, 0);
+    while i < n && j < m {
+        if same(&got[i], &want[j]) && best[i][j] == best[i + 1][j + 1] + 1 {
+            right[j] = true;
+            (i, j) = (i + 1, j + 1);
+        } else if best[i + 1][j] >= best[i][j + 1] {
+            i += 1;
+        } else {
+            j += 1;
+        }
+    }
+    right
+}
+
+/// What the varied generator's doodles read as, over `n` of them from `seed`.
+struct Figures {
+    doodles: usize,
+    exact: usize,
+    segments: usize,
+    /// Segments read wrong: the edit distance between the reading and the script, counted
+    /// as the segments of either that the best in-order match leaves unmatched.
+    wrong: usize,
+    /// Per shape (and paused mid-arc): segments, and how many read right.
+    per_shape: BTreeMap<String, (usize, usize)>,
+    misses: Vec<String>,
+}
+
+/// Doodles of the widened generator (issue 15): every hand (60–240 Hz, wobble and tremor),
+/// drawn from 3.5 times faster to 3.5 times slower than usual, half with overshooting and
+/// hooked landings, a few split into strokes, half with no explicit ground, flips of up to four
+/// turns, and the varied shapes of [`DoodleSpec::variety`].
+fn varied_figures(seed: u64, n: usize) -> Figures {
+    let mut rng = Rng::new(seed);
+    let mut f = Figures {
+        doodles: n,
+        exact: 0,
+        segments: 0,
+        wrong: 0,
+        per_shape: BTreeMap::new(),
+        misses: Vec::new(),
+    };
+    for case in 0..n {
+        let script = random_script_turning(3 + rng.below(7), 4, &mut rng);
+        let hand = Hand {
+            rate_hz: rng.range(60.0, 240.0),
+            wobble: rng.range(0.3, 1.5),
+            tremor: rng.range(0.1, 0.5),
+            ..Hand::default()
+        };
+        let spec = DoodleSpec {
+            start_x: 600.0,
+            ground_y: GROUND,
+            leg: LEG,
+            slowness: rng.range(0.3f64.ln(), 3.5f64.ln()).exp(),
+            overshoot: rng.chance(0.5),
+            variety: true,
+        };
+        let d = doodle(&script, &spec, &hand, &mut rng);
+        let split = rng.chance(0.2);
+        let pts = pen_points(&d, split, &mut rng);
+        let ground =
+            if rng.chance(0.5) { GROUND } else { pts.iter().map(|p| p.0.y).fold(f64::MIN, f64::max) };
+        if std::env::var("DOODLE_ONLY").is_ok_and(|c| c != case.to_string()) {
+            continue;
+        }
+        let got = read(&pts, params(ground)).segments;
+        let right = matched(&got, &d.expected);
+        let hits = right.iter().filter(|&&r| r).count();
+        f.segments += d.expected.len();
+        f.wrong += (d.expected.len() - hits).max(got.len() - hits);
+        for (w, &r) in d.expected.iter().zip(&right) {
+            let mut keys = vec![format!("{} {}", w.shape.as_str(), w.kind)];
+            if w.kind == "step" && w.style != "normal" {
+                keys.push(format!("{} {} step", w.shape.as_str(), w.style));
+            }
+            if w.paused {
+                keys.push("paused mid-arc".into());
+            }
+            for k in keys {
+                let e = f.per_shape.entry(k).or_default();
+                e.0 += 1;
+                e.1 += usize::from(r);
+            }
+        }
+        if hits == d.expected.len() && got.len() == hits {
+            f.exact += 1;
+        } else {
+            let shapes: Vec<&str> = d.expected.iter().map(|e| e.shape.as_str()).collect();
+            if std::env::var("DOODLE_DETAIL").is_ok_and(|c| c == case.to_string()) {
+                for w in &d.expected {
+                    println!(
+                        "  want {} {} {:?} {:?} {:?} {:?}",
+                        w.kind, w.direction, w.span, w.takeoff, w.peak, w.landing
+                    );
+                }
+                for g in &got {
+                    println!(
+                        "   got {} {} {:.0}-{:.0} {:?} {:?} {:?} {:?}",
+                        g.kind.as_str(),
+                        g.direction.as_str(),
+                        g.start_ms,
+                        g.end_ms,
+                        g.takeoff,
+                        g.peak,
+                        g.landing,
+                        g.reading
+                    );
+                }
+            }
+            if let Ok(dir) = std::env::var("DOODLE_DUMP") {
+                // The doodle on a character, to look at with `doodle preview`.
+                let pen = pts
+                    .iter()
+                    .map(|&(p, t)| (DVec2::new((p.x - 600.0) / LEG, (ground - p.y) / LEG), t))
+                    .collect();
+                let sketch = scripted_sketch(&mut Rng::new(seed), Script::Pen(pen), 1.0);
+                std::fs::write(
+                    std::path::Path::new(&dir).join(format!("{seed}-{case}.json")),
+                    to_json(&sketch),
+                )
+                .unwrap();
+            }
+            f.misses.push(format!(
+                "case {case} (split {split}, ground {}, slowness {:.2}):\n  want {}\n  shapes {shapes:?}\n   got {}",
+                ground == GROUND,
+                spec.slowness,
+                describe_expected(&d.expected),
+                describe(&got)
+            ));
+        }
+    }
+    f
+}
+
+fn report_figures(name: &str, f: &Figures) {
+    for m in &f.misses {
+        println!("{name}: {m}");
+    }
+    for (k, (n, r)) in &f.per_shape {
+        println!("{name}: {k:32} {r:4} of {n:4} right ({:.1}%)", 100.0 * *r as f64 / *n as f64);
+    }
+    println!(
+        "{name}: {} of {} doodles read exactly ({:.1}%); {} of {} segments wrong ({:.2}%)",
+        f.exact,
+        f.doodles,
+        100.0 * f.exact as f64 / f.doodles as f64,
+        f.wrong,
+        f.segments,
+        100.0 * f.wrong as f64 / f.segments as f64
+    );
+}
+
+fn assert_figures(name: &str, f: &Figures) {
+    assert!(
+        f.exact * 100 >= f.doodles * 98,
+        "{name}: only {} of {} doodles read exactly",
+        f.exact,
+        f.doodles
+    );
+    assert!(f.wrong * 200 <= f.segments, "{name}: {} of {} segments wrong", f.wrong, f.segments);
+}
+
+/// The widened generator, on the seed the reader was tuned on.
+#[test]
+fn varied_doodles_read_as_scripted() {
+    // DOODLE_SEED and DOODLE_CASES explore other tuning seeds and more cases.
+    let var = |k: &str, or: u64| std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(or);
+    let (seed, cases) = (var("DOODLE_SEED", 1515), var("DOODLE_CASES", 400));
+    let f = varied_figures(seed, cases as usize);
+    let name = format!("tuning seed {seed}");
+    report_figures(&name, &f);
+    assert_figures(&name, &f);
+}
+
+/// The widened generator on a seed used only to evaluate the reader, never to tune it: the
+/// figure issue 15 asks for.
+#[test]
+fn varied_doodles_read_as_scripted_on_the_evaluation_seed() {
+    let f = varied_figures(707_070, 400);
+    report_figures("evaluation seed 707070", &f);
+    assert_figures("evaluation seed 707070", &f);
 }

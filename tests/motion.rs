@@ -214,8 +214,14 @@ fn strikes(m: &Motion, read: &motion_doodles::doodle::Doodle, metres: f64, f: &m
 
 fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
     let script = random_script(3 + rng.below(5), rng);
-    let spec =
-        DoodleSpec { start_x: 150.0, ground_y: GROUND, leg: ch.leg_length, slowness: 1.0, overshoot: false };
+    let spec = DoodleSpec {
+        start_x: 150.0,
+        ground_y: GROUND,
+        leg: ch.leg_length,
+        slowness: 1.0,
+        overshoot: false,
+        variety: false,
+    };
     let d = doodle(&script, &spec, &Hand::default(), rng);
     let drawn = read(&d.samples, Thresholds::default().params(ch.leg_length, GROUND));
     let m = Motion::new(ch, &drawn, d.samples[0].0.x, &MotionOptions::default());

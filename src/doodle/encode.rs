@@ -1,6 +1,8 @@
 //! The paper's 4-way relative-direction encoding of the doodle — up-right, down-right,
 //! down-left, up-left — with hysteresis, so that a tremor near a quadrant boundary does not
-//! flip the code. Counting the quarter turns of the code gives the loops of a flip.
+//! flip the code. Counting the quarter turns of the code gives the loops of a flip. The reader
+//! itself counts the pen's turns continuously (`Segment::reading`'s `loop_turns`): a quarter
+//! turn's resolution put loops whose entry or exit is near vertical one loop off.
 
 use glam::DVec2;
 

@@ -2,10 +2,10 @@
 //! order as soon as they are certain — when the pen has risen again after a footfall, or has
 //! rested for a stand. Batch reading is a loop over it. Every step is amortized O(1).
 
-use super::encode::Encoder;
 use super::segment::{Direction, HalfParabola, Kind, Reading, Segment, Style};
 use super::Params;
 use glam::DVec2;
+use std::f64::consts::TAU;
 
 /// A resampled point in the doodle frame: x canvas px, h height above the ground px.
 #[derive(Clone, Copy, Debug)]
@@ -41,6 +41,10 @@ pub struct Segmenter {
     takeoff: Option<Sample>,
     peak: Option<(usize, f64)>,
     valley: Option<(usize, f64)>,
+    /// The current arc's horizontal extent (least and greatest x) up to its latest sample,
+    /// and the sample the arc started at when it was begun; and the extent up to the valley.
+    extent: Option<(usize, f64, f64)>,
+    valley_extent: (f64, f64),
     feet_together: bool,
     /// End time of the last segment given out, so a stand never overlaps it.
     last_end: f64,
@@ -50,6 +54,32 @@ pub struct Segmenter {
 }
 
 const SMOOTH_HALF: usize = 2;
+
+/// A low point further than this (leg lengths) inside its arc's horizontal extent is a loop's
+/// bottom…
+const LOOP_INSIDE: f64 = 0.1;
+
+/// …unless it comes within this (leg lengths) of where the feet touch.
+const LOOP_TOUCH: f64 = 0.06;
+
+/// The share of a plain arc's travel that lies between half its height on the way up and
+/// half on the way down.
+const MID_TRAVEL_SHARE: f64 = 2.0 / 3.0;
+
+/// The most an up-and-down turns (turns) between half its height on the way up and on the way
+/// down: half a turn, with some to spare.
+const MAX_UP_DOWN_TURN: f64 = 0.62;
+
+/// A landing's hook back up, before the pen rests or ends, rises less than this (leg lengths)
+/// above where the feet touch…
+const HOOK_HEIGHT: f64 = 0.1;
+
+/// …and travels less than this (leg lengths).
+const HOOK_TRAVEL: f64 = 0.2;
+
+/// The pen's heading is measured between points this far apart (leg lengths) when counting
+/// its turns.
+const TURN_STEP: f64 = 0.04;
 
 impl Segmenter {
     /// A segmenter with thresholds and the ground already known.
@@ -72,6 +102,8 @@ impl Segmenter {
             takeoff: None,
             peak: None,
             valley: None,
+            extent: None,
+            valley_extent: (0.0, 0.0),
             feet_together: true,
             last_end: f64::NEG_INFINITY,
             floors: std::collections::VecDeque::new(),
@@ -111,7 +143,7 @@ impl Segmenter {
             self.end_stand();
         } else if let Some(end) = n.checked_sub(1) {
             let landing = self.valley.map_or(end, |v| v.0);
-            self.close_arc(landing);
+            self.close_arc(landing, true);
         }
         self.out
     }
@@ -153,7 +185,7 @@ impl Segmenter {
             // The pen rests on the ground: whatever arc was open lands here.
             self.flush_smoothing();
             if let Some(end) = self.samples.len().checked_sub(1) {
-                self.close_arc(end);
+                self.close_arc(end, true);
             }
             self.standing = true;
             self.anchor = Some(first);
@@ -185,9 +217,11 @@ impl Segmenter {
         self.feet_together = true;
         // The next arc starts where the pen rested.
         self.arc_start = self.samples.len();
-        self.samples.push(last);
-        self.smooth.push(last.pos.y);
-        self.takeoff = Some(last);
+        // It takes off from where the pen rested, not from where it left the rest.
+        let rest = Sample { pos: self.rest_sum.0 / self.rest_sum.1.max(1.0), t: last.t };
+        self.samples.push(rest);
+        self.smooth.push(rest.pos.y);
+        self.takeoff = Some(rest);
         self.peak = None;
         self.valley = None;
         self.last_raw = Some(last);
@@ -238,6 +272,7 @@ impl Segmenter {
             return;
         }
         let h = self.smooth[k];
+        let extent = self.extend(k);
         match self.peak {
             Some((_, ph)) if h <= ph => {}
             _ => {
@@ -248,6 +283,7 @@ impl Segmenter {
         }
         if self.valley.is_none_or(|(_, vh)| h < vh) {
             self.valley = Some((k, h));
+            self.valley_extent = extent;
             return;
         }
         let (Some((_, ph)), Some((vk, vh))) = (self.peak, self.valley) else { return };
@@ -258,8 +294,21 @@ impl Segmenter {
         }
         let start_h = self.smooth.get(self.arc_start).copied().unwrap_or(0.0);
         let descended = ph - vh > (0.5 * (ph - start_h)).max(0.04 * leg);
-        if vh < 0.25 * leg && descended {
-            self.close_arc(vk);
+        // A low point well inside the arc's own horizontal extent is a loop's bottom, not a
+        // footfall (which is as far as the arc has travelled), unless it comes down to where
+        // the feet touch.
+        let vx = self.samples[vk].pos.x;
+        let (lo, hi) = self.valley_extent;
+        let inside = (vx - lo).min(hi - vx) > LOOP_INSIDE * leg;
+        // Touching from the unsmoothed samples: smoothing rounds a sharp footfall up.
+        let around = vk.saturating_sub(2 * SMOOTH_HALF)..(vk + 2 * SMOOTH_HALF + 1).min(self.samples.len());
+        let floor = around.map(|j| self.samples[j].pos.y).fold(f64::INFINITY, f64::min);
+        // Where the feet touch: as the latest footfalls did, or as this arc took off (the first
+        // arc of a doodle whose ground is only its deepest dip has nothing else to go by).
+        let takeoff_h = self.takeoff.map_or(0.0, |s| s.pos.y);
+        let touches = floor <= self.contact_level().max(takeoff_h) + LOOP_TOUCH * leg;
+        if vh < 0.25 * leg && descended && (touches || !inside) {
+            self.close_arc(vk, false);
             // The new arc's peak is the highest point since the valley.
             let (mut pk, mut pmax) = (vk, self.smooth[vk]);
             for j in vk..=k {
@@ -269,14 +318,46 @@ impl Segmenter {
             }
             self.peak = Some((pk, pmax));
             self.valley = None;
+        } else if vh < 0.25 * leg && descended {
+            // A low loop's bottom: the next valley is one after the pen has risen from here
+            // and come down again, never a point on the way up.
+            self.peak = Some((k, h));
+            self.valley = None;
         } else {
             // A loop's bottom, not a footfall: look for the next valley.
             self.valley = None;
         }
     }
 
+    /// The current arc's horizontal extent up to sample `k`, kept up to date one sample at a
+    /// time (computed afresh once when an arc begins).
+    fn extend(&mut self, k: usize) -> (f64, f64) {
+        let x = self.samples[k].pos.x;
+        let (lo, hi) = match self.extent {
+            Some((from, lo, hi)) if from == self.arc_start => (lo.min(x), hi.max(x)),
+            _ => self.samples[self.arc_start..=k]
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| (lo.min(s.pos.x), hi.max(s.pos.x))),
+        };
+        self.extent = Some((self.arc_start, lo, hi));
+        (lo, hi)
+    }
+
+    /// Where footfalls usually touch: the ground, or the median of the latest floors when the
+    /// ground is only the doodle's deepest dip (at most a twentieth of the leg above it).
+    fn contact_level(&self) -> f64 {
+        let mut recent: Vec<f64> = self.floors.iter().copied().collect();
+        if recent.is_empty() {
+            return 0.0;
+        }
+        recent.sort_by(f64::total_cmp);
+        recent[recent.len() / 2].min(0.05 * self.p.leg).max(0.0)
+    }
+
     /// Closes the arc from `arc_start` to the valley at sample `end`; the next arc starts there.
-    fn close_arc(&mut self, end: usize) {
+    /// A `trailing` arc, which the pen ends in the air or comes to rest after, is only a landing's
+    /// hook if it rises less than [`HOOK_HEIGHT`] above where the feet touch.
+    fn close_arc(&mut self, end: usize, trailing: bool) {
         let start = self.arc_start;
         if end <= start || self.takeoff.is_none() {
             self.arc_start = end.max(start);
@@ -296,17 +377,18 @@ impl Segmenter {
         recent.sort_by(f64::total_cmp);
         let typical = recent[recent.len() / 2].min(0.05 * self.p.leg);
         let level = floor.max(0.0).max(typical) + 0.005 * self.p.leg;
-        let peak_k = self.peak_index(start, end);
+        let (peak_k, peak) = self.peak_index(start, end);
         let last = self.samples.len().min(end + 2 * SMOOTH_HALF + 1);
         let landing_k = (peak_k..last).find(|&j| self.samples[j].pos.y <= level).unwrap_or(end);
         let landing = self.crossing(landing_k, level, -1);
         let takeoff = self.takeoff.unwrap_or(self.samples[start]);
-        let peak = self.samples[peak_k];
         let height = peak.pos.y - takeoff.pos.y.max(landing.pos.y).max(0.0).min(peak.pos.y);
-        let real = peak.pos.y - takeoff.pos.y.min(landing.pos.y) > 0.03 * self.p.leg;
+        let real = peak.pos.y - takeoff.pos.y.min(landing.pos.y) > 0.03 * self.p.leg
+            && !(trailing && self.is_hook(takeoff, peak, landing, level));
         if real {
-            let quarters = self.loop_quarters(start, end, peak.pos.y);
-            let seg = self.classify(takeoff, peak, landing, height, quarters);
+            let turning = self.turning(start, end, peak.pos.y);
+            let arc_in_place = self.arc_in_place(start, peak_k, end, (peak.pos.y - height, peak.pos.y));
+            let seg = self.classify(takeoff, peak, landing, (height, arc_in_place), turning);
             self.last_end = seg.end_ms;
             self.out.push(seg);
         }
@@ -319,6 +401,46 @@ impl Segmenter {
         self.takeoff = Some(self.crossing(next_takeoff.min(self.samples.len() - 1), level, 1));
         self.peak = None;
         self.valley = None;
+    }
+
+    /// Whether the arc from `start` over its peak at `peak_k` to `end`, rising from `base` to
+    /// `peak_h`, goes up and comes down in place by its own rise and fall
+    /// ([`Self::mid_travel`]), turning there no more than from up to down: a loop on the way
+    /// turns a whole turn more.
+    fn arc_in_place(&self, start: usize, peak_k: usize, end: usize, (base, peak_h): (f64, f64)) -> bool {
+        let limit = self.p.in_place_ratio * (peak_h - base).max(1e-9);
+        self.mid_travel(start, peak_k, end, (base, peak_h)).is_some_and(|(m, up, down)| {
+            MID_TRAVEL_SHARE.recip() * m.abs() < limit
+                && self.turning_between(up, down, start, end).abs() < MAX_UP_DOWN_TURN * TAU
+        })
+    }
+
+    /// How far the pen travels (px, signed) between half the peak's height over the arc's
+    /// `base` on the way up and half on the way down: the arc's own travel, whatever the pen does on the ground at
+    /// either end (a landing's hook carried into the next take-off). None for an arc that is
+    /// not one rise and one fall there. With it, the samples where it passes that height.
+    fn mid_travel(
+        &self,
+        start: usize,
+        peak_k: usize,
+        end: usize,
+        (base, peak_h): (f64, f64),
+    ) -> Option<(f64, usize, usize)> {
+        let half = 0.5 * (base + peak_h);
+        let up = (start..=peak_k).rev().find(|&j| self.smooth[j] <= half)?;
+        let down = (peak_k..=end).find(|&j| self.smooth[j] <= half)?;
+        let x = |j: usize| self.smooth_x_near(self.samples[j]);
+        Some((x(down) - x(up), up, down))
+    }
+
+    /// Whether an arc the pen ends in the air or comes to rest after is only the hook of the
+    /// landing before it: lower than [`HOOK_HEIGHT`] over the contact `level` and shorter than
+    /// [`HOOK_TRAVEL`]. The first arc of a doodle never is.
+    fn is_hook(&self, takeoff: Sample, peak: Sample, landing: Sample, level: f64) -> bool {
+        let leg = self.p.leg;
+        self.last_end > f64::NEG_INFINITY
+            && peak.pos.y - level < HOOK_HEIGHT * leg
+            && (landing.pos.x - takeoff.pos.x).abs() < HOOK_TRAVEL * leg
     }
 
     /// The point between sample `k` and its neighbour (`dir` −1 before, +1 after) where the
@@ -336,23 +458,42 @@ impl Segmenter {
         Sample { pos: here.pos.lerp(other.pos, f), t: here.t + (other.t - here.t) * f }
     }
 
-    /// Net quarter turns of the direction code over the airborne part of the arc (above 30%
-    /// of its height), so hooks and wiggles at the footfalls do not count.
-    fn loop_quarters(&self, start: usize, end: usize, peak_h: f64) -> i32 {
+    /// How far the pen turns (radians, clockwise positive) over the airborne part of the arc
+    /// (above 30% of its height), so hooks and wiggles at the footfalls do not count. The
+    /// heading is taken between points a twenty-fifth of the leg apart, so a pen resting or
+    /// trembling in the air adds no turns.
+    fn turning(&self, start: usize, end: usize, peak_h: f64) -> f64 {
         let level = 0.3 * peak_h;
         let first = (start..=end).find(|&j| self.smooth[j] > level);
         let last = (start..=end).rev().find(|&j| self.smooth[j] > level);
-        let (Some(a), Some(b)) = (first, last) else { return 0 };
-        let mut enc = Encoder::new(0.2);
+        let (Some(a), Some(b)) = (first, last) else { return 0.0 };
+        self.turning_between(a, b, start, end)
+    }
+
+    /// How far the pen turns (radians, clockwise positive) from sample `a` to sample `b` of the
+    /// arc from `start` to `end`.
+    fn turning_between(&self, a: usize, b: usize, start: usize, end: usize) -> f64 {
         let pos = |j: usize| {
             let lo = j.saturating_sub(SMOOTH_HALF).max(start);
             let hi = (j + SMOOTH_HALF).min(end);
             self.samples[lo..=hi].iter().map(|s| s.pos).sum::<DVec2>() / (hi - lo + 1) as f64
         };
-        for j in a.max(start + 1)..b.min(end) {
-            enc.push(pos(j + 1) - pos(j - 1));
+        let step = TURN_STEP * self.p.leg;
+        let (mut anchor, mut heading, mut turned) = (pos(a), None::<DVec2>, 0.0);
+        for j in a + 1..=b {
+            let p = pos(j);
+            let d = p - anchor;
+            if d.length() < step {
+                continue;
+            }
+            if let Some(h) = heading {
+                // Clockwise positive: the frame has height up, as the screen shows it.
+                turned -= h.angle_to(d);
+            }
+            heading = Some(d);
+            anchor = p;
         }
-        enc.quarters()
+        turned
     }
 
     /// The mean x of the samples within two spacings of `s`.
@@ -363,20 +504,43 @@ impl Segmenter {
         self.samples[lo..=hi].iter().map(|q| q.pos.x).sum::<f64>() / (hi - lo + 1) as f64
     }
 
-    /// The arc's peak: the sample where the heights averaged over a sixteenth of the arc are
-    /// highest, so a flat or wobbling top peaks where the hand's arc does, not at one tremor.
-    fn peak_index(&self, start: usize, end: usize) -> usize {
-        let half = SMOOTH_HALF.max((end - start) / 32);
-        let mut prefix = Vec::with_capacity(end - start + 2);
-        prefix.push(0.0);
-        for j in start..=end {
-            prefix.push(prefix[j - start] + self.samples[j].pos.y);
-        }
-        let mean = |k: usize| {
-            let (lo, hi) = (k.saturating_sub(half).max(start), (k + half).min(end));
-            (prefix[hi + 1 - start] - prefix[lo - start]) / (hi - lo + 1) as f64
+    /// The arc's peak: where its heights, smoothed by a local quadratic fit over a sixteenth
+    /// of the arc (at least five samples, at most 65), are highest, placed between samples by a parabola
+    /// through the three smoothed heights around it. A quadratic fit keeps a skewed top where
+    /// it is (a moving average moves it towards the broad side), and the width keeps a flat or
+    /// wobbling top peaking where the hand's arc does, not at one tremor. Returns the sample
+    /// index and the point.
+    fn peak_index(&self, start: usize, end: usize) -> (usize, Sample) {
+        // At most 32 samples each side (0.64 leg lengths of pen path): wider than any wobble,
+        // and the work stays linear in the arc.
+        let m = SMOOTH_HALF.max((end - start) / 32).min(32);
+        let n = end - start + 1;
+        let y = |j: usize| self.samples[j].pos.y;
+        // Savitzky–Golay weights for a quadratic over 2m + 1 samples.
+        let mf = m as f64;
+        let norm = (2.0 * mf - 1.0) * (2.0 * mf + 1.0) * (2.0 * mf + 3.0);
+        let weight = |i: usize| 3.0 * (3.0 * mf * mf + 3.0 * mf - 1.0 - 5.0 * (i * i) as f64) / norm;
+        let fitted = |k: usize| {
+            if k < start + m || k + m > end {
+                // Too near an end for the whole window: the plain height, which the fitted
+                // tops of any real arc exceed.
+                return y(k);
+            }
+            (1..=m).fold(weight(0) * y(k), |acc, i| acc + weight(i) * (y(k - i) + y(k + i)))
         };
-        (start..=end).max_by(|&a, &b| mean(a).total_cmp(&mean(b)).then(b.cmp(&a))).unwrap_or(start)
+        let smoothed: Vec<f64> = (start..=end).map(fitted).collect();
+        let best = (0..n).max_by(|&a, &b| smoothed[a].total_cmp(&smoothed[b]).then(b.cmp(&a))).unwrap_or(0);
+        let k = start + best;
+        let here = self.samples[k];
+        if best == 0 || best + 1 == n {
+            return (k, here);
+        }
+        let (a, b, c) = (smoothed[best - 1], smoothed[best], smoothed[best + 1]);
+        let curve = a - 2.0 * b + c;
+        let offset = if curve < -1e-12 { (0.5 * (a - c) / curve).clamp(-0.5, 0.5) } else { 0.0 };
+        let other = if offset >= 0.0 { self.samples[k + 1] } else { self.samples[k - 1] };
+        let f = offset.abs();
+        (k, Sample { pos: here.pos.lerp(other.pos, f), t: here.t + (other.t - here.t) * f })
     }
 
     fn classify(
@@ -384,35 +548,38 @@ impl Segmenter {
         takeoff: Sample,
         peak: Sample,
         landing: Sample,
-        height: f64,
-        quarters: i32,
+        (height, arc_in_place): (f64, bool),
+        turning: f64,
     ) -> Segment {
         let p = &self.p;
-        // Travel from the smoothed ends, so a trembling hand does not make an up-and-down move.
+        // Travel from the smoothed ends, so a trembling hand does not make an up-and-down move;
+        // an up-and-down without loops is in place too if its own rise and fall are, whatever
+        // the pen did on the ground before and after.
         let dx = self.smooth_x_near(landing) - self.smooth_x_near(takeoff);
-        let direction = if dx.abs() < p.in_place_ratio * height.max(1e-9) {
+        let in_place = p.in_place_ratio * height.max(1e-9);
+        let direction = if dx.abs() < in_place || arc_in_place {
             Direction::InPlace
         } else if dx > 0.0 {
             Direction::Forward
         } else {
             Direction::Backward
         };
-        // Loops beyond the quarter turns of a plain arc: +1 forward, −1 backward, and ±2 in
-        // place (up, then back down on either side), clockwise positive.
+        // Loops beyond the turn of a plain arc (a quarter to half a turn clockwise forward,
+        // anticlockwise backward, half a turn either way in place: up, then back down),
+        // clockwise positive, to the nearest whole turn.
+        let turns = turning / TAU;
         let extra = match direction {
-            Direction::Forward => ((quarters - 1) as f64 / 4.0).round() as i32,
-            Direction::Backward => ((quarters + 1) as f64 / 4.0).round() as i32,
-            Direction::InPlace => {
-                let q = quarters.abs();
-                quarters.signum() * if q <= 3 { 0 } else { ((q - 2) as f64 / 4.0).round() as i32 }
-            }
+            Direction::Forward => (turns - 0.25).round() as i32,
+            Direction::Backward => (turns + 0.25).round() as i32,
+            Direction::InPlace => (turns.signum() * (turns.abs() - 0.5).max(0.0)).round() as i32,
         };
         let peak_h = peak.pos.y;
-        // The peak's place along the travel: what decides a step's style.
-        let peak_fraction = (direction != Direction::InPlace)
-            .then(|| ((self.smooth_x_near(peak) - takeoff.pos.x) / dx).clamp(-1.0, 2.0));
-        let reading =
-            Reading { peak_fraction, peak_height: peak_h, travel: dx, loop_turns: f64::from(quarters) / 4.0 };
+        // The peak's place along the travel, from where the pen leaves the ground to where it
+        // comes down: what decides a step's style.
+        let travel = landing.pos.x - takeoff.pos.x;
+        let peak_fraction = (direction != Direction::InPlace && travel.abs() > 1e-9)
+            .then(|| ((peak.pos.x - takeoff.pos.x) / travel).clamp(-1.0, 2.0));
+        let reading = Reading { peak_fraction, peak_height: peak_h, travel: dx, loop_turns: turns };
         // Loops below the walk height are a hand's hairpin, not a somersault.
         let extra = if peak.pos.y < p.h_walk { 0 } else { extra };
         let (kind, style) = if extra != 0 {

@@ -54,7 +54,8 @@ fn build(ex: &Example) -> GenSketch {
         strokes.push(GenStroke { samples, layer, link: None, color, width: 1.5 });
     }
     if !ex.script.is_empty() {
-        let spec = DoodleSpec { start_x: 90.0, ground_y, leg, slowness: 1.0, overshoot: false };
+        let spec =
+            DoodleSpec { start_x: 90.0, ground_y, leg, slowness: 1.0, overshoot: false, variety: false };
         let d = doodle(&ex.script, &spec, &hand, &mut rng);
         let samples = d.samples.into_iter().map(|(p, dt)| (p, dt + t)).collect();
         strokes.push(GenStroke { samples, layer: Layer::Motion, link: None, color: "#cc0000", width: 1.5 });
@@ -232,7 +233,14 @@ pub fn scripted_sketch(rng: &mut Rng, script: Script, slowness: f64) -> GenSketc
             };
         }
     };
-    let spec = DoodleSpec { start_x: 120.0, ground_y: ground, leg, slowness, overshoot: rng.chance(0.3) };
+    let spec = DoodleSpec {
+        start_x: 120.0,
+        ground_y: ground,
+        leg,
+        slowness,
+        overshoot: rng.chance(0.3),
+        variety: false,
+    };
     let d = doodle(&script, &spec, &hand, rng);
     let samples = d.samples.into_iter().map(|(p, dt)| (p, dt + t)).collect();
     strokes.push(GenStroke { samples, layer: Layer::Motion, link: None, color: "#cc0000", width: 1.5 });
