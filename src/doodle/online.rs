@@ -46,6 +46,8 @@ pub struct Segmenter {
     extent: Option<(usize, f64, f64)>,
     valley_extent: (f64, f64),
     feet_together: bool,
+    /// The last segment given out is a stand.
+    after_stand: bool,
     /// End time of the last segment given out, so a stand never overlaps it.
     last_end: f64,
     /// Floors of the latest footfalls, for the typical contact height.
@@ -105,6 +107,7 @@ impl Segmenter {
             extent: None,
             valley_extent: (0.0, 0.0),
             feet_together: true,
+            after_stand: false,
             last_end: f64::NEG_INFINITY,
             floors: std::collections::VecDeque::new(),
             out: Vec::new(),
@@ -215,6 +218,7 @@ impl Segmenter {
         });
         self.standing = false;
         self.feet_together = true;
+        self.after_stand = true;
         // The next arc starts where the pen rested.
         self.arc_start = self.samples.len();
         // It takes off from where the pen rested, not from where it left the rest.
@@ -303,10 +307,11 @@ impl Segmenter {
         // Touching from the unsmoothed samples: smoothing rounds a sharp footfall up.
         let around = vk.saturating_sub(2 * SMOOTH_HALF)..(vk + 2 * SMOOTH_HALF + 1).min(self.samples.len());
         let floor = around.map(|j| self.samples[j].pos.y).fold(f64::INFINITY, f64::min);
-        // Where the feet touch: as the latest footfalls did, or as this arc took off (the first
-        // arc of a doodle whose ground is only its deepest dip has nothing else to go by).
-        let takeoff_h = self.takeoff.map_or(0.0, |s| s.pos.y);
-        let touches = floor <= self.contact_level().max(takeoff_h) + LOOP_TOUCH * leg;
+        // Where the feet touch: as the latest footfalls did, or before any, as this arc took
+        // off (a doodle whose ground is only its deepest dip has nothing else to go by).
+        let contact =
+            if self.floors.is_empty() { self.takeoff.map_or(0.0, |s| s.pos.y) } else { self.contact_level() };
+        let touches = floor <= contact + LOOP_TOUCH * leg;
         if vh < 0.25 * leg && descended && (touches || !inside) {
             self.close_arc(vk, false);
             // The new arc's peak is the highest point since the valley.
@@ -390,6 +395,7 @@ impl Segmenter {
             let arc_in_place = self.arc_in_place(start, peak_k, end, (peak.pos.y - height, peak.pos.y));
             let seg = self.classify(takeoff, peak, landing, (height, arc_in_place), turning);
             self.last_end = seg.end_ms;
+            self.after_stand = false;
             self.out.push(seg);
         }
         // The next arc takes off where the rise leaves the valley.
@@ -435,10 +441,11 @@ impl Segmenter {
 
     /// Whether an arc the pen ends in the air or comes to rest after is only the hook of the
     /// landing before it: lower than [`HOOK_HEIGHT`] over the contact `level` and shorter than
-    /// [`HOOK_TRAVEL`]. The first arc of a doodle never is.
+    /// [`HOOK_TRAVEL`]. The first arc of a doodle, or the first after a stand, never is.
     fn is_hook(&self, takeoff: Sample, peak: Sample, landing: Sample, level: f64) -> bool {
         let leg = self.p.leg;
         self.last_end > f64::NEG_INFINITY
+            && !self.after_stand
             && peak.pos.y - level < HOOK_HEIGHT * leg
             && (landing.pos.x - takeoff.pos.x).abs() < HOOK_TRAVEL * leg
     }

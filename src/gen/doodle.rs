@@ -251,21 +251,27 @@ pub fn doodle(actions: &[Action], spec: &DoodleSpec, hand: &Hand, rng: &mut Rng)
                 }
             }
             let landing = *path.last().expect("paths are not empty");
-            if spec.overshoot && dir != Travel::InPlace && rng.chance(0.5) {
-                // Overshoot past the landing and below the ground by some amount, then hook
-                // back up.
-                let (past, below) = (rng.range(0.01, 0.06) * leg, rng.range(0.02, 0.08) * leg);
-                let (back, up) = (rng.range(0.01, 0.07) * leg, rng.range(0.005, 0.04) * leg);
-                path.push(landing + DVec2::new(sign * past, below));
-                path.push(landing + DVec2::new(-sign * back, -up));
-            }
             let peak = path.iter().copied().fold(from, |a, b| if b.y < a.y { b } else { a });
             let mut drawn = hand.draw_for(&path, t, dur, 0.5, rng);
-            // A pause mid-arc, in the air, shorter than a stand.
+            if spec.overshoot && dir != Travel::InPlace && rng.chance(0.5) {
+                // Overshoot past the landing and below the ground by some amount, then hook
+                // back up: a flick, however slow the arc.
+                let (past, below) = (rng.range(0.01, 0.06) * leg, rng.range(0.02, 0.08) * leg);
+                let (back, up) = (rng.range(0.01, 0.07) * leg, rng.range(0.005, 0.04) * leg);
+                let end = drawn.last().map_or(landing, |s| s.0);
+                let hook =
+                    [end, landing + DVec2::new(sign * past, below), landing + DVec2::new(-sign * back, -up)];
+                let t_end = drawn.last().map_or(t, |s| s.1);
+                let mut flick = hand.draw_for(&hook, t_end, rng.range(60.0, 160.0), 0.3, rng);
+                flick.remove(0);
+                drawn.extend(flick);
+            }
+            // A pause mid-arc, in the air: shorter than a stand with the pen's own slowing
+            // around it (an arc's low parts are as low as a resting pen may be).
             let paused = rng.chance(0.15);
             if paused {
                 let k = ((drawn.len() as f64 * rng.range(0.25, 0.75)) as usize).min(drawn.len() - 1);
-                let pause = rng.range(60.0, 350.0);
+                let pause = rng.range(60.0, 300.0);
                 let (at, when) = drawn[k];
                 let hold = hand.hold(at, when, pause, rng);
                 for q in &mut drawn[k + 1..] {
@@ -583,20 +589,22 @@ fn varied(action: Action, from: DVec2, spec: &DoodleSpec, rng: &mut Rng) -> Vari
             let in_place = travel == Travel::InPlace;
             let len = if in_place { leg * 0.03 } else { leg * rng.range(1.0, 2.5) };
             let coil = rotations >= 2 && rng.chance(0.5);
+            // The loops swell and shrink by up to a tenth of their radius as they go round.
+            let swell = (rng.range(0.0, 0.1), rng.range(0.0, TAU));
             let (height, radius, shape) = if rng.chance(0.3) {
-                // A big loop on a low arc: its bottom 0.1 to 0.3 leg lengths off the ground.
+                // A big loop on a low arc: its bottom 0.1 to 0.3 leg lengths off the ground,
+                // however it swells.
                 let height = leg * rng.range(0.8, 1.6);
                 let bottom = leg * rng.range(0.1, 0.3);
-                (height, (height - bottom) / 2.0, if coil { Shape::Coil } else { Shape::LowLoop })
+                (height, (height - bottom) / (2.0 + swell.0), if coil { Shape::Coil } else { Shape::LowLoop })
             } else {
                 let height = leg * rng.range(0.8, 2.0);
-                let radius = leg * rng.range(0.15, 0.6).min((height / leg - 0.35) / 2.0);
+                let radius = leg * rng.range(0.15, 0.6).min((height / leg - 0.35) / (2.0 + swell.0));
                 (height, radius, if coil { Shape::Coil } else { Shape::Plain })
             };
             // Travelling, the loops fit between the take-off and the landing.
             let len = if in_place { len } else { len.max(2.4 * radius) };
             let creep = if coil { rng.range(0.0, 0.1) } else { rng.range(0.2, 0.5) };
-            let swell = (rng.range(0.0, 0.1), rng.range(0.0, TAU));
             let path =
                 coiled_flip_path(from, len, height, radius, rotations, (clockwise, in_place), creep, swell);
             Varied { path, dur: rng.range(700.0, 1200.0) + 500.0 * f64::from(rotations), shape }
