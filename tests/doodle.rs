@@ -557,7 +557,7 @@ fn assert_figures(name: &str, f: &Figures) {
 fn varied_doodles_read_as_scripted() {
     // DOODLE_SEED and DOODLE_CASES explore other tuning seeds and more cases.
     let var = |k: &str, or: u64| std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(or);
-    let (seed, cases) = (var("DOODLE_SEED", 1515), var("DOODLE_CASES", 400));
+    let (seed, cases) = (var("DOODLE_SEED", 1515), var("DOODLE_CASES", 1000));
     let f = varied_figures(seed, cases as usize);
     let name = format!("tuning seed {seed}");
     report_figures(&name, &f);
@@ -568,7 +568,7 @@ fn varied_doodles_read_as_scripted() {
 /// figure issue 15 asks for.
 #[test]
 fn varied_doodles_read_as_scripted_on_the_evaluation_seed() {
-    let f = varied_figures(707_070, 400);
+    let f = varied_figures(707_070, 1000);
     report_figures("evaluation seed 707070", &f);
     assert_figures("evaluation seed 707070", &f);
 }

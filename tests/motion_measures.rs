@@ -32,7 +32,18 @@ fn glb_of(sketch: &doodle_import::Sketch) -> Vec<u8> {
 }
 
 /// Checks the asserted measures and prints all four; returns the worst of each.
-fn report(name: &str, m: &measure::Measures, (limb_speed, sink_mm): (f64, f64), worst: &mut [f64; 4]) {
+fn report(name: &str, m: &measure::Measures, bounds: (f64, f64), worst: &mut [f64; 4]) {
+    let failed = failures(name, m, bounds, worst);
+    assert!(failed.is_empty(), "{}", failed.join("; "));
+}
+
+/// Prints all four measures, keeps the worst of each, and says which bounds they break.
+fn failures(
+    name: &str,
+    m: &measure::Measures,
+    (limb_speed, sink_mm): (f64, f64),
+    worst: &mut [f64; 4],
+) -> Vec<String> {
     println!(
         "{name:30} slide {:6.2} cm ({} at {:.2} s)  speed {:6.2} m/s ({} at {:.2} s)  rest {:5.2} mm  lowest {:6.2} mm at {:.2} s",
         m.slide.0 * 100.0,
@@ -45,31 +56,27 @@ fn report(name: &str, m: &measure::Measures, (limb_speed, sink_mm): (f64, f64), 
         m.lowest.0 * 1000.0,
         m.lowest.1
     );
-    assert!(
-        m.slide.0 * 100.0 <= SLIDE_CM,
-        "{name}: {} slides {:.2} cm from {:.2} s",
-        m.slide.1,
-        m.slide.0 * 100.0,
-        m.slide.2
-    );
-    assert!((m.lowest_at_rest * 1000.0).abs() <= REST_MM, "{name}: rest {:.2} mm", m.lowest_at_rest * 1000.0);
-    assert!(
-        m.limb_speed.0 <= limb_speed,
-        "{name}: {} moves {:.2} m/s relative to the hips at {:.2} s",
-        m.limb_speed.1,
-        m.limb_speed.0,
-        m.limb_speed.2
-    );
-    assert!(
-        m.lowest.0 * 1000.0 >= -sink_mm,
-        "{name}: sinks {:.2} mm at {:.2} s",
-        m.lowest.0 * 1000.0,
-        m.lowest.1
-    );
+    let mut out = Vec::new();
+    if m.slide.0 * 100.0 > SLIDE_CM {
+        out.push(format!("{name}: {} slides {:.2} cm from {:.2} s", m.slide.1, m.slide.0 * 100.0, m.slide.2));
+    }
+    if (m.lowest_at_rest * 1000.0).abs() > REST_MM {
+        out.push(format!("{name}: rest {:.2} mm", m.lowest_at_rest * 1000.0));
+    }
+    if m.limb_speed.0 > limb_speed {
+        out.push(format!(
+            "{name}: {} moves {:.2} m/s relative to the hips at {:.2} s",
+            m.limb_speed.1, m.limb_speed.0, m.limb_speed.2
+        ));
+    }
+    if m.lowest.0 * 1000.0 < -sink_mm {
+        out.push(format!("{name}: sinks {:.2} mm at {:.2} s", m.lowest.0 * 1000.0, m.lowest.1));
+    }
     worst[0] = worst[0].max(m.slide.0 * 100.0);
     worst[1] = worst[1].max(m.limb_speed.0);
     worst[2] = worst[2].max((m.lowest_at_rest * 1000.0).abs());
     worst[3] = worst[3].min(m.lowest.0 * 1000.0);
+    out
 }
 
 #[test]
@@ -375,4 +382,51 @@ fn a_flip_drawn_too_quick_is_given_the_time_it_needs() {
             );
         }
     }
+}
+
+/// The measures on doodles of the widened generator (issue 15: skewed and flat-topped steps,
+/// long low jumps, low loops and coils, hooks, pauses mid-arc, very fast and very slow hands)
+/// performed by random characters.
+fn varied(seed: u64, n: usize) {
+    let mut rng = Rng::new(seed);
+    let mut worst = [0.0, 0.0, 0.0, f64::INFINITY];
+    let (mut refused, mut failed) = (0, Vec::new());
+    for k in 0..n {
+        let gen = scripted_sketch(&mut rng, Script::Varied, 1.0);
+        if let Ok(dir) = std::env::var("MEASURE_DUMP") {
+            std::fs::write(PathBuf::from(dir).join(format!("varied{seed}-case{k:02}.json")), to_json(&gen))
+                .unwrap();
+        }
+        let Ok(done) = convert(&to_sketch(&gen), &ConvertOptions::default()) else {
+            refused += 1;
+            continue;
+        };
+        let m = measure::measure_glb(&doodle_export::to_glb(&done.scene));
+        failed.extend(failures(
+            &format!("varied seed {seed} case {k}"),
+            &m,
+            (LIMB_SPEED, SINK_MM),
+            &mut worst,
+        ));
+    }
+    println!(
+        "varied seed {seed}, {n} cases ({refused} refused), worst: slide {:.2} cm, speed {:.2} m/s, rest {:.2} mm, lowest {:.2} mm",
+        worst[0], worst[1], worst[2], worst[3]
+    );
+    assert!(refused * 10 <= n, "varied seed {seed}: {refused} of {n} sketches did not convert");
+    assert!(failed.is_empty(), "{} of {n}:\n{}", failed.len(), failed.join("\n"));
+}
+
+/// The varied doodles on the seed the motion was tuned on (`MEASURE_SEED` and
+/// `MEASURE_CASES` explore others).
+#[test]
+fn measures_on_varied_doodles() {
+    let var = |k: &str, or: u64| std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(or);
+    varied(var("MEASURE_SEED", 4040), var("MEASURE_CASES", 100) as usize);
+}
+
+/// The varied doodles on a seed only ever evaluated.
+#[test]
+fn measures_on_held_out_varied_doodles() {
+    varied(6060, 100);
 }

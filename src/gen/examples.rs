@@ -2,7 +2,9 @@
 //! a bell-shaped pen speed at 120 Hz), decorations, a world layer and a motion doodle.
 //! `cargo run --example generate` writes them to `examples/`; a test checks they are current.
 
-use crate::gen::doodle::{doodle, random_script, Action, DoodleSpec, StepStyle, Travel};
+use crate::gen::doodle::{
+    doodle, random_script, random_script_turning, Action, DoodleSpec, StepStyle, Travel,
+};
 use crate::gen::figure::{figure, GenStroke, Placement, Pose, Proportions, Style};
 use crate::gen::hand::Hand;
 use crate::gen::write::{to_json, to_quickdraw, to_svg, GenSketch, SvgTiming};
@@ -194,6 +196,11 @@ pub enum Script {
     },
     /// These actions.
     Actions(Vec<Action>),
+    /// 3 to 9 random actions with flips of up to four loops, drawn in the varied shapes of
+    /// [`DoodleSpec::variety`] by a random hand (60–240 Hz, wobble and tremor), 3.5 times
+    /// faster to 3.5 times slower than the generator's pace, half with overshooting landings;
+    /// `slowness` is not applied.
+    Varied,
     /// A pen stroke as it was drawn: points in leg lengths (x forward from the start, y up
     /// from the ground) at their times (ms from its first point); `slowness` is not applied.
     Pen(Vec<(DVec2, f64)>),
@@ -212,9 +219,21 @@ pub fn scripted_sketch(rng: &mut Rng, script: Script, slowness: f64) -> GenSketc
     let fig = figure(&props, &Pose::random(rng), &at, &style, &hand, rng);
     let mut strokes = fig.strokes;
     let t = strokes.last().and_then(|s| s.samples.last()).map_or(0.0, |p| p.1) + 500.0;
+    let (mut hand, mut slowness, mut variety) = (hand, slowness, false);
     let script = match script {
         Script::Random { extra_actions } => random_script(3 + rng.below(extra_actions), rng),
         Script::Actions(a) => a,
+        Script::Varied => {
+            hand = Hand {
+                rate_hz: rng.range(60.0, 240.0),
+                wobble: rng.range(0.3, 1.5),
+                tremor: rng.range(0.1, 0.5),
+                ..Hand::default()
+            };
+            slowness = rng.range(0.3f64.ln(), 3.5f64.ln()).exp();
+            variety = true;
+            random_script_turning(3 + rng.below(7), 4, rng)
+        }
         Script::Pen(points) => {
             // In leg lengths from the start on the ground, at the pen's own times.
             let at = |p: DVec2| DVec2::new(120.0 + p.x * leg, ground - p.y * leg);
@@ -238,8 +257,8 @@ pub fn scripted_sketch(rng: &mut Rng, script: Script, slowness: f64) -> GenSketc
         ground_y: ground,
         leg,
         slowness,
-        overshoot: rng.chance(0.3),
-        variety: false,
+        overshoot: rng.chance(if variety { 0.5 } else { 0.3 }),
+        variety,
     };
     let d = doodle(&script, &spec, &hand, rng);
     let samples = d.samples.into_iter().map(|(p, dt)| (p, dt + t)).collect();

@@ -28,7 +28,7 @@ const SOFT_CAP: f64 = 0.02;
 const LIFT_REACH: f64 = 0.985;
 
 /// The most the body is lifted (a fraction of the leg) to keep ink off the ground.
-const MAX_LIFT: f64 = 0.2;
+const MAX_LIFT: f64 = 0.35;
 
 /// How far below the ground (a fraction of the leg) ink may dip before the body is lifted.
 const GROUND_TOLERANCE: f64 = 0.002;
@@ -72,6 +72,8 @@ pub struct Motion<'c> {
     body: LowPoints,
     /// Each foot's own ink (near, far): what rides mostly on its foot and toes.
     feet_low: [LowPoints; 2],
+    /// Each foot's ball and toe tip (near, far), and their heights in the reference pose.
+    toes_rest: [[(usize, f64); 2]; 2],
 }
 
 /// The fastest an upper-body joint's swing moves the farthest joint it carries, in character
@@ -123,6 +125,20 @@ fn in_frame_of(world: &[glam::DAffine2], frame: usize, nodes: Option<&[usize]>) 
 /// keys: gently, so a foot rises with the body before it swings towards the air pose, rather
 /// than skimming the ground.
 const TAKEOFF_SETTLE: f64 = 0.35;
+
+/// Gravity in character heights per second squared (9.81 m/s² for a body 1.75 m tall).
+const GRAVITY_HEIGHTS: f64 = 9.81 / 1.75;
+
+/// The most (a fraction of the leg) a flight's apex is raised over its take-off and
+/// touch-down to be as high as a thrown body's.
+const MIN_FLIGHT_RISE: f64 = 0.15;
+
+/// How high (a fraction of the leg) a foot's ink stays over the ground in the air…
+const FLIGHT_CLEARANCE: f64 = 0.03;
+
+/// …from this long (ms) after the take-off to as long before the touch-down, rising to it
+/// and coming down from it in between.
+const CLEARANCE_RAMP_MS: f64 = 25.0;
 
 /// A point blended between two nodes: per node, its weight, the point relative to the node's
 /// rest position and its distance from it.
@@ -337,6 +353,7 @@ impl<'c> Motion<'c> {
                 let others: Vec<usize> = (0..n).filter(|i| !own.contains(i)).collect();
                 LowPoints::new(sk, &ch.extent.without(&others), Vec::new())
             }),
+            toes_rest: [0, 1].map(|s| [idx.toes[s], toes_end[s]].map(|j| (j, sk.nodes[j].rest.y))),
         };
         motion.resolve_air();
         motion.pace_spins(None);
@@ -428,8 +445,13 @@ impl<'c> Motion<'c> {
             if let Phase::Air { flight, .. } = &mut self.phases[i] {
                 flight.com[0] = com0;
                 flight.com[2] = com1;
-                // The apex must be above both ends for a flight.
-                let top = com0.y.max(com1.y) + 0.02 * self.geo.leg;
+                // The apex must be above both ends for a flight: by what a body thrown up for
+                // this long rises (g t² / 8), up to [`MIN_FLIGHT_RISE`] (a flight drawn flat
+                // would skim the floor with its feet, and a long one drawn low is the user's).
+                let [f0, _, f1] = flight.times;
+                let g = GRAVITY_HEIGHTS * self.ch.height / 1e6;
+                let ballistic = (g * (f1 - f0).powi(2) / 8.0).min(MIN_FLIGHT_RISE * self.geo.leg);
+                let top = com0.y.max(com1.y) + (0.02 * self.geo.leg).max(ballistic);
                 if flight.com[1].y < top {
                     flight.com[1].y = top;
                 }
@@ -741,6 +763,57 @@ impl<'c> Motion<'c> {
         pose.angles[i.toes[s]] = if pitch >= 0.0 { wrap(-foot_world) } else { 0.0 };
     }
 
+    /// In the air, `since` ms after the take-off and `until` ms before the touch-down, lifts
+    /// each foot whose ink, ball or toe tip would come lower than [`FLIGHT_CLEARANCE`] over
+    /// where it stands, rising to that clearance over [`CLEARANCE_RAMP_MS`] from either contact
+    /// (less the contacts' own dips). A flight slowed to leave or meet the ground gently has
+    /// the hips hardly rising while a leg swings through under them: without this the foot
+    /// sweeps along the floor. The ankle goes straight up, the knee bends to its side and the
+    /// foot keeps its angle in the world. `world` is the pose's with its hips at the origin.
+    /// Returns whether it lifted any.
+    fn clear_feet(
+        &self,
+        pose: &mut Pose,
+        world: &[glam::DAffine2],
+        (since, until): (f64, f64),
+        legs: &[Legs; 2],
+    ) -> bool {
+        // Smoothly, so that no joint's velocity kinks where the lift sets in.
+        let (r0, r1) = (smooth(since / CLEARANCE_RAMP_MS), smooth(until / CLEARANCE_RAMP_MS));
+        let floor =
+            FLIGHT_CLEARANCE * self.geo.leg * r0 * r1 - legs[0].dip * (1.0 - r0) - legs[1].dip * (1.0 - r1);
+        let i = self.idx;
+        let mut folded = false;
+        for s in 0..2 {
+            // Its ink over the ground, and its ball and toe tip over where they stand (a foot
+            // pointing down brings its toes lower than they stand while its ink clears).
+            let toes = self.toes_rest[s].iter().map(|&(j, rest)| world[j].translation.y - rest);
+            let low = toes.fold(self.feet_low[s].lowest(world), f64::min) + pose.root.y;
+            let deficit = soft_lift(floor - low, LIFT_SOFTNESS * self.geo.leg);
+            if deficit <= 0.0 {
+                continue;
+            }
+            // The ankle straight up by the deficit, the knee bending to the side it bends to
+            // and the foot keeping its angle in the world: the foot rises without sweeping
+            // along the floor (as turning the shin alone about the knee would).
+            let at = |n: usize| world[n].translation;
+            let (hip, knee, ankle) = (at(i.upper_leg[s]), at(i.lower_leg[s]), at(i.foot[s]));
+            let g = self.geo;
+            let (knee2, ankle2) = two_bone(hip, ankle + DVec2::Y * deficit, g.thigh, g.shin, knee - hip);
+            let chain = |p: &Pose| p.angles[i.hips] + p.angles[i.upper_leg[s]] + p.angles[i.lower_leg[s]];
+            let foot_world = chain(pose) + pose.angles[i.foot[s]];
+            let (thigh_world, shin_world) = ((knee2 - hip).to_angle(), (ankle2 - knee2).to_angle());
+            let (thigh_was, shin_was) = ((knee - hip).to_angle(), (ankle - knee).to_angle());
+            pose.angles[i.upper_leg[s]] = wrap(pose.angles[i.upper_leg[s]] + wrap(thigh_world - thigh_was));
+            pose.angles[i.lower_leg[s]] = wrap(
+                pose.angles[i.lower_leg[s]] + wrap(shin_world - shin_was) - wrap(thigh_world - thigh_was),
+            );
+            pose.angles[i.foot[s]] = wrap(foot_world - chain(pose));
+            folded = true;
+        }
+        folded
+    }
+
     /// The lowest vertex or joint height of a pose.
     #[must_use]
     pub fn lowest(&self, pose: &Pose) -> f64 {
@@ -792,8 +865,15 @@ impl<'c> Motion<'c> {
                 // One pass of forward kinematics with the hips at the origin serves both the
                 // centre of mass and the lowest point: moving the hips moves them alike.
                 pose.root = DVec2::ZERO;
-                let world = self.ch.skeleton.world(&pose);
+                let mut world = self.ch.skeleton.world(&pose);
                 pose.root = target - self.ch.centre_of_mass_in(&world);
+                // A leg swinging under hips that fly low lifts its foot rather than sweep it
+                // along the floor; then the body is placed again.
+                if self.clear_feet(&mut pose, &world, (t - t0, t1 - t), legs) {
+                    pose.root = DVec2::ZERO;
+                    world = self.ch.skeleton.world(&pose);
+                    pose.root = target - self.ch.centre_of_mass_in(&world);
+                }
                 // Never below the ground: lift the whole body if a low flip would touch it — but
                 // next to take-off and touch-down the ink may be as low as the ground phases
                 // left it, so the body leaves and meets them where they are.
@@ -972,26 +1052,32 @@ impl<'c> Motion<'c> {
                 continue;
             }
             // A lagging arm must not reach under the ground the keyed pose keeps clear: where
-            // it would, the swing keeps as much of its lag as stays above.
+            // it would, it swings only as far as stays above (held where it was, if that is
+            // clear), or else catches up with its keys as far as it must.
             let floor = self.lowest(&keyed).min(0.0) - 1e-6;
             if self.lowest(&limited) < floor {
-                let mix = |s: f64| {
-                    let mut p = keyed.clone();
+                let from = |base: &Pose, s: f64| {
+                    let mut p = base.clone();
                     for &(n, _) in &rates {
-                        p.angles[n] += (limited.angles[n] - keyed.angles[n]) * s;
+                        p.angles[n] += (limited.angles[n] - base.angles[n]) * s;
                     }
                     p
                 };
+                let mut held = limited.clone();
+                for &(n, _) in &rates {
+                    held.angles[n] = poses[k - 1].angles[n];
+                }
+                let base = if self.lowest(&held) >= floor { held } else { keyed };
                 let (mut lo, mut hi) = (0.0, 1.0);
                 for _ in 0..8 {
                     let mid = (lo + hi) / 2.0;
-                    if self.lowest(&mix(mid)) < floor {
+                    if self.lowest(&from(&base, mid)) < floor {
                         hi = mid;
                     } else {
                         lo = mid;
                     }
                 }
-                limited = mix(lo);
+                limited = from(&base, lo);
                 now = body(&limited);
             }
             poses[k] = limited;
