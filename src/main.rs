@@ -6,8 +6,31 @@ use motion_doodles::doodle::{self, Thresholds};
 use motion_doodles::import::{self, FileError};
 use motion_doodles::report::{FileReport, InspectReport, MotionReport, RigReport};
 use motion_doodles::rig::{self, Binding, CharacterOptions, RigOptions};
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
+
+/// Writes to standard output. When the reader has gone (`doodle … | head`), there is nobody
+/// left to tell: the tool stops quietly instead of panicking on the broken pipe.
+fn emit(args: std::fmt::Arguments<'_>, newline: bool) {
+    let mut out = std::io::stdout().lock();
+    let written = out.write_fmt(args).and_then(|()| if newline { out.write_all(b"\n") } else { Ok(()) });
+    if let Err(e) = written.and_then(|()| out.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+    }
+}
+
+/// `println!` to [`emit`].
+macro_rules! say {
+    ($($arg:tt)*) => { emit(format_args!($($arg)*), true) };
+}
+
+/// `print!` to [`emit`].
+macro_rules! say_on {
+    ($($arg:tt)*) => { emit(format_args!($($arg)*), false) };
+}
 
 /// Exit status when the input cannot be used or a check fails.
 const EXIT_FAILURE: u8 = 1;
@@ -296,7 +319,7 @@ fn main() -> ExitCode {
 
 fn print_json_error(code: &str, message: &str) {
     let doc = serde_json::json!({ "error": { "code": code, "message": message } });
-    println!("{doc}");
+    say!("{doc}");
 }
 
 fn inspect(inputs: &[PathBuf], json: bool) -> Result<(), Failure> {
@@ -308,10 +331,10 @@ fn inspect(inputs: &[PathBuf], json: bool) -> Result<(), Failure> {
     }
     if json {
         let report = InspectReport { files };
-        println!("{}", serde_json::to_string_pretty(&report).expect("reports serialize"));
+        say!("{}", serde_json::to_string_pretty(&report).expect("reports serialize"));
     } else {
         for f in &files {
-            print!("{}", f.to_text());
+            say_on!("{}", f.to_text());
         }
     }
     Ok(())
@@ -324,9 +347,9 @@ fn rig_command(input: &std::path::Path, json: bool, binding: Binding) -> Result<
     let character = rig::build(&sketch, &rig, &CharacterOptions { binding, ..CharacterOptions::default() });
     let report = RigReport::new(&rig, &character);
     if json {
-        println!("{}", serde_json::to_string_pretty(&report).expect("reports serialize"));
+        say!("{}", serde_json::to_string_pretty(&report).expect("reports serialize"));
     } else {
-        print!("{}", report.to_text(&input.display().to_string()));
+        say_on!("{}", report.to_text(&input.display().to_string()));
     }
     Ok(())
 }
@@ -343,9 +366,9 @@ fn motion_command(input: &std::path::Path, json: bool, thresholds: &Thresholds) 
     let read = doodle::read(&path, thresholds.params(character.leg_length, ground));
     let report = MotionReport::new(&read);
     if json {
-        println!("{}", serde_json::to_string_pretty(&report).expect("reports serialize"));
+        say!("{}", serde_json::to_string_pretty(&report).expect("reports serialize"));
     } else {
-        print!("{}", report.to_text(&input.display().to_string()));
+        say_on!("{}", report.to_text(&input.display().to_string()));
     }
     Ok(())
 }
@@ -453,7 +476,7 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
             eprintln!("warning: {}: {w}", input.display());
         }
         let what = done.doodle.as_ref().map_or(0, |d| d.segments.len());
-        println!("{} -> {} ({what} segments)", input.display(), out.display());
+        say!("{} -> {} ({what} segments)", input.display(), out.display());
     }
     Ok(())
 }
@@ -461,7 +484,7 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
 fn addon_command(output: &std::path::Path) -> Result<(), Failure> {
     doodle_export::write_atomic(output, &motion_doodles::addon::zip())
         .map_err(|e| Failure::new("io", format!("{}: cannot write: {e}", output.display())))?;
-    println!(
+    say!(
         "{}: the Motion Doodles add-on for Blender 3.4 to 5.x (Edit > Preferences > Add-ons > Install from Disk)",
         output.display()
     );
@@ -493,9 +516,9 @@ fn check_command(file: &std::path::Path, json: bool, blender: Option<&Blender>) 
         if let Some(f) = &failure {
             doc["error"] = serde_json::json!({ "code": f.code, "message": f.message });
         }
-        println!("{}", serde_json::to_string_pretty(&doc).expect("reports serialize"));
+        say!("{}", serde_json::to_string_pretty(&doc).expect("reports serialize"));
     } else {
-        println!(
+        say!(
             "{shown}: {} joints, {} triangles, animation {:?} {:.3} s, {} channels, {} keys, {} segments",
             report.joints,
             report.triangles,
@@ -506,7 +529,7 @@ fn check_command(file: &std::path::Path, json: bool, blender: Option<&Blender>) 
             report.segments
         );
         if let Some(b) = &b {
-            println!(
+            say!(
                 "  blender {}: {} bones, action {:?}, frames {:?}, posed joints within {:.3} mm at {} times",
                 b.version,
                 b.bones.len(),
@@ -517,7 +540,7 @@ fn check_command(file: &std::path::Path, json: bool, blender: Option<&Blender>) 
             );
         }
         for p in &report.problems {
-            println!("  problem: {p}");
+            say!("  problem: {p}");
         }
     }
     failure.map_or(Ok(()), Err)
@@ -547,7 +570,7 @@ fn preview_command(
     let png = pic.to_png().map_err(|e| fail("preview", format!("{}: {e}", output.display())))?;
     doodle_export::write_atomic(output, &png)
         .map_err(|e| fail("io", format!("{}: cannot write: {e}", output.display())))?;
-    println!("{} -> {}", input.display(), output.display());
+    say!("{} -> {}", input.display(), output.display());
     if let Some(dir) = frames {
         std::fs::create_dir_all(dir).map_err(|e| fail("io", format!("{}: {e}", dir.display())))?;
         let view = frame_view(&sketch, &done);
@@ -561,7 +584,7 @@ fn preview_command(
             doodle_export::write_atomic(&p, &png)
                 .map_err(|e| fail("io", format!("{}: cannot write: {e}", p.display())))?;
         }
-        println!("{n} frames -> {}", dir.display());
+        say!("{n} frames -> {}", dir.display());
     }
     Ok(())
 }

@@ -423,3 +423,38 @@ fn blender_addon_writes_an_installable_zip() {
     assert!(again.status.success());
     assert_eq!(std::fs::read(&out).unwrap(), zip, "not the same bytes twice");
 }
+
+/// A reader that stops early (`doodle … | head -1`) ends the tool quietly: no panic on the
+/// broken pipe, no message, status 0.
+#[test]
+fn a_reader_that_stops_early_is_no_panic() {
+    use std::io::{BufRead, BufReader};
+    use std::process::Stdio;
+    let walker = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/walker.json");
+    let walker = walker.to_str().unwrap();
+    // More than a pipe holds (64 KiB), so that the tool is still writing when the pipe closes.
+    let many = |json: bool| {
+        let mut args = vec!["inspect"];
+        args.extend(std::iter::repeat_n(walker, 100));
+        if json {
+            args.push("--json");
+        }
+        args
+    };
+    for args in [many(false), many(true)] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_doodle"))
+            .args(&args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("the binary runs");
+        let mut first = String::new();
+        BufReader::new(child.stdout.take().unwrap()).read_line(&mut first).unwrap();
+        // The pipe is closed here, before the tool has written everything.
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!first.is_empty(), "{args:?}: nothing written");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {err}");
+    }
+}
