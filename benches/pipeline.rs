@@ -1,4 +1,6 @@
-//! What a conversion costs against parsing its input: `cargo bench --bench pipeline`.
+//! What a conversion costs against parsing its input: `cargo bench --bench pipeline` (the
+//! walker's stages, then doodles from 6 s to 400 s long: `cargo bench --bench pipeline -- "walker x"`
+//! runs only those).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use motion_doodles::doodle::{pen_path, read};
@@ -51,9 +53,54 @@ fn bench(c: &mut Criterion) {
     }
 }
 
+/// The walker's sketch with its motion doodle drawn `times` times over, one after another
+/// (each copy further along and later, by the doodle's own travel and length).
+fn walker_times(times: usize) -> (Vec<u8>, f64) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/walker.json");
+    let mut doc: serde_json::Value = serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap();
+    let strokes = doc["strokes"].as_array_mut().unwrap();
+    let motion = strokes.iter_mut().find(|s| s["layer"] == "motion").unwrap();
+    let points: Vec<[f64; 3]> = motion["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| [0, 1, 2].map(|k| p[k].as_f64().unwrap()))
+        .collect();
+    let (first, last) = (points[0], points[points.len() - 1]);
+    let (dx, dt) = (last[0] - first[0], last[2] - first[2] + 300.0);
+    let repeated: Vec<serde_json::Value> = (0..times)
+        .flat_map(|k| {
+            points.iter().map(move |p| serde_json::json!([p[0] + k as f64 * dx, p[1], p[2] + k as f64 * dt]))
+        })
+        .collect();
+    motion["points"] = serde_json::Value::Array(repeated);
+    (serde_json::to_vec(&doc).unwrap(), (times as f64 * dt - 300.0) / 1000.0)
+}
+
+/// Parsing against the whole conversion (as `doodle convert` does it: parse, convert, write
+/// the `.glb`) over doodles from 6 s to 400 s long: the cost should grow with the doodle, no
+/// faster.
+fn lengths(c: &mut Criterion) {
+    let opts = Options::default();
+    let conv = ConvertOptions::default();
+    for times in [1, 6, 30, 60] {
+        let (bytes, seconds) = walker_times(times);
+        let name = format!("walker x{times} ({seconds:.0} s doodle)");
+        c.bench_function(&format!("{name}: parse"), |b| {
+            b.iter(|| from_bytes(black_box(&bytes), &opts).unwrap())
+        });
+        c.bench_function(&format!("{name}: parse, convert, glb"), |b| {
+            b.iter(|| {
+                let sketch = from_bytes(black_box(&bytes), &opts).unwrap();
+                doodle_export::to_glb(&convert(&sketch, &conv).unwrap().scene)
+            })
+        });
+    }
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(10);
-    targets = bench
+    targets = bench, lengths
 }
 criterion_main!(benches);

@@ -56,10 +56,16 @@ pub fn reduce(
     // halving between the last span that fitted and the first that did not, so a kept key
     // costs a few checks of its span rather than one per sample. A span never passes a
     // sample that must stay, nor MAX_SPAN samples.
+    // The next sample that must stay after each one, found in one pass from the end: looked
+    // for from each kept key, it would make the reduction quadratic in a long clip.
+    let mut next_keep = vec![n - 1; n];
+    for k in (0..n - 1).rev() {
+        next_keep[k] = if k + 1 < n - 1 && keep[k + 1] { k + 1 } else { next_keep[k + 1] };
+    }
     let mut out = vec![0];
     let mut a = 0;
     while a < n - 1 {
-        let next_keep = (a + 1..n - 1).find(|&k| keep[k]).unwrap_or(n - 1);
+        let next_keep = next_keep[a];
         let limit = next_keep.min(a + MAX_SPAN).min(n - 1);
         let mut good = a + 1;
         let mut bad = None;
@@ -112,5 +118,25 @@ mod tests {
         let kept = reduce(&times, &[], &[still], &vec![false; n], Tolerance::default());
         assert!(kept.windows(2).all(|w| w[1] - w[0] <= MAX_SPAN), "{kept:?}");
         assert!(kept.len() <= 5, "{kept:?}");
+    }
+}
+
+#[cfg(test)]
+mod keep_tests {
+    use super::*;
+
+    /// Every sample marked to stay stays, wherever it falls, and the spans between kept keys
+    /// never pass one.
+    #[test]
+    fn samples_that_must_stay_stay() {
+        let n = 700;
+        let times: Vec<f32> = (0..n).map(|k| k as f32).collect();
+        let still = vec![Vec3::ZERO; n];
+        let keep: Vec<bool> = (0..n).map(|k| k % 97 == 13 || k == 1 || k == n - 2).collect();
+        let kept = reduce(&times, &[], &[still], &keep, Tolerance::default());
+        for (k, _) in keep.iter().enumerate().filter(|(_, &m)| m) {
+            assert!(kept.contains(&k), "{k} dropped: {kept:?}");
+        }
+        assert_eq!((kept[0], *kept.last().unwrap()), (0, n - 1));
     }
 }

@@ -372,16 +372,18 @@ impl<'c> Motion<'c> {
         // Per baked pose: its reach and how fast its own change moves the fastest joint.
         let baked: Option<(&[f64], Vec<Limits>)> =
             baked.filter(|(_, p)| p.len() > 1).map(|(times, poses)| {
-                // Only the poses in a flip's turn (and their neighbours) are looked at.
-                let turning = |t: f64| {
-                    self.phases
-                        .iter()
-                        .any(|p| matches!(p, Phase::Air { spin: Some(s), .. } if t >= s.t0 && t <= s.t1))
-                };
+                // Only the poses in a flip's turn (and their neighbours) are looked at: each
+                // turn's poses found by bisection, so that a long clip costs no more per pose.
                 let n = poses.len();
-                let wanted: Vec<bool> = (0..n)
-                    .map(|k| (k.saturating_sub(1)..=(k + 1).min(n - 1)).any(|j| turning(times[j])))
-                    .collect();
+                let mut wanted = vec![false; n];
+                for p in &self.phases {
+                    let Phase::Air { spin: Some(s), .. } = p else { continue };
+                    let (a, b) =
+                        (times.partition_point(|&t| t < s.t0), times.partition_point(|&t| t <= s.t1));
+                    if a < b {
+                        wanted[a.saturating_sub(1)..(b + 1).min(n)].fill(true);
+                    }
+                }
                 let rels: Vec<Vec<DVec2>> =
                     poses.iter().zip(&wanted).map(|(p, w)| if *w { body(p) } else { Vec::new() }).collect();
                 let limits = (0..n)
