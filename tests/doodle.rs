@@ -420,7 +420,9 @@ struct Figures {
 /// Doodles of the widened generator (issue 15): every hand (60–240 Hz, wobble and tremor),
 /// drawn from 3.5 times faster to 3.5 times slower than usual, half with overshooting and
 /// hooked landings, a few split into strokes, half with no explicit ground, flips of up to four
-/// turns, and the varied shapes of [`DoodleSpec::variety`].
+/// turns, and the varied shapes of [`DoodleSpec::variety`]. To look at a miss:
+/// `DOODLE_ONLY=CASE` reads that case alone, `DOODLE_DETAIL=CASE` prints its segments' points
+/// and readings, and `DOODLE_DUMP=DIR` writes every miss as a sketch for `doodle preview`.
 fn varied_figures(seed: u64, n: usize) -> Figures {
     let mut rng = Rng::new(seed);
     let mut f = Figures {

@@ -231,7 +231,7 @@ pub fn doodle(actions: &[Action], spec: &DoodleSpec, hand: &Hand, rng: &mut Rng)
             });
             continue;
         }
-        if spec.variety {
+        let (drawn, peak, landing, shape, paused) = if spec.variety {
             let v = varied(action, from, spec, rng);
             let flip_rotations = if let Action::Flip { rotations, .. } = action { rotations } else { 0 };
             let mut dur = v.dur * spec.slowness;
@@ -279,104 +279,92 @@ pub fn doodle(actions: &[Action], spec: &DoodleSpec, hand: &Hand, rng: &mut Rng)
                 }
                 drawn.splice(k + 1..k + 1, hold);
             }
-            t = drawn.last().map_or(t, |s| s.1);
-            x = drawn.last().map_or(x, |s| s.0.x);
-            push(&mut samples, drawn);
-            expected.push(Expected {
-                kind,
-                style: style.as_str(),
-                direction: dir.as_str(),
-                rotations,
-                takeoff: Some(from),
-                peak: Some(peak),
-                landing: Some(landing),
-                span: (t0, t),
-                shape: v.shape,
-                paused,
-            });
-            if rng.chance(0.3) {
-                let pause = rng.range(20.0, 80.0);
-                let at = samples.last().map_or(from, |s| s.0);
-                push(&mut samples, hand.hold(at, t, pause, rng));
-                t += pause;
+            (drawn, peak, landing, v.shape, paused)
+        } else {
+            let (len, height, peak_f, dur) = match action {
+                Action::Step(s, _) => {
+                    let f = match s {
+                        StepStyle::Normal => rng.range(0.42, 0.58),
+                        StepStyle::Tiptoe => rng.range(0.1, 0.22),
+                        StepStyle::Stomp => rng.range(0.78, 0.9),
+                    };
+                    (leg * rng.range(0.45, 0.8), leg * rng.range(0.15, 0.32), f, rng.range(380.0, 560.0))
+                }
+                Action::Jump(Travel::InPlace) => {
+                    (leg * 0.04, leg * rng.range(0.8, 1.3), 0.5, rng.range(600.0, 800.0))
+                }
+                Action::Jump(_) | Action::Leap(_) => (
+                    leg * rng.range(1.3, 2.0),
+                    leg * rng.range(0.8, 1.3),
+                    rng.range(0.42, 0.58),
+                    rng.range(700.0, 950.0),
+                ),
+                Action::StompInPlace => {
+                    (leg * 0.01, leg * rng.range(0.2, 0.32), 0.5, rng.range(380.0, 500.0))
+                }
+                Action::Flip { travel, rotations, .. } => {
+                    let len = if travel == Travel::InPlace { leg * 0.03 } else { leg * rng.range(1.4, 2.0) };
+                    (
+                        len,
+                        leg * rng.range(1.1, 1.5),
+                        0.5,
+                        rng.range(900.0, 1200.0) + 500.0 * f64::from(rotations),
+                    )
+                }
+                Action::Stand => unreachable!("handled above"),
+            };
+            let sign = if dir == Travel::InPlace { 1.0 } else { dir.sign() };
+            let mut dur = dur * spec.slowness;
+            if let Action::Flip { rotations, .. } = action {
+                // However hurried, people draw a loop in no less than about 450 ms (the fastest of
+                // the raw Quick, Draw! circles and spirals, tests/data/pen's source, take 444 to
+                // 550 ms a turn), and the arcs into and out of it take their time too.
+                dur = dur.max(MIN_LOOP_MS * f64::from(rotations) + MIN_ARCS_MS);
             }
-            continue;
-        }
-        let (len, height, peak_f, dur) = match action {
-            Action::Step(s, _) => {
-                let f = match s {
-                    StepStyle::Normal => rng.range(0.42, 0.58),
-                    StepStyle::Tiptoe => rng.range(0.1, 0.22),
-                    StepStyle::Stomp => rng.range(0.78, 0.9),
-                };
-                (leg * rng.range(0.45, 0.8), leg * rng.range(0.15, 0.32), f, rng.range(380.0, 560.0))
+            let mut path: Vec<DVec2> = match action {
+                Action::Flip { front, rotations, .. } => {
+                    // Loops are drawn forward-travelling and mirrored for backward travel, which
+                    // turns their sense: draw the opposite sense before mirroring.
+                    let clockwise = front == (sign > 0.0);
+                    let in_place = dir == Travel::InPlace;
+                    flip_path(from, len, height, leg * rng.range(0.25, 0.35), rotations, clockwise, in_place)
+                }
+                _ if dir == Travel::InPlace => {
+                    // Up and back down, a hair apart so the pen visibly returns.
+                    let n = 60;
+                    (0..=n)
+                        .map(|k| {
+                            let u = k as f64 / n as f64;
+                            DVec2::new(x + len * u, g - height * bump(u, 0.5))
+                        })
+                        .collect()
+                }
+                _ => {
+                    let n = 80;
+                    (0..=n)
+                        .map(|k| {
+                            let u = k as f64 / n as f64;
+                            DVec2::new(x + len * u, g - height * bump(u, peak_f))
+                        })
+                        .collect()
+                }
+            };
+            if sign < 0.0 {
+                for p in &mut path {
+                    p.x = 2.0 * x - p.x;
+                }
             }
-            Action::Jump(Travel::InPlace) => {
-                (leg * 0.04, leg * rng.range(0.8, 1.3), 0.5, rng.range(600.0, 800.0))
+            let landing = *path.last().expect("paths are not empty");
+            if spec.overshoot && dir != Travel::InPlace && rng.chance(0.5) {
+                // Overshoot past the landing and below the ground, then hook back up.
+                let back = DVec2::new(-sign * leg * 0.04, 0.0);
+                path.push(landing + DVec2::new(sign * leg * 0.03, leg * 0.04));
+                path.push(landing + back * 0.5 + DVec2::new(0.0, leg * 0.02));
             }
-            Action::Jump(_) | Action::Leap(_) => (
-                leg * rng.range(1.3, 2.0),
-                leg * rng.range(0.8, 1.3),
-                rng.range(0.42, 0.58),
-                rng.range(700.0, 950.0),
-            ),
-            Action::StompInPlace => (leg * 0.01, leg * rng.range(0.2, 0.32), 0.5, rng.range(380.0, 500.0)),
-            Action::Flip { travel, rotations, .. } => {
-                let len = if travel == Travel::InPlace { leg * 0.03 } else { leg * rng.range(1.4, 2.0) };
-                (len, leg * rng.range(1.1, 1.5), 0.5, rng.range(900.0, 1200.0) + 500.0 * f64::from(rotations))
-            }
-            Action::Stand => unreachable!("handled above"),
+            let peak = path.iter().copied().fold(from, |a, b| if b.y < a.y { b } else { a });
+            let drawn = hand.draw_for(&path, t, dur, 0.5, rng);
+            (drawn, peak, landing, Shape::Plain, false)
         };
-        let sign = if dir == Travel::InPlace { 1.0 } else { dir.sign() };
-        let mut dur = dur * spec.slowness;
-        if let Action::Flip { rotations, .. } = action {
-            // However hurried, people draw a loop in no less than about 450 ms (the fastest of
-            // the raw Quick, Draw! circles and spirals, tests/data/pen's source, take 444 to
-            // 550 ms a turn), and the arcs into and out of it take their time too.
-            dur = dur.max(MIN_LOOP_MS * f64::from(rotations) + MIN_ARCS_MS);
-        }
-        let mut path: Vec<DVec2> = match action {
-            Action::Flip { front, rotations, .. } => {
-                // Loops are drawn forward-travelling and mirrored for backward travel, which
-                // turns their sense: draw the opposite sense before mirroring.
-                let clockwise = front == (sign > 0.0);
-                let in_place = dir == Travel::InPlace;
-                flip_path(from, len, height, leg * rng.range(0.25, 0.35), rotations, clockwise, in_place)
-            }
-            _ if dir == Travel::InPlace => {
-                // Up and back down, a hair apart so the pen visibly returns.
-                let n = 60;
-                (0..=n)
-                    .map(|k| {
-                        let u = k as f64 / n as f64;
-                        DVec2::new(x + len * u, g - height * bump(u, 0.5))
-                    })
-                    .collect()
-            }
-            _ => {
-                let n = 80;
-                (0..=n)
-                    .map(|k| {
-                        let u = k as f64 / n as f64;
-                        DVec2::new(x + len * u, g - height * bump(u, peak_f))
-                    })
-                    .collect()
-            }
-        };
-        if sign < 0.0 {
-            for p in &mut path {
-                p.x = 2.0 * x - p.x;
-            }
-        }
-        let landing = *path.last().expect("paths are not empty");
-        if spec.overshoot && dir != Travel::InPlace && rng.chance(0.5) {
-            // Overshoot past the landing and below the ground, then hook back up.
-            let back = DVec2::new(-sign * leg * 0.04, 0.0);
-            path.push(landing + DVec2::new(sign * leg * 0.03, leg * 0.04));
-            path.push(landing + back * 0.5 + DVec2::new(0.0, leg * 0.02));
-        }
-        let peak = path.iter().copied().fold(from, |a, b| if b.y < a.y { b } else { a });
-        let drawn = hand.draw_for(&path, t, dur, 0.5, rng);
         t = drawn.last().map_or(t, |s| s.1);
         x = drawn.last().map_or(x, |s| s.0.x);
         push(&mut samples, drawn);
@@ -389,8 +377,8 @@ pub fn doodle(actions: &[Action], spec: &DoodleSpec, hand: &Hand, rng: &mut Rng)
             peak: Some(peak),
             landing: Some(landing),
             span: (t0, t),
-            shape: Shape::Plain,
-            paused: false,
+            shape,
+            paused,
         });
         // A tiny pause at footfalls, as people make.
         if rng.chance(0.3) {
