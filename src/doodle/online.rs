@@ -304,9 +304,7 @@ impl Segmenter {
         let vx = self.samples[vk].pos.x;
         let (lo, hi) = self.valley_extent;
         let inside = (vx - lo).min(hi - vx) > LOOP_INSIDE * leg;
-        // Touching from the unsmoothed samples: smoothing rounds a sharp footfall up.
-        let around = vk.saturating_sub(2 * SMOOTH_HALF)..(vk + 2 * SMOOTH_HALF + 1).min(self.samples.len());
-        let floor = around.map(|j| self.samples[j].pos.y).fold(f64::INFINITY, f64::min);
+        let floor = self.floor_near(vk);
         // Where the feet touch: as the latest footfalls did, or before any, as this arc took
         // off (a doodle whose ground is only its deepest dip has nothing else to go by).
         let contact =
@@ -348,6 +346,13 @@ impl Segmenter {
         (lo, hi)
     }
 
+    /// The lowest unsmoothed sample within two smoothing windows of sample `k`: smoothing
+    /// rounds a sharp footfall up.
+    fn floor_near(&self, k: usize) -> f64 {
+        let around = k.saturating_sub(2 * SMOOTH_HALF)..(k + 2 * SMOOTH_HALF + 1).min(self.samples.len());
+        around.map(|j| self.samples[j].pos.y).fold(f64::INFINITY, f64::min)
+    }
+
     /// Where footfalls usually touch: the ground, or the median of the latest floors when the
     /// ground is only the doodle's deepest dip (at most a twentieth of the leg above it).
     fn contact_level(&self) -> f64 {
@@ -369,8 +374,7 @@ impl Segmenter {
             return;
         }
         // The footfall's floor from the unsmoothed samples: smoothing rounds a sharp valley up.
-        let around = end.saturating_sub(2 * SMOOTH_HALF)..(end + 2 * SMOOTH_HALF + 1).min(self.samples.len());
-        let floor = around.map(|j| self.samples[j].pos.y).fold(f64::INFINITY, f64::min);
+        let floor = self.floor_near(end);
         // Contact level: where footfalls usually touch (the ground, or the median of the latest
         // floors when the ground is only the doodle's deepest dip), so a dip below it is an
         // overshoot; an arc that does not quite touch lands at its own lowest point.
@@ -378,10 +382,7 @@ impl Segmenter {
         if self.floors.len() > 7 {
             self.floors.pop_front();
         }
-        let mut recent: Vec<f64> = self.floors.iter().copied().collect();
-        recent.sort_by(f64::total_cmp);
-        let typical = recent[recent.len() / 2].min(0.05 * self.p.leg);
-        let level = floor.max(0.0).max(typical) + 0.005 * self.p.leg;
+        let level = floor.max(self.contact_level()) + 0.005 * self.p.leg;
         let (peak_k, peak) = self.peak_index(start, end);
         let last = self.samples.len().min(end + 2 * SMOOTH_HALF + 1);
         let landing_k = (peak_k..last).find(|&j| self.samples[j].pos.y <= level).unwrap_or(end);
@@ -512,8 +513,8 @@ impl Segmenter {
     }
 
     /// The arc's peak: where its heights, smoothed by a local quadratic fit over a sixteenth
-    /// of the arc (at least five samples, at most 65), are highest, placed between samples by a parabola
-    /// through the three smoothed heights around it. A quadratic fit keeps a skewed top where
+    /// of the arc (at least five samples, at most 65), are highest, placed between samples by
+    /// a parabola through the three smoothed heights around it. A quadratic fit keeps a skewed top where
     /// it is (a moving average moves it towards the broad side), and the width keeps a flat or
     /// wobbling top peaking where the hand's arc does, not at one tremor. Returns the sample
     /// index and the point.

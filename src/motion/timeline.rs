@@ -785,7 +785,7 @@ impl<'c> Motion<'c> {
         let floor =
             FLIGHT_CLEARANCE * self.geo.leg * r0 * r1 - legs[0].dip * (1.0 - r0) - legs[1].dip * (1.0 - r1);
         let i = self.idx;
-        let mut folded = false;
+        let mut lifted = false;
         for s in 0..2 {
             // Its ink over the ground, and its ball and toe tip over where they stand (a foot
             // pointing down brings its toes lower than they stand while its ink clears).
@@ -811,9 +811,9 @@ impl<'c> Motion<'c> {
                 pose.angles[i.lower_leg[s]] + wrap(shin_world - shin_was) - wrap(thigh_world - thigh_was),
             );
             pose.angles[i.foot[s]] = wrap(foot_world - chain(pose));
-            folded = true;
+            lifted = true;
         }
-        folded
+        lifted
     }
 
     /// The lowest vertex or joint height of a pose.
