@@ -4,7 +4,7 @@
 
 use crate::motion::Clip;
 use crate::rig::{Character, Pose, Side, StrokeKind};
-use doodle_export::reduce::{reduce, Tolerance};
+use doodle_export::reduce::Tolerance;
 use doodle_export::ribbon::{tessellate, PlaneStroke};
 use doodle_export::{Animation, Joint, Material, MeshNode, OrthoCamera, Primitive, Scene};
 use doodle_import::{Color, Layer, Sketch};
@@ -27,7 +27,8 @@ pub enum Keys {
 pub struct SceneOptions {
     /// The character's reference-pose height, sole to head top, metres. Default: 1.75.
     pub height: f64,
-    /// Key reduction tolerances. Default: 0.05° and 0.5 mm.
+    /// How far reduced keys may move any joint or skinned vertex. Default: 0.5 mm, rotations
+    /// as 16-bit integers where that holds.
     pub tolerance: Tolerance,
     /// Where the keys fall. Default: on whole frames.
     pub keys: Keys,
@@ -318,8 +319,6 @@ fn animation(ch: &Character, clip: &Clip, frame: &Frame, joints: &[Joint], tol: 
     let rotations: Vec<Vec<Quat>> =
         rotations.iter().map(|ch| distinct.iter().map(|&k| ch[k]).collect()).collect();
     let translations: Vec<Vec3> = distinct.iter().map(|&k| translations[k]).collect();
-    let kept = reduce(&times, &rotations, std::slice::from_ref(&translations), &keep, tol);
-    let pick = |v: &[Quat]| kept.iter().map(|&k| v[k].normalize()).collect::<Vec<_>>();
     let segments: Vec<serde_json::Value> = clip
         .segments
         .iter()
@@ -336,9 +335,11 @@ fn animation(ch: &Character, clip: &Clip, frame: &Frame, joints: &[Joint], tol: 
         .collect();
     Animation {
         name: "doodle".to_string(),
-        times: kept.iter().map(|&k| times[k]).collect(),
-        rotations: animated.iter().zip(&rotations).map(|(&i, qs)| (i, pick(qs))).collect(),
-        translations: vec![(0, kept.iter().map(|&k| translations[k]).collect())],
+        times,
+        keep,
+        tolerance: tol,
+        rotations: animated.iter().copied().zip(rotations).collect(),
+        translations: vec![(0, translations)],
         extras: serde_json::json!({ "segments": segments, "fps": clip.fps }),
     }
 }

@@ -73,9 +73,9 @@ fn round_trip_matches_the_clip_at_every_frame() {
             }
             println!("{name}, {keys:?}: worst joint {:.3} mm over {compared} samples", worst * 1000.0);
             assert!(compared as f64 >= clip.duration() * fps, "{name}: {compared} samples compared");
-            // Key reduction drops keys reproduced within 0.05° and 0.5 mm; along a chain of a
-            // few bones that is at most a couple of millimetres.
-            assert!(worst < 0.003, "{name}: {:.3} mm", worst * 1000.0);
+            // Key reduction keeps every joint within 0.5 mm of the clip (and f32 arithmetic
+            // adds a little over a chain of bones).
+            assert!(worst < 0.000_55, "{name}: {:.3} mm", worst * 1000.0);
         }
     }
 }

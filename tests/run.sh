@@ -130,13 +130,23 @@ else
 fi
 
 echo "== Khronos glTF-Validator: 0 errors and 0 warnings"
-if [ ! -d "$repo/tests/validator/node_modules/gltf-validator" ]; then
+if [ ! -d "$repo/tests/validator/node_modules/gltf-validator" ] ||
+  [ ! -d "$repo/tests/validator/node_modules/@gltf-transform/functions" ]; then
   (cd "$repo/tests/validator" && npm install --no-audit --no-fund --silent)
 fi
 node "$repo/tests/validator/validate.mjs" "${files[@]}" > "$out/validator.txt" ||
   { cat "$out/validator.txt"; exit 1; }
 validated=$(wc -l < "$out/validator.txt")
 echo "$validated files: 0 errors, 0 warnings"
+
+# Lean files leave glTF-Transform's resample (tolerance 1e-4) next to nothing: under 2% of the
+# walker's keys, and of any file's under 3.4% (a flip's steady turn keeps a key every 20° for
+# Blender, which resample would drop).
+echo "== glTF-Transform resample finds next to nothing to drop"
+node "$repo/tests/validator/resample.mjs" 2 "$out/glb/walker-json.glb"
+node "$repo/tests/validator/resample.mjs" 3.4 "$out"/glb/*.glb > "$out/resample.txt" ||
+  { cat "$out/resample.txt"; exit 1; }
+echo "$(wc -l < "$out/resample.txt") files: under 3.4% of keys each"
 
 # PyPI's Blenders live in the checkout's target folder, kept between runs.
 echo "== Blender: bones, action, frame range, posed joints within 1 mm"

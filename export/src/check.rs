@@ -328,8 +328,15 @@ pub fn check(loaded: &Loaded) -> Report {
             }
             r.duration = r.duration.max(f64::from(times.last().copied().unwrap_or(0.0)));
             if let Some(gltf::animation::util::ReadOutputs::Rotations(rot)) = reader.read_outputs() {
+                // Unit within what the components can say: floats to 1e-5, normalized
+                // integers to two steps of their grid.
+                let unit = match ch.sampler().output().data_type() {
+                    gltf::accessor::DataType::I8 | gltf::accessor::DataType::U8 => 2.0 / 127.0,
+                    gltf::accessor::DataType::I16 | gltf::accessor::DataType::U16 => 2.0 / 32767.0,
+                    _ => 1e-5,
+                };
                 let qs: Vec<Quat> = rot.into_f32().map(Quat::from_array).collect();
-                if let Some(k) = qs.iter().position(|q| (q.length() - 1.0).abs() > 1e-5) {
+                if let Some(k) = qs.iter().position(|q| (q.length() - 1.0).abs() > unit) {
                     r.problems.push(format!(
                         "animations[0].channels[{ci}] key {k}: quaternion of norm {}",
                         qs[k].length()

@@ -1,61 +1,61 @@
-//! Key reduction: drop the samples that linear interpolation of their neighbours reproduces
-//! within a tolerance, over every channel at once, so all channels share one time base.
+//! Key reduction, channel by channel. Each joint's rotation and the root's translation keep
+//! only the keys that linear interpolation between their neighbours does not reproduce, within
+//! a bound on where things end up: no joint and no skinned vertex moves more than
+//! [`Tolerance::distance`] (0.5 mm) from where the unreduced motion puts it, at any sample.
+//!
+//! A channel's own angle bound is the distance bound over its lever: the longest reach, along
+//! the bones, from the joint to anything it moves. Errors of several joints along a limb add
+//! up, so the bounds are shared out, and the whole reduced motion is then measured against the
+//! unreduced one, joint by joint and sample by sample, and reduced again more tightly if it
+//! went over.
 
-use glam::{Quat, Vec3};
+use crate::scene::{Animation, Scene};
+use glam::{Mat4, Quat, Vec3, Vec4};
 
-/// Tolerances for dropping keys.
-#[derive(Clone, Copy, Debug)]
+/// How far the reduced motion may stray.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tolerance {
-    /// Largest rotation error, radians. Default: 0.05°.
-    pub angle: f32,
-    /// Largest translation error, metres. Default: 0.5 mm.
+    /// Largest distance, metres, any joint or skinned vertex may move from the unreduced
+    /// motion. Default: 0.5 mm.
     pub distance: f32,
+    /// Write rotations as normalized 16-bit integers where that keeps the bound. Default: yes.
+    pub quantize: bool,
 }
 
 impl Default for Tolerance {
     fn default() -> Self {
-        Self { angle: 0.05f32.to_radians(), distance: 0.0005 }
+        Self { distance: 0.0005, quantize: true }
     }
 }
 
-/// The most samples one span between kept keys covers: checking a span costs its length, so
-/// this bound keeps reduction linear in the samples (a ten-minute stand would be quadratic).
-pub const MAX_SPAN: usize = 256;
+/// The most samples one span between kept keys covers. Finding a span costs a few checks of
+/// its length (doubling, then halving), so the reduction stays near linear in the samples; the
+/// bound only keeps a very long still span from being one key pair.
+pub const MAX_SPAN: usize = 4096;
 
-/// Indices of the samples to keep. Greedy: from the last kept key, extend the span while every
-/// sample inside it is within tolerance of the line between the span's ends, for at most
-/// [`MAX_SPAN`] samples. `keep` marks samples that must stay (stage boundaries).
+/// Neighbouring rotation keys stay within this angle: importers that interpolate quaternions
+/// component by component (Blender's) then stay within a tenth of a milliradian of a true
+/// slerp, and the measured error counts what they add.
+const MAX_KEY_TURN: f32 = 20.0 * std::f32::consts::PI / 180.0;
+
+/// How many times the bounds are tightened before falling back to the bounds that hold by
+/// construction.
+const ATTEMPTS: usize = 4;
+
+/// How many halvings refine the share once a share has held.
+const REFINE: usize = 3;
+
+/// Indices of the samples to keep, of `n`. Greedy: from the last kept key, the furthest end
+/// for which `fits(a, b)` (every sample between is reproduced), found by doubling the span
+/// and then halving between the last span that fitted and the first that did not. A span
+/// never passes a sample that must stay (`keep`), nor [`MAX_SPAN`] samples. A last pass drops
+/// each kept key that its kept neighbours reproduce after all, so that no tool finds a key it
+/// could drop at the same bound.
 #[must_use]
-pub fn reduce(
-    times: &[f32],
-    rotations: &[Vec<Quat>],
-    translations: &[Vec<Vec3>],
-    keep: &[bool],
-    tol: Tolerance,
-) -> Vec<usize> {
-    let n = times.len();
+pub fn spans(n: usize, keep: &[bool], fits: impl Fn(usize, usize) -> bool) -> Vec<usize> {
     if n <= 2 {
         return (0..n).collect();
     }
-    let fits = |a: usize, b: usize| -> bool {
-        let span = times[b] - times[a];
-        // Keep neighbouring keys within 10° of each other: importers that interpolate
-        // quaternions component-wise then agree with a true slerp.
-        if rotations.iter().any(|ch| ch[a].angle_between(ch[b]) > 10f32.to_radians()) {
-            return false;
-        }
-        (a + 1..b).all(|k| {
-            let u = if span > 0.0 { (times[k] - times[a]) / span } else { 0.0 };
-            rotations.iter().all(|ch| {
-                let q = ch[a].slerp(ch[b], u);
-                q.angle_between(ch[k]) <= tol.angle
-            }) && translations.iter().all(|ch| ch[a].lerp(ch[b], u).distance(ch[k]) <= tol.distance)
-        })
-    };
-    // From each kept key, the furthest end that fits: found by doubling the span, then
-    // halving between the last span that fitted and the first that did not, so a kept key
-    // costs a few checks of its span rather than one per sample. A span never passes a
-    // sample that must stay, nor MAX_SPAN samples.
     // The next sample that must stay after each one, found in one pass from the end: looked
     // for from each kept key, it would make the reduction quadratic in a long clip.
     let mut next_keep = vec![n - 1; n];
@@ -65,8 +65,7 @@ pub fn reduce(
     let mut out = vec![0];
     let mut a = 0;
     while a < n - 1 {
-        let next_keep = next_keep[a];
-        let limit = next_keep.min(a + MAX_SPAN).min(n - 1);
+        let limit = next_keep[a].min(a + MAX_SPAN).min(n - 1);
         let mut good = a + 1;
         let mut bad = None;
         let mut step = 1;
@@ -93,50 +92,699 @@ pub fn reduce(
         out.push(good);
         a = good;
     }
+    let mut lean = vec![0];
+    for w in out.windows(3) {
+        let (a, k, b) = (*lean.last().expect("not empty"), w[1], w[2]);
+        if keep[k] || b - a > 2 * MAX_SPAN || !fits(a, b) {
+            lean.push(k);
+        }
+    }
+    lean.push(n - 1);
+    lean
+}
+
+/// A channel's keys.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Values {
+    /// Rotations, neighbours in one hemisphere.
+    Rotation(Vec<Quat>),
+    /// Translations.
+    Translation(Vec<Vec3>),
+}
+
+/// One reduced channel: its own key times and values.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Channel {
+    /// The joint it moves.
+    pub joint: usize,
+    /// Key times, seconds, strictly increasing, the first and last of the animation's.
+    pub times: Vec<f32>,
+    /// Key values.
+    pub values: Values,
+    /// The rotations lie on the grid of normalized 16-bit integers (`round(x * 32767)` is
+    /// exact) and are to be written so.
+    pub quantized: bool,
+}
+
+/// The chord between two unit quaternions, of the nearer sign: a turn of `θ` between them is
+/// a chord of `2 sin(θ / 4)`. Unlike the dot product (whose cosine is flat near one, and in
+/// `f32` cannot tell turns under a milliradian apart) it is exact for small turns.
+fn between(a: Quat, b: Quat) -> f32 {
+    (a - b).length().min((a + b).length())
+}
+
+/// The chord of a turn of `angle` radians (see [`between`]).
+fn chord_of(angle: f32) -> f32 {
+    2.0 * (angle / 4.0).sin()
+}
+
+/// Snaps a rotation to the grid of normalized 16-bit integers: of the grid points around it,
+/// the one of length closest to one among those that turn no more than a step and a half
+/// away.
+fn snap(q: Quat) -> Quat {
+    const S: f32 = 32767.0;
+    let q = q.normalize();
+    let base = q.to_array().map(|c| (c * S).round());
+    let mut best = base;
+    let mut best_err = f32::INFINITY;
+    // The components that are not zero may each move one step either way.
+    let live: Vec<usize> = (0..4).filter(|&c| base[c] != 0.0).collect();
+    let tries = 3usize.pow(live.len() as u32);
+    for t in 0..tries {
+        let mut cand = base;
+        let mut code = t;
+        for &c in &live {
+            cand[c] += (code % 3) as f32 - 1.0;
+            code /= 3;
+        }
+        let v: Vec<f32> = cand.iter().map(|c| c / S).collect();
+        let len = v.iter().map(|c| c * c).sum::<f32>().sqrt();
+        let turn = between(Quat::from_xyzw(v[0], v[1], v[2], v[3]).normalize(), q);
+        // Nearest in length among the points within one and a half grid steps of the
+        // rotation, so that importers that do not normalize see a unit quaternion.
+        let err = if turn <= 1.5 / S { (len - 1.0).abs() } else { 1.0 + turn };
+        if err < best_err {
+            best_err = err;
+            best = cand;
+        }
+    }
+    Quat::from_xyzw(best[0] / S, best[1] / S, best[2] / S, best[3] / S)
+}
+
+/// What glTF-Transform's `resample` (after three.js's `KeyframeTrack.optimize`) would still
+/// drop: walking the kept samples in order, one goes when `close(last kept, it, next, u)` says
+/// the interpolation between the last kept and the next reproduces it (for that tool: every
+/// component within [`RESAMPLE`]). Dropping them here leaves that tool next to nothing to do;
+/// the measured error then says whether the bound still holds.
+fn resample_like(kept: &mut Vec<usize>, times: &[f32], close: impl Fn(usize, usize, usize, f32) -> bool) {
+    let n = kept.len();
+    if n <= 2 {
+        return;
+    }
+    let mut w = 1;
+    for i in 1..n - 1 {
+        let (a, x, b) = (kept[w - 1], kept[i], kept[i + 1]);
+        let (t0, t, t1) = (times[a], times[x], times[b]);
+        let u = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
+        if !close(a, x, b, u) {
+            kept[w] = x;
+            w += 1;
+        }
+    }
+    kept[w] = kept[n - 1];
+    kept.truncate(w + 1);
+}
+
+/// The component tolerance of glTF-Transform's `resample`.
+const RESAMPLE: f32 = 1e-4;
+
+/// A joint that moves less than this between samples (metres) stands still there.
+const STILL: f32 = 1e-4;
+
+/// How much tighter the bounds are on what moves a joint that stands still: the errors of a
+/// planted foot's chain would otherwise wobble it by tenths of a millimetre from frame to
+/// frame, which adds up over a long contact to a visible slide.
+const TIGHT: f32 = 0.05;
+
+/// Each joint's lever: the furthest, along the bones, that anything it moves (its descendant
+/// joints and the skinned vertices they carry) can be from it.
+fn levers(scene: &Scene) -> Vec<f32> {
+    let rest = scene.rest_world();
+    let n = scene.joints.len();
+    let mut lever = vec![0.0f32; n];
+    if let Some(body) = &scene.skinned {
+        for p in &body.primitives {
+            for ((v, j), w) in p.positions.iter().zip(&p.joints).zip(&p.weights) {
+                for c in 0..4 {
+                    let d = usize::from(j[c]);
+                    if w[c] > 0.0 && d < n {
+                        lever[d] = lever[d].max(v.distance(rest[d]));
+                    }
+                }
+            }
+        }
+    }
+    for d in (0..n).rev() {
+        if let Some(p) = scene.joints[d].parent {
+            lever[p] = lever[p].max(rest[d].distance(rest[p]) + lever[d]);
+        }
+    }
+    lever
+}
+
+/// What the error is measured at, per joint: the joint itself and, rigid with it, the skinned
+/// vertex bound to it that is furthest from it (in the joint's rest frame).
+fn probes(scene: &Scene) -> Vec<Vec<Vec3>> {
+    let rest = scene.rest_world_matrices();
+    let n = scene.joints.len();
+    let mut far: Vec<Option<(f32, Vec3)>> = vec![None; n];
+    if let Some(body) = &scene.skinned {
+        for p in &body.primitives {
+            for ((v, j), w) in p.positions.iter().zip(&p.joints).zip(&p.weights) {
+                for c in 0..4 {
+                    let d = usize::from(j[c]);
+                    if w[c] > 0.0 && d < n {
+                        let r = v.distance(rest[d].w_axis.truncate());
+                        if far[d].is_none_or(|(best, _)| r > best) {
+                            far[d] = Some((r, rest[d].inverse().transform_point3(*v)));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    far.iter().map(|f| std::iter::once(Vec3::ZERO).chain(f.map(|(_, p)| p)).collect()).collect()
+}
+
+/// Where the bounds tighten: per joint, at each sample, whether its rotation (or translation)
+/// moves a joint that stands still there in the unreduced motion, such as a planted foot.
+struct Still {
+    rotation: Vec<Vec<bool>>,
+    translation: Vec<Vec<bool>>,
+}
+
+impl Still {
+    /// A joint stands still at a sample where it moves less than [`STILL`] from the samples
+    /// either side of it.
+    fn find(scene: &Scene, probes: &[Vec<Vec3>], (truth, offsets): &(Vec<Vec3>, Vec<usize>)) -> Self {
+        let nj = scene.joints.len();
+        let n = offsets.len() - 1;
+        let mut origin = vec![0; nj];
+        for i in 1..nj {
+            origin[i] = origin[i - 1] + probes[i - 1].len();
+        }
+        let at = |k: usize, i: usize| truth[offsets[k] + origin[i]];
+        let mut out = Self { rotation: vec![vec![false; n]; nj], translation: vec![vec![false; n]; nj] };
+        for k in 0..n {
+            for d in 0..nj {
+                let before = k == 0 || at(k, d).distance(at(k - 1, d)) < STILL;
+                let after = k + 1 == n || at(k, d).distance(at(k + 1, d)) < STILL;
+                if n < 2 || !(before && after) {
+                    continue;
+                }
+                out.translation[d][k] = true;
+                let mut a = scene.joints[d].parent;
+                while let Some(p) = a {
+                    out.rotation[p][k] = true;
+                    out.translation[p][k] = true;
+                    a = scene.joints[p].parent;
+                }
+            }
+        }
+        out
+    }
+}
+
+/// The animation's channels, each reduced on its own with `angle(joint)` and `distance` as
+/// its bounds, [`TIGHT`] times those where a joint they move stands still; beside each, the
+/// samples its keys are at. Rotations are not snapped to the integer grid yet.
+fn reduce_with(
+    anim: &Animation,
+    angle: impl Fn(usize) -> f32,
+    distance: f32,
+    still: &Still,
+    resample: bool,
+) -> Vec<(Channel, Vec<usize>)> {
+    let times = &anim.times;
+    let n = times.len();
+    let keep = |k: usize| anim.keep.get(k).copied().unwrap_or(false);
+    let keep: Vec<bool> = (0..n).map(keep).collect();
+    let u = |a: usize, b: usize, k: usize| {
+        let span = times[b] - times[a];
+        if span > 0.0 {
+            (times[k] - times[a]) / span
+        } else {
+            0.0
+        }
+    };
+    let mut out = Vec::new();
+    for (joint, qs) in &anim.rotations {
+        let tight = &still.rotation[*joint];
+        // Tight, but never under what glTF-Transform's resample would drop: a key it would drop
+        // as redundant is one that another tool would drop anyway.
+        let loose = chord_of(angle(*joint));
+        let strict = chord_of(angle(*joint) * TIGHT).max(2.0 * RESAMPLE).min(loose);
+        let fits = |a: usize, b: usize| {
+            between(qs[a], qs[b]) <= chord_of(MAX_KEY_TURN)
+                && (a + 1..b).all(|k| {
+                    let bound = if tight[k] { strict } else { loose };
+                    between(qs[a].slerp(qs[b], u(a, b, k)), qs[k]) <= bound
+                })
+        };
+        let mut kept = spans(n, &keep, fits);
+        if resample {
+            // Never where the bound is tight, nor so that two keys end up more than the
+            // neighbour bound apart.
+            resample_like(&mut kept, times, |a, x, b, u| {
+                let (qa, qb) = (qs[a], if qs[a].dot(qs[b]) < 0.0 { -qs[b] } else { qs[b] });
+                !tight[x]
+                    && !keep[x]
+                    && between(qa, qb) <= chord_of(MAX_KEY_TURN)
+                    && (Vec4::from(qa.slerp(qb, u)) - Vec4::from(qs[x])).abs().max_element() <= RESAMPLE
+            });
+        }
+        let channel = Channel {
+            joint: *joint,
+            times: kept.iter().map(|&k| times[k]).collect(),
+            values: Values::Rotation(kept.iter().map(|&k| qs[k].normalize()).collect()),
+            quantized: false,
+        };
+        out.push((channel, kept));
+    }
+    for (joint, vs) in &anim.translations {
+        let tight = &still.translation[*joint];
+        let fits = |a: usize, b: usize| {
+            (a + 1..b).all(|k| {
+                let bound =
+                    if tight[k] { (distance * TIGHT).max(1.8 * RESAMPLE).min(distance) } else { distance };
+                vs[a].lerp(vs[b], u(a, b, k)).distance(vs[k]) <= bound
+            })
+        };
+        let mut kept = spans(n, &keep, fits);
+        if resample {
+            resample_like(&mut kept, times, |a, x, b, u| {
+                !tight[x] && !keep[x] && (vs[a].lerp(vs[b], u) - vs[x]).abs().max_element() <= RESAMPLE
+            });
+        }
+        let channel = Channel {
+            joint: *joint,
+            times: kept.iter().map(|&k| times[k]).collect(),
+            values: Values::Translation(kept.iter().map(|&k| vs[k]).collect()),
+            quantized: false,
+        };
+        out.push((channel, kept));
+    }
     out
+}
+
+/// The grid points of normalized 16-bit integers around `q` that a reader takes for a unit
+/// quaternion (length within 2e-5 of one) and that turn at most a step and a half from it;
+/// [`snap`]'s choice when there is none.
+fn grid_around(q: Quat) -> Vec<Quat> {
+    const S: f32 = 32767.0;
+    let q = q.normalize();
+    let base = q.to_array().map(|c| (c * S).round());
+    let live: Vec<usize> = (0..4).filter(|&c| base[c] != 0.0).collect();
+    let mut out = Vec::new();
+    for t in 0..3usize.pow(live.len() as u32) {
+        let mut cand = base;
+        let mut code = t;
+        for &c in &live {
+            cand[c] += (code % 3) as f32 - 1.0;
+            code /= 3;
+        }
+        let g = Quat::from_xyzw(cand[0] / S, cand[1] / S, cand[2] / S, cand[3] / S);
+        if (g.length() - 1.0).abs() <= 2e-5 && between(g.normalize(), q) <= 1.5 / S {
+            out.push(g);
+        }
+    }
+    if out.is_empty() {
+        out.push(snap(q));
+    }
+    out
+}
+
+/// Snaps the rotation keys to the grid of normalized 16-bit integers, down each chain in
+/// time order: at each key, of the grid points around it, the one that puts the joint's
+/// children and its own furthest vertex nearest to the unreduced motion, given the grid
+/// points already chosen above it. Rounding errors then do not add up along a limb, and a
+/// planted foot stays planted.
+fn snap_chains(
+    scene: &Scene,
+    anim: &Animation,
+    channels: &mut [(Channel, Vec<usize>)],
+    probes: &[Vec<Vec3>],
+    (truth, offsets): &(Vec<Vec3>, Vec<usize>),
+) {
+    let joints = &scene.joints;
+    let nj = joints.len();
+    let n = anim.times.len();
+    let mut origin = vec![0; nj];
+    for i in 1..nj {
+        origin[i] = origin[i - 1] + probes[i - 1].len();
+    }
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); nj];
+    for (i, j) in joints.iter().enumerate() {
+        if let Some(p) = j.parent {
+            children[p].push(i);
+        }
+    }
+    let mut rot_of = vec![None; nj];
+    let mut tr_of = vec![None; nj];
+    for (c, (ch, _)) in channels.iter().enumerate() {
+        match ch.values {
+            Values::Rotation(_) => rot_of[ch.joint] = Some(c),
+            Values::Translation(_) => tr_of[ch.joint] = Some(c),
+        }
+    }
+    // The key at or after the current sample, per channel.
+    let mut next = vec![0usize; channels.len()];
+    let mut world = vec![Mat4::IDENTITY; nj];
+    for k in 0..n {
+        let t = anim.times[k];
+        for c in 0..channels.len() {
+            while channels[c].1.get(next[c]).is_some_and(|&s| s < k) {
+                next[c] += 1;
+            }
+        }
+        let value = |ch: &Channel, next: usize| -> (usize, usize, f32) {
+            let b = next.min(ch.times.len() - 1);
+            let a = if ch.times[b] > t && b > 0 { b - 1 } else { b };
+            let span = ch.times[b] - ch.times[a];
+            (a, b, if span > 0.0 { ((t - ch.times[a]) / span).clamp(0.0, 1.0) } else { 0.0 })
+        };
+        for i in 0..nj {
+            let parent = joints[i].parent.map_or(Mat4::IDENTITY, |p| world[p]);
+            let translation = tr_of[i].map_or(joints[i].translation, |c| {
+                let (a, b, u) = value(&channels[c].0, next[c]);
+                match &channels[c].0.values {
+                    Values::Translation(v) => v[a].lerp(v[b], u),
+                    Values::Rotation(_) => joints[i].translation,
+                }
+            });
+            let rotation = match rot_of[i] {
+                None => joints[i].rotation,
+                Some(c) => {
+                    let at_key = channels[c].1.get(next[c]) == Some(&k);
+                    let (a, b, u) = value(&channels[c].0, next[c]);
+                    let Values::Rotation(qs) = &mut channels[c].0.values else { unreachable!() };
+                    if at_key {
+                        let targets: Vec<(Vec3, Vec3)> = children[i]
+                            .iter()
+                            .map(|&ch| (joints[ch].translation, truth[offsets[k] + origin[ch]]))
+                            .chain(
+                                probes[i]
+                                    .iter()
+                                    .enumerate()
+                                    .skip(1)
+                                    .map(|(p, local)| (*local, truth[offsets[k] + origin[i] + p])),
+                            )
+                            .collect();
+                        let miss = |q: Quat| -> f32 {
+                            let m = parent * Mat4::from_rotation_translation(q.normalize(), translation);
+                            targets
+                                .iter()
+                                .map(|(local, want)| m.transform_point3(*local).distance(*want))
+                                .sum()
+                        };
+                        let best = grid_around(qs[b])
+                            .into_iter()
+                            .min_by(|x, y| miss(*x).total_cmp(&miss(*y)))
+                            .expect("at least one grid point");
+                        qs[b] = best;
+                        best.normalize()
+                    } else {
+                        qs[a].slerp(qs[b], u).normalize()
+                    }
+                }
+            };
+            world[i] = parent * Mat4::from_rotation_translation(rotation, translation);
+        }
+    }
+    for (ch, _) in channels.iter_mut() {
+        if let Values::Rotation(qs) = &mut ch.values {
+            // A key no sample reached (none: every key is at a sample) would still be snapped.
+            for q in qs.iter_mut() {
+                let g = (*q * 32767.0).to_array().map(f32::round);
+                if g.iter().zip(q.to_array()).any(|(g, c)| g / 32767.0 != c) {
+                    *q = snap(*q);
+                }
+            }
+            ch.quantized = true;
+        }
+    }
+}
+
+/// Local transforms of every joint at each of the animation's sample times, by `sample`,
+/// folded into world positions of the probes and handed to `visit` sample by sample.
+fn world_probes(
+    scene: &Scene,
+    probes: &[Vec<Vec3>],
+    n: usize,
+    mut local: impl FnMut(usize, usize) -> (Option<Vec3>, Option<Quat>),
+    mut visit: impl FnMut(usize, &[Vec3]),
+) {
+    let joints = &scene.joints;
+    let mut world = vec![Mat4::IDENTITY; joints.len()];
+    let mut points = Vec::new();
+    for k in 0..n {
+        points.clear();
+        for (i, j) in joints.iter().enumerate() {
+            let (t, r) = local(i, k);
+            let m = Mat4::from_rotation_translation(r.unwrap_or(j.rotation), t.unwrap_or(j.translation));
+            world[i] = j.parent.map_or(m, |p| world[p] * m);
+            points.extend(probes[i].iter().map(|p| world[i].transform_point3(*p)));
+        }
+        visit(k, &points);
+    }
+}
+
+/// The largest distance, over every sample and every probe, between the reduced channels'
+/// motion and the unreduced animation's (`truth`), for readers that slerp and for those that
+/// interpolate quaternion components one by one.
+fn largest_error(
+    scene: &Scene,
+    anim: &Animation,
+    channels: &[Channel],
+    probes: &[Vec<Vec3>],
+    truth: &(Vec<Vec3>, Vec<usize>),
+) -> f32 {
+    let slerp = error_against(scene, anim, channels, probes, truth, false);
+    slerp.max(error_against(scene, anim, channels, probes, truth, true))
+}
+
+/// The unreduced motion's probes, sample after sample, and where each sample's start.
+fn truth(scene: &Scene, anim: &Animation, probes: &[Vec<Vec3>]) -> (Vec<Vec3>, Vec<usize>) {
+    let n = anim.times.len();
+    let nj = scene.joints.len();
+    let mut rot_of: Vec<Option<&Vec<Quat>>> = vec![None; nj];
+    let mut tr_of: Vec<Option<&Vec<Vec3>>> = vec![None; nj];
+    for (j, qs) in &anim.rotations {
+        rot_of[*j] = Some(qs);
+    }
+    for (j, vs) in &anim.translations {
+        tr_of[*j] = Some(vs);
+    }
+    let mut truth: Vec<Vec3> = Vec::new();
+    let mut offsets = vec![0];
+    world_probes(
+        scene,
+        probes,
+        n,
+        |i, k| (tr_of[i].map(|v| v[k]), rot_of[i].map(|q| q[k])),
+        |_, p| {
+            truth.extend_from_slice(p);
+            offsets.push(truth.len());
+        },
+    );
+    (truth, offsets)
+}
+
+/// The largest distance from `truth` of the reduced channels' probes, with rotations
+/// interpolated by slerp, or with `component_wise`, as Blender's importer does (each component
+/// on its own, then normalized).
+fn error_against(
+    scene: &Scene,
+    anim: &Animation,
+    channels: &[Channel],
+    probes: &[Vec<Vec3>],
+    (truth, offsets): &(Vec<Vec3>, Vec<usize>),
+    component_wise: bool,
+) -> f32 {
+    let n = anim.times.len();
+    let nj = scene.joints.len();
+    // The reduced channels, each walked with its own cursor through its keys.
+    let mut rot_ch: Vec<Option<(&[f32], &[Quat])>> = vec![None; nj];
+    let mut tr_ch: Vec<Option<(&[f32], &[Vec3])>> = vec![None; nj];
+    for c in channels {
+        match &c.values {
+            Values::Rotation(q) => rot_ch[c.joint] = Some((&c.times, q)),
+            Values::Translation(v) => tr_ch[c.joint] = Some((&c.times, v)),
+        }
+    }
+    let mut rot_cursor = vec![0usize; nj];
+    let mut tr_cursor = vec![0usize; nj];
+    let at = |times: &[f32], cursor: &mut usize, t: f32| -> (usize, usize, f32) {
+        while *cursor + 2 < times.len() && times[*cursor + 1] <= t {
+            *cursor += 1;
+        }
+        let (a, b) = (*cursor, (*cursor + 1).min(times.len() - 1));
+        let span = times[b] - times[a];
+        let u = if span > 0.0 { ((t - times[a]) / span).clamp(0.0, 1.0) } else { 0.0 };
+        (a, b, u)
+    };
+    let mut worst = 0.0f32;
+    world_probes(
+        scene,
+        probes,
+        n,
+        |i, k| {
+            let t = anim.times[k];
+            let tr = tr_ch[i].map(|(ts, v)| {
+                let (a, b, u) = at(ts, &mut tr_cursor[i], t);
+                v[a].lerp(v[b], u)
+            });
+            let rot = rot_ch[i].map(|(ts, q)| {
+                let (a, b, u) = at(ts, &mut rot_cursor[i], t);
+                if component_wise {
+                    let b = if q[a].dot(q[b]) < 0.0 { -q[b] } else { q[b] };
+                    Quat::from_vec4(Vec4::from(q[a]).lerp(Vec4::from(b), u)).normalize()
+                } else {
+                    q[a].slerp(q[b], u).normalize()
+                }
+            });
+            (tr, rot)
+        },
+        |k, p| {
+            for (x, y) in p.iter().zip(&truth[offsets[k]..offsets[k + 1]]) {
+                worst = worst.max(x.distance(*y));
+            }
+        },
+    );
+    worst
+}
+
+/// The animation's channels, reduced so that no joint and no skinned vertex strays more than
+/// `tol.distance` from the unreduced motion at any sample; the error it measured is returned
+/// beside them.
+#[must_use]
+pub fn reduce_animation(scene: &Scene, anim: &Animation, tol: Tolerance) -> (Vec<Channel>, f32) {
+    let lever = levers(scene);
+    let probes = probes(scene);
+    let truth = truth(scene, anim, &probes);
+    let still = Still::find(scene, &probes, &truth);
+    let bound = tol.distance.max(0.0);
+    // The bound each channel gets is `bound / (share * lever)`. With `share` at the most
+    // channels any one joint depends on (the root translation among them), the errors cannot
+    // add up past the bound; the errors of a limb's joints seldom peak together, so a smaller
+    // share is tried first, measured, and grown by what it missed by.
+    let mut depth = vec![1usize; scene.joints.len()];
+    for (i, j) in scene.joints.iter().enumerate() {
+        depth[i] = j.parent.map_or(2, |p| depth[p] + 1);
+    }
+    let most = depth.iter().copied().max().unwrap_or(1) as f32;
+    let lever = &lever;
+    let angle = |share: f32| move |j: usize| bound / (share * lever.get(j).copied().unwrap_or(0.0).max(1e-3));
+    // Grow the share by what it missed by until the bound holds, then halve between the
+    // largest share that missed and the smallest that held: fewer keys for the same bound.
+    let attempt = |share: f32| {
+        let mut channels = reduce_with(anim, angle(share), bound / share, &still, bound > 0.0);
+        if tol.quantize {
+            snap_chains(scene, anim, &mut channels, &probes, &truth);
+        }
+        let channels: Vec<Channel> = channels.into_iter().map(|(c, _)| c).collect();
+        let err = largest_error(scene, anim, &channels, &probes, &truth);
+        (channels, err)
+    };
+    let mut missed = 1.0f32;
+    let mut share = 1.5f32.min(most);
+    let mut held = None;
+    for _ in 0..ATTEMPTS {
+        let (channels, err) = attempt(share);
+        if err <= bound {
+            held = Some((share, channels, err));
+            break;
+        }
+        missed = share;
+        if share >= most {
+            break;
+        }
+        share = (share * (err / bound) * 1.1).min(most);
+    }
+    if let Some((mut good, mut best, mut best_err)) = held {
+        for _ in 0..REFINE {
+            if good - missed < 0.05 * good {
+                break;
+            }
+            let mid = (good + missed) / 2.0;
+            let (channels, err) = attempt(mid);
+            if err <= bound {
+                (good, best, best_err) = (mid, channels, err);
+            } else {
+                missed = mid;
+            }
+        }
+        return (best, best_err);
+    }
+    // The bounds that hold by construction, in floats.
+    let channels: Vec<Channel> =
+        reduce_with(anim, angle(most), bound / most, &still, false).into_iter().map(|(c, _)| c).collect();
+    let err = largest_error(scene, anim, &channels, &probes, &truth);
+    (channels, err)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn line_fits(v: &[f32]) -> impl Fn(usize, usize) -> bool + '_ {
+        move |a, b| {
+            (a + 1..b).all(|k| {
+                let u = (k - a) as f32 / (b - a) as f32;
+                (v[a] + (v[b] - v[a]) * u - v[k]).abs() < 1e-6
+            })
+        }
+    }
+
     #[test]
     fn straight_lines_collapse_and_corners_stay() {
-        let times: Vec<f32> = (0..11).map(|k| k as f32).collect();
-        let tr: Vec<Vec3> =
-            times.iter().map(|&t| Vec3::new(if t <= 5.0 { t } else { 10.0 - t }, 0.0, 0.0)).collect();
-        let keep = vec![false; 11];
-        let kept = reduce(&times, &[], &[tr], &keep, Tolerance::default());
-        assert_eq!(kept, vec![0, 5, 10]);
+        let v: Vec<f32> = (0..11).map(|t| if t <= 5 { t as f32 } else { 10.0 - t as f32 }).collect();
+        assert_eq!(spans(11, &[false; 11], line_fits(&v)), vec![0, 5, 10]);
     }
 
     #[test]
-    fn a_long_still_span_is_cut_every_max_span_samples() {
-        let n = 3 * MAX_SPAN;
-        let times: Vec<f32> = (0..n).map(|k| k as f32).collect();
-        let still = vec![Vec3::ZERO; n];
-        let kept = reduce(&times, &[], &[still], &vec![false; n], Tolerance::default());
-        assert!(kept.windows(2).all(|w| w[1] - w[0] <= MAX_SPAN), "{kept:?}");
+    fn a_long_still_span_is_cut_every_max_span_samples_at_most_twice_over() {
+        let n = 5 * MAX_SPAN;
+        let still = vec![0.0; n];
+        let kept = spans(n, &vec![false; n], line_fits(&still));
+        assert!(kept.windows(2).all(|w| w[1] - w[0] <= 2 * MAX_SPAN), "{kept:?}");
         assert!(kept.len() <= 5, "{kept:?}");
     }
-}
-
-#[cfg(test)]
-mod keep_tests {
-    use super::*;
 
     /// Every sample marked to stay stays, wherever it falls, and the spans between kept keys
     /// never pass one.
     #[test]
     fn samples_that_must_stay_stay() {
         let n = 700;
-        let times: Vec<f32> = (0..n).map(|k| k as f32).collect();
-        let still = vec![Vec3::ZERO; n];
+        let still = vec![0.0; n];
         let keep: Vec<bool> = (0..n).map(|k| k % 97 == 13 || k == 1 || k == n - 2).collect();
-        let kept = reduce(&times, &[], &[still], &keep, Tolerance::default());
+        let kept = spans(n, &keep, line_fits(&still));
         for (k, _) in keep.iter().enumerate().filter(|(_, &m)| m) {
             assert!(kept.contains(&k), "{k} dropped: {kept:?}");
         }
         assert_eq!((kept[0], *kept.last().unwrap()), (0, n - 1));
+    }
+
+    /// No kept key lies on the line between its kept neighbours.
+    #[test]
+    fn no_kept_key_is_reproduced_by_its_neighbours() {
+        // A curve with flat stretches, which the greedy pass alone cuts at odd places.
+        let v: Vec<f32> = (0..400).map(|k| ((k / 40) as f32 * 0.7).sin().round() * (k % 40) as f32).collect();
+        let fits = line_fits(&v);
+        let kept = spans(v.len(), &vec![false; v.len()], &fits);
+        for w in kept.windows(3) {
+            assert!(!fits(w[0], w[2]), "{} is reproduced by {} and {}", w[1], w[0], w[2]);
+        }
+        for w in kept.windows(2) {
+            assert!(fits(w[0], w[1]));
+        }
+    }
+
+    #[test]
+    fn snapped_rotations_are_near_unit_and_near_the_rotation() {
+        for k in 0..2000 {
+            let a = k as f32 * 0.0137;
+            let q = Quat::from_rotation_x(a) * Quat::from_rotation_y(0.3 * (a * 1.7).sin());
+            let s = snap(q);
+            assert!((s.length() - 1.0).abs() < 2e-5, "{q} -> {s}: length {}", s.length());
+            assert!(
+                between(s.normalize(), q) <= 1.5 / 32767.0 + 1e-6,
+                "{q} -> {s}: {}",
+                between(s.normalize(), q) * 32767.0
+            );
+            for c in s.to_array() {
+                assert_eq!((c * 32767.0).round() / 32767.0, c);
+            }
+        }
     }
 }

@@ -29,6 +29,20 @@ pub struct PlaneStroke {
     pub filled: bool,
 }
 
+/// The indices of the points that keep the polyline within `tolerance` of itself: the first,
+/// the last, and those the straight line between kept neighbours would miss by more.
+fn simplified(pts: &[Vec2], tolerance: f32) -> Vec<usize> {
+    let off_line = |a: usize, b: usize, k: usize| {
+        let (p, q, x) = (pts[a], pts[b], pts[k]);
+        let d = q - p;
+        let len2 = d.length_squared();
+        let u = if len2 > 0.0 { ((x - p).dot(d) / len2).clamp(0.0, 1.0) } else { 0.0 };
+        (p + d * u).distance(x)
+    };
+    let keep = vec![false; pts.len()];
+    crate::reduce::spans(pts.len(), &keep, |a, b| (a + 1..b).all(|k| off_line(a, b, k) <= tolerance))
+}
+
 /// Triangles in the plane with per-vertex influences.
 #[derive(Clone, Debug, Default)]
 pub struct PlaneMesh {
@@ -91,8 +105,13 @@ pub fn tessellate(s: &PlaneStroke, tolerance: f32) -> PlaneMesh {
     if pts.is_empty() {
         return PlaneMesh::default();
     }
+    // Pen input is dense: only the points that the line between their neighbours does not
+    // reproduce within the tolerance make vertices. Each keeps its own index, so the
+    // influences in between still blend along the stroke.
+    let kept = simplified(pts, tolerance);
     builder.begin(point(pts[0].x, pts[0].y), &[0.0]);
-    for (i, p) in pts.iter().enumerate().skip(1) {
+    for &i in kept.iter().skip(1) {
+        let p = pts[i];
         builder.line_to(point(p.x, p.y), &[i as f32]);
     }
     builder.end(s.closed);

@@ -1,6 +1,7 @@
 //! The neutral scene `doodle-export` writes: joints, skinned and static meshes, materials, one
 //! animation and a camera, already in glTF conventions (metres, +Y up, right-handed).
 
+use crate::reduce::Tolerance;
 use glam::{Mat4, Quat, Vec3};
 
 /// A joint node.
@@ -50,14 +51,19 @@ pub struct Material {
     pub color: [f32; 4],
 }
 
-/// The animation: one shared time base, rotations for joints (local, against the parent, as
-/// glTF's node rotations are: the rest rotation included), translations for the root.
+/// The animation, unreduced: one shared time base, rotations for joints (local, against the
+/// parent, as glTF's node rotations are: the rest rotation included), translations for the
+/// root. The writer reduces each channel's keys on its own (see [`crate::reduce`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Animation {
     /// Name (`doodle`).
     pub name: String,
     /// Sample times, seconds, strictly increasing.
     pub times: Vec<f32>,
+    /// Samples that must stay keys in every channel (stage boundaries); none for all `false`.
+    pub keep: Vec<bool>,
+    /// How far the reduced keys may stray from these samples.
+    pub tolerance: Tolerance,
     /// Per animated joint, one rotation per time.
     pub rotations: Vec<(usize, Vec<Quat>)>,
     /// Per translated joint, one translation per time.

@@ -1,6 +1,7 @@
 //! A [`Scene`] to glTF 2.0: the JSON document through `gltf-json`, the binary buffer laid out
 //! with every view 4-byte aligned, and the `.glb` container.
 
+use crate::reduce::{reduce_animation, Channel, Values};
 use crate::scene::{MeshNode, Scene};
 use glam::Quat;
 use gltf_json as json;
@@ -108,39 +109,205 @@ impl Doc {
         self.accessor(&f32_bytes(v), v.len() / width, json::accessor::ComponentType::F32, type_, target, b)
     }
 
-    fn mesh(&mut self, m: &MeshNode, skinned: bool) -> Index<json::Mesh> {
+    /// One animation of reduced channels: each channel's key times its own accessor, shared
+    /// by the channels whose times are the same; all of them in one buffer view.
+    fn animation(&mut self, name: &str, channels: &[Channel], extras: &serde_json::Value) {
+        use json::accessor::{ComponentType, Type};
+        struct Data {
+            bytes: Vec<u8>,
+            count: usize,
+            component: ComponentType,
+            type_: Type,
+            normalized: bool,
+            bounds: Option<(serde_json::Value, serde_json::Value)>,
+        }
+        let mut data: Vec<Data> = Vec::new();
+        let mut inputs: Vec<(&[f32], usize)> = Vec::new();
+        let mut plan = Vec::new();
+        for c in channels {
+            let input = match inputs.iter().find(|(t, _)| *t == &c.times[..]) {
+                Some((_, i)) => *i,
+                None => {
+                    data.push(Data {
+                        bytes: f32_bytes(&c.times),
+                        count: c.times.len(),
+                        component: ComponentType::F32,
+                        type_: Type::Scalar,
+                        normalized: false,
+                        bounds: Some(min_max(&c.times, 1)),
+                    });
+                    inputs.push((&c.times, data.len() - 1));
+                    data.len() - 1
+                }
+            };
+            let (output, path) = match &c.values {
+                Values::Rotation(qs) => {
+                    let v: Vec<f32> = qs.iter().flat_map(|q| q.to_array()).collect();
+                    let bytes = if c.quantized {
+                        v.iter().flat_map(|x| ((x * 32767.0).round() as i16).to_le_bytes()).collect()
+                    } else {
+                        f32_bytes(&v)
+                    };
+                    let component = if c.quantized { ComponentType::I16 } else { ComponentType::F32 };
+                    (
+                        Data {
+                            bytes,
+                            count: qs.len(),
+                            component,
+                            type_: Type::Vec4,
+                            normalized: c.quantized,
+                            bounds: None,
+                        },
+                        json::animation::Property::Rotation,
+                    )
+                }
+                Values::Translation(ts) => {
+                    let v: Vec<f32> = ts.iter().flat_map(|t| t.to_array()).collect();
+                    (
+                        Data {
+                            bytes: f32_bytes(&v),
+                            count: ts.len(),
+                            component: ComponentType::F32,
+                            type_: Type::Vec3,
+                            normalized: false,
+                            bounds: None,
+                        },
+                        json::animation::Property::Translation,
+                    )
+                }
+            };
+            data.push(output);
+            plan.push((c.joint, input, data.len() - 1, path));
+        }
+        // One view, every accessor at a 4-byte aligned offset inside it.
+        let mut bytes = Vec::new();
+        let mut offsets = Vec::new();
+        for d in &data {
+            while bytes.len() % 4 != 0 {
+                bytes.push(0);
+            }
+            offsets.push(bytes.len());
+            bytes.extend_from_slice(&d.bytes);
+        }
+        let view = self.bin.push(&bytes, None);
+        let first = self.root.accessors.len() as u32;
+        for (d, offset) in data.into_iter().zip(offsets) {
+            let (min, max) = d.bounds.map_or((None, None), |(a, b)| (Some(a), Some(b)));
+            self.root.push(json::Accessor {
+                buffer_view: Some(view),
+                byte_offset: Some(USize64(offset as u64)),
+                count: USize64(d.count as u64),
+                component_type: Valid(json::accessor::GenericComponentType(d.component)),
+                extensions: None,
+                extras: None,
+                type_: Valid(d.type_),
+                min,
+                max,
+                name: None,
+                normalized: d.normalized,
+                sparse: None,
+            });
+        }
+        let mut samplers = Vec::new();
+        let mut out_channels = Vec::new();
+        for (joint, input, output, path) in plan {
+            samplers.push(json::animation::Sampler {
+                extensions: None,
+                extras: None,
+                input: Index::new(first + input as u32),
+                interpolation: Valid(json::animation::Interpolation::Linear),
+                output: Index::new(first + output as u32),
+            });
+            out_channels.push(json::animation::Channel {
+                sampler: Index::new(samplers.len() as u32 - 1),
+                target: json::animation::Target {
+                    extensions: None,
+                    extras: None,
+                    node: Index::new(joint as u32),
+                    path: Valid(path),
+                },
+                extensions: None,
+                extras: None,
+            });
+        }
+        self.root.push(json::Animation {
+            extensions: None,
+            extras: serde_json::value::to_raw_value(extras).ok(),
+            channels: out_channels,
+            name: Some(name.to_string()),
+            samplers,
+        });
+    }
+
+    fn mesh(&mut self, m: &MeshNode, skinned: bool, joint_count: usize) -> Index<json::Mesh> {
         use json::accessor::{ComponentType, Type};
         use json::buffer::Target;
         let mut primitives = Vec::new();
         for p in &m.primitives {
-            let pos: Vec<f32> = p.positions.iter().flat_map(|v| v.to_array()).collect();
+            // Only the vertices the triangles use, in the order they are first used.
+            let mut new_index = vec![u32::MAX; p.positions.len()];
+            let mut used = Vec::new();
+            let indices: Vec<u32> = p
+                .indices
+                .iter()
+                .map(|&i| {
+                    let slot = &mut new_index[i as usize];
+                    if *slot == u32::MAX {
+                        *slot = used.len() as u32;
+                        used.push(i as usize);
+                    }
+                    *slot
+                })
+                .collect();
+            let pos: Vec<f32> = used.iter().flat_map(|&v| p.positions[v].to_array()).collect();
             let mut attributes = BTreeMap::new();
             attributes.insert(
                 Valid(json::mesh::Semantic::Positions),
                 self.floats(&pos, 3, Some(Target::ArrayBuffer), true),
             );
             if skinned {
-                let joints: Vec<u8> = p.joints.iter().flatten().flat_map(|j| j.to_le_bytes()).collect();
-                let ja = self.accessor(
-                    &joints,
-                    p.joints.len(),
+                // Joint indices in bytes while the skin has at most 256 joints.
+                let (bytes, component) = if joint_count <= 256 {
+                    let b: Vec<u8> = used.iter().flat_map(|&v| p.joints[v].map(|j| j as u8)).collect();
+                    (b, ComponentType::U8)
+                } else {
+                    let b = used.iter().flat_map(|&v| p.joints[v]).flat_map(u16::to_le_bytes).collect();
+                    (b, ComponentType::U16)
+                };
+                let ja =
+                    self.accessor(&bytes, used.len(), component, Type::Vec4, Some(Target::ArrayBuffer), None);
+                attributes.insert(Valid(json::mesh::Semantic::Joints(0)), ja);
+                // Weights as normalized 16-bit integers that sum to exactly 65535.
+                let w: Vec<u8> = used
+                    .iter()
+                    .flat_map(|&v| unit_weights(p.weights[v]))
+                    .flat_map(u16::to_le_bytes)
+                    .collect();
+                let wa = self.accessor(
+                    &w,
+                    used.len(),
                     ComponentType::U16,
                     Type::Vec4,
                     Some(Target::ArrayBuffer),
                     None,
                 );
-                attributes.insert(Valid(json::mesh::Semantic::Joints(0)), ja);
-                let w: Vec<f32> = p.weights.iter().flatten().copied().collect();
-                attributes.insert(
-                    Valid(json::mesh::Semantic::Weights(0)),
-                    self.floats(&w, 4, Some(Target::ArrayBuffer), false),
-                );
+                self.root.accessors[wa.value()].normalized = true;
+                attributes.insert(Valid(json::mesh::Semantic::Weights(0)), wa);
             }
-            let idx: Vec<u8> = p.indices.iter().flat_map(|i| i.to_le_bytes()).collect();
+            // 16-bit indices where they fit: 65535 is the primitive restart value, never an
+            // index.
+            let (idx, component) = if used.len() <= 65535 {
+                (
+                    indices.iter().flat_map(|&i| (i as u16).to_le_bytes()).collect::<Vec<u8>>(),
+                    ComponentType::U16,
+                )
+            } else {
+                (indices.iter().flat_map(|i| i.to_le_bytes()).collect(), ComponentType::U32)
+            };
             let indices = self.accessor(
                 &idx,
-                p.indices.len(),
-                ComponentType::U32,
+                indices.len(),
+                component,
                 Type::Scalar,
                 Some(Target::ElementArrayBuffer),
                 None,
@@ -163,6 +330,20 @@ impl Doc {
             weights: None,
         })
     }
+}
+
+/// Weights summing to one as normalized 16-bit integers summing to exactly 65535: the
+/// largest weight takes what rounding the others leaves.
+fn unit_weights(w: [f32; 4]) -> [u16; 4] {
+    let total: f32 = w.iter().map(|x| x.max(0.0)).sum();
+    let scaled = w.map(|x| if total > 0.0 { (x.max(0.0) / total * 65535.0).round() as i64 } else { 0 });
+    let mut out = scaled;
+    let largest = (0..4).max_by_key(|&k| out[k]).unwrap_or(0);
+    out[largest] = 65535 - (0..4).filter(|&k| k != largest).map(|k| out[k]).sum::<i64>();
+    if total <= 0.0 {
+        out = [65535, 0, 0, 0];
+    }
+    out.map(|x| x.clamp(0, 65535) as u16)
 }
 
 fn node(name: &str) -> json::Node {
@@ -258,7 +439,7 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
             name: Some("armature".to_string()),
             skeleton: Some(Index::new(0)),
         });
-        let mesh = doc.mesh(body, true);
+        let mesh = doc.mesh(body, true, n);
         let mut nd = node(&body.name);
         nd.mesh = Some(mesh);
         nd.skin = Some(skin);
@@ -272,7 +453,7 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
     }
     scene_nodes.extend(body_node);
     for m in &scene.statics {
-        let mesh = doc.mesh(m, false);
+        let mesh = doc.mesh(m, false, n);
         let mut nd = node(&m.name);
         nd.mesh = Some(mesh);
         scene_nodes.push(doc.root.push(nd));
@@ -300,47 +481,8 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
         scene_nodes.push(doc.root.push(nd));
     }
     if let Some(a) = &scene.animation {
-        let input = doc.floats(&a.times, 1, None, true);
-        let mut channels = Vec::new();
-        let mut samplers = Vec::new();
-        let mut add =
-            |doc: &mut Doc, joint: usize, values: Vec<f32>, width: usize, path: json::animation::Property| {
-                let output = doc.floats(&values, width, None, false);
-                samplers.push(json::animation::Sampler {
-                    extensions: None,
-                    extras: None,
-                    input,
-                    interpolation: Valid(json::animation::Interpolation::Linear),
-                    output,
-                });
-                channels.push(json::animation::Channel {
-                    sampler: Index::new(samplers.len() as u32 - 1),
-                    target: json::animation::Target {
-                        extensions: None,
-                        extras: None,
-                        node: Index::new(joint as u32),
-                        path: Valid(path),
-                    },
-                    extensions: None,
-                    extras: None,
-                });
-            };
-        for (j, qs) in &a.rotations {
-            let v: Vec<f32> = qs.iter().flat_map(|q| q.to_array()).collect();
-            add(&mut doc, *j, v, 4, json::animation::Property::Rotation);
-        }
-        for (j, ts) in &a.translations {
-            let v: Vec<f32> = ts.iter().flat_map(|t| t.to_array()).collect();
-            add(&mut doc, *j, v, 3, json::animation::Property::Translation);
-        }
-        let extras = serde_json::value::to_raw_value(&a.extras).ok();
-        doc.root.push(json::Animation {
-            extensions: None,
-            extras,
-            channels,
-            name: Some(a.name.clone()),
-            samplers,
-        });
+        let (channels, _) = reduce_animation(scene, a, a.tolerance);
+        doc.animation(&a.name, &channels, &a.extras);
     }
     let scene_index = doc.root.push(json::Scene {
         extensions: None,

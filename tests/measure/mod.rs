@@ -133,16 +133,29 @@ fn slerp(a: Quat, b: Quat, u: f32) -> Quat {
     a * ((1.0 - u) * theta).sin() / s + b * (u * theta).sin() / s
 }
 
+/// An accessor's elements as floats, read from the spec: floats as they are, normalized
+/// integers as `max(c / (2^(n-1) - 1), -1)` (signed) or `c / (2^n - 1)` (unsigned).
 fn floats(acc: &gltf::Accessor, bin: &[u8]) -> Vec<f32> {
+    use gltf::accessor::DataType;
     let view = acc.view().expect("accessors have views");
     let w = acc.dimensions().multiplicity();
-    let stride = view.stride().unwrap_or(4 * w);
+    let size = acc.data_type().size();
+    let stride = view.stride().unwrap_or(size * w);
     let start = view.offset() + acc.offset();
     let mut out = Vec::with_capacity(acc.count() * w);
     for k in 0..acc.count() {
         for c in 0..w {
-            let at = start + k * stride + 4 * c;
-            out.push(f32::from_le_bytes(bin[at..at + 4].try_into().unwrap()));
+            let at = start + k * stride + size * c;
+            let b = &bin[at..at + size];
+            let x = match (acc.data_type(), acc.normalized()) {
+                (DataType::F32, _) => f32::from_le_bytes(b.try_into().unwrap()),
+                (DataType::I16, true) => (f32::from(i16::from_le_bytes([b[0], b[1]])) / 32767.0).max(-1.0),
+                (DataType::U16, true) => f32::from(u16::from_le_bytes([b[0], b[1]])) / 65535.0,
+                (DataType::I8, true) => (f32::from(b[0] as i8) / 127.0).max(-1.0),
+                (DataType::U8, true) => f32::from(b[0]) / 255.0,
+                (other, normalized) => panic!("floats of {other:?} (normalized: {normalized})"),
+            };
+            out.push(x);
         }
     }
     out
@@ -173,53 +186,115 @@ fn joints_u16(acc: &gltf::Accessor, bin: &[u8]) -> Vec<[usize; 4]> {
         .collect()
 }
 
-/// Reads a `.glb` and measures it.
-pub fn measure_glb(glb: &[u8]) -> Measures {
-    let g = gltf::Gltf::from_slice(glb).expect("a glTF");
-    let bin = g.blob.clone().expect("a .glb holds its buffer");
-    let doc = &g.document;
-    let nodes: Vec<gltf::Node> = doc.nodes().collect();
-    let rest: Vec<(Vec3, Quat, Vec3)> = nodes
-        .iter()
-        .map(|n| {
-            let (t, r, s) = n.transform().decomposed();
-            (Vec3::from(t), Quat::from_array(r), Vec3::from(s))
-        })
-        .collect();
-    let mut parent = vec![None; nodes.len()];
-    for n in &nodes {
-        for c in n.children() {
-            parent[c.index()] = Some(n.index());
+/// A `.glb` read from the specification: its nodes, the first animation's channels and the
+/// skinned body, ready to be posed at any time.
+pub struct Read {
+    names: Vec<Option<String>>,
+    rest: Vec<(Vec3, Quat, Vec3)>,
+    parent: Vec<Option<usize>>,
+    channels: Vec<Channel>,
+    /// Duration of the first animation, seconds.
+    pub duration: f32,
+    skin_joints: Vec<usize>,
+    ibm: Vec<Mat4>,
+    verts: Vec<(Vec3, [usize; 4], [f32; 4])>,
+}
+
+impl Read {
+    /// Reads a `.glb` (its first animation).
+    pub fn new(glb: &[u8]) -> Self {
+        Self::animation(glb, 0)
+    }
+
+    /// Reads a `.glb`, its animation `index`.
+    pub fn animation(glb: &[u8], index: usize) -> Self {
+        let g = gltf::Gltf::from_slice(glb).expect("a glTF");
+        let bin = g.blob.clone().expect("a .glb holds its buffer");
+        let doc = &g.document;
+        let nodes: Vec<gltf::Node> = doc.nodes().collect();
+        let rest: Vec<(Vec3, Quat, Vec3)> = nodes
+            .iter()
+            .map(|n| {
+                let (t, r, s) = n.transform().decomposed();
+                (Vec3::from(t), Quat::from_array(r), Vec3::from(s))
+            })
+            .collect();
+        let mut parent = vec![None; nodes.len()];
+        for n in &nodes {
+            for c in n.children() {
+                parent[c.index()] = Some(n.index());
+            }
+        }
+        let channels: Vec<Channel> = doc
+            .animations()
+            .nth(index)
+            .map(|a| {
+                a.channels()
+                    .map(|c| {
+                        let s = c.sampler();
+                        Channel {
+                            node: c.target().node().index(),
+                            path: c.target().property(),
+                            interp: match s.interpolation() {
+                                gltf::animation::Interpolation::Step => Interp::Step,
+                                gltf::animation::Interpolation::Linear => Interp::Linear,
+                                gltf::animation::Interpolation::CubicSpline => Interp::Cubic,
+                            },
+                            times: floats(&s.input(), &bin),
+                            values: floats(&s.output(), &bin),
+                        }
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        let duration = channels.iter().filter_map(|c| c.times.last().copied()).fold(0.0f32, f32::max);
+        // The skinned body: positions, joints, weights, and the skin's joints and inverse binds.
+        let body = nodes.iter().find(|n| n.name() == Some("body")).expect("a body node");
+        let skin = body.skin().expect("body is skinned");
+        let skin_joints: Vec<usize> = skin.joints().map(|j| j.index()).collect();
+        let ibm: Vec<Mat4> = floats(&skin.inverse_bind_matrices().expect("inverse binds"), &bin)
+            .chunks(16)
+            .map(Mat4::from_cols_slice)
+            .collect();
+        let mut verts: Vec<(Vec3, [usize; 4], [f32; 4])> = Vec::new();
+        for p in body.mesh().expect("body has a mesh").primitives() {
+            let pos = floats(&p.get(&gltf::Semantic::Positions).unwrap(), &bin);
+            let js = joints_u16(&p.get(&gltf::Semantic::Joints(0)).unwrap(), &bin);
+            let ws = floats(&p.get(&gltf::Semantic::Weights(0)).unwrap(), &bin);
+            for k in 0..js.len() {
+                verts.push((
+                    Vec3::new(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2]),
+                    js[k],
+                    [ws[4 * k], ws[4 * k + 1], ws[4 * k + 2], ws[4 * k + 3]],
+                ));
+            }
+        }
+        Self {
+            names: nodes.iter().map(|n| n.name().map(str::to_string)).collect(),
+            rest,
+            parent,
+            channels,
+            duration,
+            skin_joints,
+            ibm,
+            verts,
         }
     }
-    let named = |name: &str| nodes.iter().find(|n| n.name() == Some(name)).map(gltf::Node::index);
-    let channels: Vec<Channel> = doc
-        .animations()
-        .next()
-        .map(|a| {
-            a.channels()
-                .map(|c| {
-                    let s = c.sampler();
-                    Channel {
-                        node: c.target().node().index(),
-                        path: c.target().property(),
-                        interp: match s.interpolation() {
-                            gltf::animation::Interpolation::Step => Interp::Step,
-                            gltf::animation::Interpolation::Linear => Interp::Linear,
-                            gltf::animation::Interpolation::CubicSpline => Interp::Cubic,
-                        },
-                        times: floats(&s.input(), &bin),
-                        values: floats(&s.output(), &bin),
-                    }
-                })
-                .collect()
-        })
-        .unwrap_or_default();
-    let duration = channels.iter().filter_map(|c| c.times.last().copied()).fold(0.0f32, f32::max);
-    let frames = (f64::from(duration) * 60.0).floor() as usize + 1;
-    let world_at = |t: f32| -> Vec<Mat4> {
-        let mut trs = rest.clone();
-        for c in &channels {
+
+    /// The node named `name`.
+    pub fn named(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n.as_deref() == Some(name))
+    }
+
+    /// The skin's joints: node index and name.
+    pub fn joints(&self) -> Vec<(usize, String)> {
+        self.skin_joints.iter().map(|&j| (j, self.names[j].clone().unwrap_or_else(|| "?".into()))).collect()
+    }
+
+    /// World transform of every node at `t` seconds.
+    pub fn world_at(&self, t: f32) -> Vec<Mat4> {
+        let mut trs = self.rest.clone();
+        for c in &self.channels {
             let v = c.at(t);
             match c.path {
                 gltf::animation::Property::Translation => trs[c.node].0 = Vec3::new(v[0], v[1], v[2]),
@@ -230,7 +305,7 @@ pub fn measure_glb(glb: &[u8]) -> Measures {
                 gltf::animation::Property::MorphTargetWeights => {}
             }
         }
-        let mut world: Vec<Option<Mat4>> = vec![None; nodes.len()];
+        let mut world: Vec<Option<Mat4>> = vec![None; trs.len()];
         fn resolve(
             i: usize,
             trs: &[(Vec3, Quat, Vec3)],
@@ -249,34 +324,38 @@ pub fn measure_glb(glb: &[u8]) -> Measures {
             w[i] = Some(m);
             m
         }
-        (0..nodes.len()).map(|i| resolve(i, &trs, &parent, &mut world)).collect()
-    };
-    // The skinned body: positions, joints, weights, and the skin's joints and inverse binds.
-    let body = nodes.iter().find(|n| n.name() == Some("body")).expect("a body node");
-    let skin = body.skin().expect("body is skinned");
-    let skin_joints: Vec<usize> = skin.joints().map(|j| j.index()).collect();
-    let ibm: Vec<Mat4> = floats(&skin.inverse_bind_matrices().expect("inverse binds"), &bin)
-        .chunks(16)
-        .map(Mat4::from_cols_slice)
-        .collect();
-    let mut verts: Vec<(Vec3, [usize; 4], [f32; 4])> = Vec::new();
-    for p in body.mesh().expect("body has a mesh").primitives() {
-        let pos = floats(&p.get(&gltf::Semantic::Positions).unwrap(), &bin);
-        let js = joints_u16(&p.get(&gltf::Semantic::Joints(0)).unwrap(), &bin);
-        let ws = floats(&p.get(&gltf::Semantic::Weights(0)).unwrap(), &bin);
-        for k in 0..js.len() {
-            verts.push((
-                Vec3::new(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2]),
-                js[k],
-                [ws[4 * k], ws[4 * k + 1], ws[4 * k + 2], ws[4 * k + 3]],
-            ));
-        }
+        (0..trs.len()).map(|i| resolve(i, &trs, &self.parent, &mut world)).collect()
     }
+
+    /// Every vertex of the skinned body, skinned as glTF skins it, for the nodes' `world`
+    /// transforms.
+    pub fn skinned(&self, world: &[Mat4]) -> Vec<Vec3> {
+        let joint_m: Vec<Mat4> =
+            self.skin_joints.iter().zip(&self.ibm).map(|(&j, b)| world[j] * *b).collect();
+        self.verts
+            .iter()
+            .map(|(v, j, w)| {
+                let mut s = Mat4::ZERO;
+                for c in 0..4 {
+                    s += joint_m[j[c]] * w[c];
+                }
+                s.transform_point3(*v)
+            })
+            .collect()
+    }
+}
+
+/// Reads a `.glb` and measures it.
+pub fn measure_glb(glb: &[u8]) -> Measures {
+    let read = Read::new(glb);
+    let named = |name: &str| read.named(name);
+    let duration = read.duration;
+    let frames = (f64::from(duration) * 60.0).floor() as usize + 1;
+    let world_at = |t: f32| read.world_at(t);
     let toes = ["toes.R", "toes.L", "toes_end.R", "toes_end.L"];
     let toe_nodes: Vec<usize> = toes.iter().map(|n| named(n).expect("toe joints")).collect();
     let hips = named("hips").expect("hips");
-    let joint_names: Vec<(usize, String)> =
-        skin_joints.iter().map(|&j| (j, nodes[j].name().unwrap_or("?").to_string())).collect();
+    let joint_names = read.joints();
     let mut toe_paths: Vec<Vec<Vec3>> = vec![Vec::with_capacity(frames); toes.len()];
     let mut m = Measures { frames, lowest: (f64::INFINITY, 0.0), ..Measures::default() };
     let mut prev_rel: Option<Vec<Vec3>> = None;
@@ -303,17 +382,7 @@ pub fn measure_glb(glb: &[u8]) -> Measures {
             }
         }
         prev_rel = Some(rel);
-        let joint_m: Vec<Mat4> = skin_joints.iter().zip(&ibm).map(|(&j, b)| world[j] * *b).collect();
-        let low = verts
-            .iter()
-            .map(|(v, j, w)| {
-                let mut s = Mat4::ZERO;
-                for c in 0..4 {
-                    s += joint_m[j[c]] * w[c];
-                }
-                f64::from(s.transform_point3(*v).y)
-            })
-            .fold(f64::INFINITY, f64::min);
+        let low = read.skinned(&world).iter().map(|v| f64::from(v.y)).fold(f64::INFINITY, f64::min);
         if f == 0 {
             m.lowest_at_rest = low;
         }

@@ -1,0 +1,218 @@
+//! Lean files: each animation channel keeps its own keys, reduced to within 0.5 mm of the
+//! unreduced motion at every joint and every skinned vertex (read back from the `.glb` by the
+//! specification's reader, at every frame and between frames); rotations as normalized 16-bit
+//! integers; 16-bit indices; no unused vertex; and nothing left that glTF-Transform's
+//! `resample` would drop.
+
+mod measure;
+
+use doodle_export::reduce::Tolerance;
+use measure::Read;
+use motion_doodles::import::{from_file, Options};
+use motion_doodles::pipeline::{convert, ConvertOptions};
+use motion_doodles::scene::SceneOptions;
+use std::path::PathBuf;
+
+const EXAMPLES: [&str; 8] = [
+    "walker.json",
+    "walker.svg",
+    "leaper.json",
+    "leaper.svg",
+    "stomper.json",
+    "flipper.svg",
+    "flipper.quickdraw.ndjson",
+    "stick.quickdraw.ndjson",
+];
+
+fn glb(name: &str, tolerance: Tolerance) -> Vec<u8> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples").join(name);
+    let sketch = from_file(&path, &Options::default()).unwrap();
+    let opts =
+        ConvertOptions { scene: SceneOptions { tolerance, ..SceneOptions::default() }, ..Default::default() };
+    let done = convert(&sketch, &opts).unwrap();
+    doodle_export::to_glb(&done.scene)
+}
+
+/// Every key, floats: the motion as synthesized.
+const UNREDUCED: Tolerance = Tolerance { distance: 0.0, quantize: false };
+
+fn document(glb: &[u8]) -> gltf::Gltf {
+    gltf::Gltf::from_slice(glb).unwrap()
+}
+
+fn keys(glb: &[u8]) -> usize {
+    let g = document(glb);
+    g.document
+        .animations()
+        .flat_map(|a| a.channels().map(|c| c.sampler().input().count()).collect::<Vec<_>>())
+        .sum()
+}
+
+/// The distance bound, read at every frame of 60 fps and halfway between frames, over every
+/// joint of the skin and every vertex of the skinned body.
+#[test]
+fn reduced_keys_keep_every_joint_and_vertex_within_half_a_millimetre() {
+    for name in EXAMPLES {
+        let (lean, full) = (glb(name, Tolerance::default()), glb(name, UNREDUCED));
+        let (a, b) = (Read::new(&lean), Read::new(&full));
+        assert!((a.duration - b.duration).abs() < 1e-6, "{name}: durations");
+        let steps = (b.duration * 120.0).ceil() as usize;
+        let (mut joint, mut vertex) = (0.0f32, 0.0f32);
+        for k in 0..=steps {
+            let t = (k as f32 / 120.0).min(b.duration);
+            let (wa, wb) = (a.world_at(t), b.world_at(t));
+            for (j, _) in b.joints() {
+                joint = joint.max(wa[j].w_axis.truncate().distance(wb[j].w_axis.truncate()));
+            }
+            for (p, q) in a.skinned(&wa).iter().zip(b.skinned(&wb)) {
+                vertex = vertex.max(p.distance(q));
+            }
+        }
+        let (kl, kf) = (keys(&lean), keys(&full));
+        println!(
+            "{name}: {kl} of {kf} keys, {} of {} bytes; worst joint {:.3} mm, vertex {:.3} mm",
+            lean.len(),
+            full.len(),
+            joint * 1e3,
+            vertex * 1e3
+        );
+        // The bound, and what f32 arithmetic over a chain of a few bones adds to it.
+        assert!(joint <= 0.000_51, "{name}: a joint strays {:.3} mm", joint * 1e3);
+        // Vertices are measured at the furthest of each joint's own: others may stray a little more.
+        assert!(vertex <= 0.000_55, "{name}: a vertex strays {:.3} mm", vertex * 1e3);
+        assert!(kf == 0 || kl < kf, "{name}: no key dropped");
+    }
+}
+
+/// What a file holds: core glTF only, per-channel key times (shared where equal), rotations
+/// as normalized 16-bit integers, 16-bit indices, every vertex used. The walker is at most
+/// the size this reduction reached when it was written.
+#[test]
+fn files_are_lean_and_core_gltf_only() {
+    for name in EXAMPLES {
+        let bytes = glb(name, Tolerance::default());
+        let g = document(&bytes);
+        let doc = &g.document;
+        if name == "walker.json" {
+            println!("walker.json: {} bytes", bytes.len());
+            assert!(bytes.len() <= 104_000, "walker.json: {} bytes", bytes.len());
+        }
+        assert!(doc.extensions_required().next().is_none(), "{name}: an extension is required");
+        for anim in doc.animations().take(1) {
+            let inputs: std::collections::BTreeSet<usize> =
+                anim.samplers().map(|s| s.input().index()).collect();
+            assert!(inputs.len() > 1, "{name}: one time base for all channels");
+            for c in anim.channels() {
+                let out = c.sampler().output();
+                if c.target().property() == gltf::animation::Property::Rotation {
+                    assert_eq!(
+                        out.data_type(),
+                        gltf::accessor::DataType::I16,
+                        "{name}: rotation of {}",
+                        c.target().node().index()
+                    );
+                    assert!(out.normalized());
+                }
+                if c.target().property() == gltf::animation::Property::Rotation {
+                    // Neighbouring keys within 20°, unless they are neighbouring frames:
+                    // Blender interpolates quaternion components one by one, which stays
+                    // with a true slerp only over small turns.
+                    let r = c.reader(|_| g.blob.as_deref());
+                    let Some(gltf::animation::util::ReadOutputs::Rotations(q)) = r.read_outputs() else {
+                        panic!("{name}: rotations")
+                    };
+                    let t: Vec<f32> = r.read_inputs().unwrap().collect();
+                    let q: Vec<glam::Quat> = q.into_f32().map(glam::Quat::from_array).collect();
+                    for (k, w) in q.windows(2).enumerate() {
+                        let turn = w[0].normalize().angle_between(w[1].normalize()).to_degrees();
+                        let frames = (t[k + 1] - t[k]) * 60.0;
+                        assert!(
+                            turn <= 20.01 || frames < 1.01,
+                            "{name}: node {}: keys {turn:.1}° and {frames:.1} frames apart",
+                            c.target().node().index()
+                        );
+                    }
+                }
+                let times = c.sampler().input();
+                assert_eq!(times.min().unwrap()[0].as_f64(), Some(0.0), "{name}");
+            }
+        }
+        for m in doc.meshes() {
+            for p in m.primitives() {
+                let idx = p.indices().unwrap();
+                let count = p.get(&gltf::Semantic::Positions).unwrap().count();
+                if count <= 65535 {
+                    assert_eq!(
+                        idx.data_type(),
+                        gltf::accessor::DataType::U16,
+                        "{name}: {:?} indices",
+                        m.name()
+                    );
+                }
+                let reader = p.reader(|_| Some(g.blob.as_deref().unwrap()));
+                let mut used = vec![false; count];
+                for i in reader.read_indices().unwrap().into_u32() {
+                    used[i as usize] = true;
+                }
+                let unused = used.iter().filter(|u| !**u).count();
+                assert_eq!(unused, 0, "{name}: {:?} has {unused} unused vertices", m.name());
+            }
+        }
+    }
+}
+
+/// glTF-Transform's `resample`, written out from its source (keyframe-resample's
+/// `resampleDebug`): walking a channel's keys in order, a key goes when every component is
+/// within 1e-4 of the interpolation between the last key kept and the key after it. Fewer than
+/// 2% of the walker's keys go. The keys it finds are those that keep neighbouring rotations
+/// within 20° on a turn of steady speed, for Blender; a flip is mostly such a turn, so the
+/// flipper and the leaper keep up to 3%.
+#[test]
+fn resample_finds_almost_nothing_to_drop() {
+    use glam::DQuat;
+    for name in EXAMPLES {
+        let bytes = glb(name, Tolerance::default());
+        let g = document(&bytes);
+        let blob = g.blob.as_deref().unwrap();
+        let Some(anim) = g.document.animations().next() else { continue };
+        let (mut total, mut dropped) = (0, 0);
+        for c in anim.channels() {
+            let r = c.reader(|_| Some(blob));
+            let times: Vec<f32> = r.read_inputs().unwrap().collect();
+            let values: Vec<Vec<f64>> = match r.read_outputs().unwrap() {
+                gltf::animation::util::ReadOutputs::Rotations(q) => {
+                    q.into_f32().map(|v| v.iter().map(|&x| f64::from(x)).collect()).collect()
+                }
+                gltf::animation::util::ReadOutputs::Translations(t) => {
+                    t.map(|v| v.iter().map(|&x| f64::from(x)).collect()).collect()
+                }
+                _ => continue,
+            };
+            let rotation = values[0].len() == 4;
+            let mut last = 0;
+            for i in 1..times.len() - 1 {
+                let u = f64::from(times[i] - times[last]) / f64::from(times[i + 1] - times[last]);
+                let (a, b) = (&values[last], &values[i + 1]);
+                let s: Vec<f64> = if rotation {
+                    let qa = DQuat::from_slice(a);
+                    let mut qb = DQuat::from_slice(b);
+                    if qa.dot(qb) < 0.0 {
+                        qb = -qb;
+                    }
+                    qa.slerp(qb, u).to_array().to_vec()
+                } else {
+                    a.iter().zip(b).map(|(x, y)| x + (y - x) * u).collect()
+                };
+                if s.iter().zip(&values[i]).all(|(x, y)| (x - y).abs() <= 1e-4) {
+                    dropped += 1;
+                } else {
+                    last = i;
+                }
+            }
+            total += times.len();
+        }
+        println!("{name}: resample would drop {dropped} of {total} keys");
+        let share = if name.starts_with("walker") || name.starts_with("stomper") { 50 } else { 33 };
+        assert!(dropped * share < total, "{name}: resample drops {dropped} of {total} keys");
+    }
+}
