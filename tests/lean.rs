@@ -164,9 +164,10 @@ fn files_are_lean_and_core_gltf_only() {
 /// glTF-Transform's `resample`, written out from its source (keyframe-resample's
 /// `resampleDebug`): walking a channel's keys in order, a key goes when every component is
 /// within 1e-4 of the interpolation between the last key kept and the key after it. Fewer than
-/// 2% of the walker's keys go. The keys it finds are those that keep neighbouring rotations
-/// within 20° on a turn of steady speed, for Blender; a flip is mostly such a turn, so the
-/// flipper and the leaper keep up to 3%.
+/// 2% of the walker's keys go. Resample assumes a reader that slerps; Blender interpolates
+/// quaternion components one by one, for which the file keeps neighbouring rotations within
+/// 20° on a turn of steady speed, as in a flip. Apart from those, fewer than 0.5% of any
+/// example's keys go.
 #[test]
 fn resample_finds_almost_nothing_to_drop() {
     use glam::DQuat;
@@ -175,7 +176,7 @@ fn resample_finds_almost_nothing_to_drop() {
         let g = document(&bytes);
         let blob = g.blob.as_deref().unwrap();
         let Some(anim) = g.document.animations().next() else { continue };
-        let (mut total, mut dropped) = (0, 0);
+        let (mut total, mut dropped, mut for_blender) = (0, 0, 0);
         for c in anim.channels() {
             let r = c.reader(|_| Some(blob));
             let times: Vec<f32> = r.read_inputs().unwrap().collect();
@@ -205,14 +206,23 @@ fn resample_finds_almost_nothing_to_drop() {
                 };
                 if s.iter().zip(&values[i]).all(|(x, y)| (x - y).abs() <= 1e-4) {
                     dropped += 1;
+                    let wide = rotation && {
+                        let dot: f64 = a.iter().zip(b).map(|(x, y)| x * y).sum();
+                        2.0 * dot.abs().min(1.0).acos() > 20f64.to_radians()
+                    };
+                    for_blender += usize::from(wide);
                 } else {
                     last = i;
                 }
             }
             total += times.len();
         }
-        println!("{name}: resample would drop {dropped} of {total} keys");
-        let share = if name.starts_with("walker") || name.starts_with("stomper") { 50 } else { 33 };
-        assert!(dropped * share < total, "{name}: resample drops {dropped} of {total} keys");
+        println!(
+            "{name}: resample would drop {dropped} of {total} keys, {for_blender} of them kept for Blender"
+        );
+        if name.starts_with("walker") {
+            assert!(dropped * 50 < total, "{name}: resample drops {dropped} of {total} keys");
+        }
+        assert!((dropped - for_blender) * 200 < total, "{name}: resample drops {dropped} of {total} keys");
     }
 }

@@ -42,9 +42,6 @@ const MAX_KEY_TURN: f32 = 20.0 * std::f32::consts::PI / 180.0;
 /// construction.
 const ATTEMPTS: usize = 4;
 
-/// How many halvings refine the share once a share has held.
-const REFINE: usize = 3;
-
 /// Indices of the samples to keep, of `n`. Greedy: from the last kept key, the furthest end
 /// for which `fits(a, b)` (every sample between is reproduced), found by doubling the span
 /// and then halving between the last span that fitted and the first that did not. A span
@@ -141,7 +138,7 @@ fn chord_of(angle: f32) -> f32 {
 /// Snaps a rotation to the grid of normalized 16-bit integers: of the grid points around it,
 /// the one of length closest to one among those that turn no more than a step and a half
 /// away.
-fn snap(q: Quat) -> Quat {
+pub(crate) fn snap(q: Quat) -> Quat {
     const S: f32 = 32767.0;
     let q = q.normalize();
     let base = q.to_array().map(|c| (c * S).round());
@@ -193,6 +190,24 @@ fn resample_like(kept: &mut Vec<usize>, times: &[f32], close: impl Fn(usize, usi
     }
     kept[w] = kept[n - 1];
     kept.truncate(w + 1);
+}
+
+/// [`resample_like`] again on a channel's rotations once they are on the integer grid, as
+/// that tool will read them: the rounding moves components by up to a step and a half, which
+/// is not small beside its tolerance.
+fn resample_snapped(c: &mut Channel) {
+    let Values::Rotation(qs) = &c.values else { return };
+    let mut kept: Vec<usize> = (0..qs.len()).collect();
+    resample_like(&mut kept, &c.times, |a, x, b, u| {
+        let (qa, qb) = (qs[a], if qs[a].dot(qs[b]) < 0.0 { -qs[b] } else { qs[b] });
+        between(qa, qb) <= chord_of(MAX_KEY_TURN)
+            && (Vec4::from(qa.slerp(qb, u)) - Vec4::from(qs[x])).abs().max_element() <= RESAMPLE
+    });
+    if kept.len() < qs.len() {
+        let values = kept.iter().map(|&k| qs[k]).collect();
+        c.times = kept.iter().map(|&k| c.times[k]).collect();
+        c.values = Values::Rotation(values);
+    }
 }
 
 /// The component tolerance of glTF-Transform's `resample`.
@@ -337,8 +352,7 @@ fn reduce_with(
             // neighbour bound apart.
             resample_like(&mut kept, times, |a, x, b, u| {
                 let (qa, qb) = (qs[a], if qs[a].dot(qs[b]) < 0.0 { -qs[b] } else { qs[b] });
-                !tight[x]
-                    && !keep[x]
+                !keep[x]
                     && between(qa, qb) <= chord_of(MAX_KEY_TURN)
                     && (Vec4::from(qa.slerp(qb, u)) - Vec4::from(qs[x])).abs().max_element() <= RESAMPLE
             });
@@ -363,7 +377,7 @@ fn reduce_with(
         let mut kept = spans(n, &keep, fits);
         if resample {
             resample_like(&mut kept, times, |a, x, b, u| {
-                !tight[x] && !keep[x] && (vs[a].lerp(vs[b], u) - vs[x]).abs().max_element() <= RESAMPLE
+                !keep[x] && (vs[a].lerp(vs[b], u) - vs[x]).abs().max_element() <= RESAMPLE
             });
         }
         let channel = Channel {
@@ -665,46 +679,30 @@ pub fn reduce_animation(scene: &Scene, anim: &Animation, tol: Tolerance) -> (Vec
     let most = depth.iter().copied().max().unwrap_or(1) as f32;
     let lever = &lever;
     let angle = |share: f32| move |j: usize| bound / (share * lever.get(j).copied().unwrap_or(0.0).max(1e-3));
-    // Grow the share by what it missed by until the bound holds, then halve between the
-    // largest share that missed and the smallest that held: fewer keys for the same bound.
     let attempt = |share: f32| {
         let mut channels = reduce_with(anim, angle(share), bound / share, &still, bound > 0.0);
         if tol.quantize {
             snap_chains(scene, anim, &mut channels, &probes, &truth);
         }
-        let channels: Vec<Channel> = channels.into_iter().map(|(c, _)| c).collect();
+        let mut channels: Vec<Channel> = channels.into_iter().map(|(c, _)| c).collect();
+        if tol.quantize && bound > 0.0 {
+            channels.iter_mut().for_each(resample_snapped);
+        }
         let err = largest_error(scene, anim, &channels, &probes, &truth);
         (channels, err)
     };
-    let mut missed = 1.0f32;
-    let mut share = 1.5f32.min(most);
-    let mut held = None;
+    // A share that holds for most clips on the first try (each try measures the whole clip
+    // twice over); grown by what it missed by otherwise.
+    let mut share = 2.5f32.min(most);
     for _ in 0..ATTEMPTS {
         let (channels, err) = attempt(share);
         if err <= bound {
-            held = Some((share, channels, err));
-            break;
+            return (channels, err);
         }
-        missed = share;
         if share >= most {
             break;
         }
         share = (share * (err / bound) * 1.1).min(most);
-    }
-    if let Some((mut good, mut best, mut best_err)) = held {
-        for _ in 0..REFINE {
-            if good - missed < 0.05 * good {
-                break;
-            }
-            let mid = (good + missed) / 2.0;
-            let (channels, err) = attempt(mid);
-            if err <= bound {
-                (good, best, best_err) = (mid, channels, err);
-            } else {
-                missed = mid;
-            }
-        }
-        return (best, best_err);
     }
     // The bounds that hold by construction, in floats.
     let channels: Vec<Channel> =
