@@ -107,6 +107,24 @@ enum Command {
         /// A keyframe database to use instead of the built-in one.
         #[arg(long)]
         keyframes: Option<PathBuf>,
+        /// Also one animation per recognized segment (`03-jump-forward`), cut on whole
+        /// frames, beside the whole `doodle`.
+        #[arg(long)]
+        clips: bool,
+        /// A `root` joint on the ground under `hips` carries the horizontal travel, for
+        /// engines that extract root motion.
+        #[arg(long)]
+        root_motion: bool,
+        /// Inputs converted at once (default: one per core).
+        #[arg(long, value_name = "N")]
+        jobs: Option<usize>,
+        /// Write one JSON line per input (input, output, segments, warnings, error).
+        #[arg(long, value_name = "FILE.jsonl")]
+        report: Option<PathBuf>,
+        /// Convert only the K-th of N equal shares of the inputs (1-based, in input order,
+        /// folders expanded): the same command on N machines converts each input once.
+        #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+        shard: Option<(usize, usize)>,
         #[command(flatten)]
         thresholds: ThresholdArgs,
     },
@@ -283,7 +301,22 @@ fn main() -> ExitCode {
         Command::Motion { input, json, thresholds } => {
             (json, motion_command(&input, json, &thresholds.into()))
         }
-        Command::Convert { inputs, output, format, fps, height, keys, binding, keyframes, thresholds } => {
+        Command::Convert {
+            inputs,
+            output,
+            format,
+            fps,
+            height,
+            keys,
+            binding,
+            keyframes,
+            clips,
+            root_motion,
+            jobs,
+            report,
+            shard,
+            thresholds,
+        } => {
             let settings = ConvertSettings {
                 format,
                 fps,
@@ -291,6 +324,11 @@ fn main() -> ExitCode {
                 keys: keys.into(),
                 binding: binding.into(),
                 keyframes,
+                clips,
+                root_motion,
+                jobs,
+                report,
+                shard,
                 thresholds: thresholds.into(),
             };
             (false, convert_command(&inputs, &output, &settings))
@@ -380,7 +418,130 @@ struct ConvertSettings {
     keys: motion_doodles::scene::Keys,
     binding: Binding,
     keyframes: Option<PathBuf>,
+    clips: bool,
+    root_motion: bool,
+    jobs: Option<usize>,
+    report: Option<PathBuf>,
+    shard: Option<(usize, usize)>,
     thresholds: Thresholds,
+}
+
+/// `--shard K/N`.
+fn parse_shard(text: &str) -> Result<(usize, usize), String> {
+    let bad = || format!("{text}: expected K/N with 1 <= K <= N, such as 2/8");
+    let (k, n) = text.split_once('/').ok_or_else(bad)?;
+    let (k, n): (usize, usize) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+    if k == 0 || k > n {
+        return Err(bad());
+    }
+    Ok((k, n))
+}
+
+/// The sketch files of a folder input, sorted by name (not its subfolders); a file input as
+/// it is.
+fn expand_inputs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Failure> {
+    const SKETCHES: [&str; 3] = ["json", "svg", "ndjson"];
+    let mut out = Vec::new();
+    for input in inputs {
+        if !input.is_dir() {
+            out.push(input.clone());
+            continue;
+        }
+        let entries = std::fs::read_dir(input)
+            .map_err(|e| Failure::new("io", format!("{}: cannot read the folder: {e}", input.display())))?;
+        let mut found: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| {
+                p.is_file()
+                    && p.extension()
+                        .and_then(|e| e.to_str())
+                        .is_some_and(|e| SKETCHES.contains(&e.to_ascii_lowercase().as_str()))
+            })
+            .collect();
+        if found.is_empty() {
+            return Err(Failure::new(
+                "io",
+                format!("{}: no sketch files (.json, .svg, .ndjson) in the folder", input.display()),
+            ));
+        }
+        found.sort();
+        out.extend(found);
+    }
+    Ok(out)
+}
+
+/// What converting one input gave.
+struct Converted {
+    segments: usize,
+    warnings: Vec<String>,
+}
+
+/// A progress bar on stderr, drawn only when stderr is a terminal; the lines printed meanwhile
+/// go above it.
+struct Progress {
+    total: usize,
+    done: usize,
+    failed: usize,
+    tty: bool,
+}
+
+impl Progress {
+    fn new(total: usize) -> Self {
+        use std::io::IsTerminal;
+        Self { total, done: 0, failed: 0, tty: total > 1 && std::io::stderr().is_terminal() }
+    }
+
+    fn clear(&self) {
+        if self.tty {
+            eprint!("\r\x1b[K");
+        }
+    }
+
+    fn draw(&self) {
+        if self.tty {
+            let width = 30;
+            let filled = self.done * width / self.total.max(1);
+            let failed = if self.failed > 0 { format!(", {} failed", self.failed) } else { String::new() };
+            eprint!(
+                "\r[{}{}] {}/{}{failed}",
+                "#".repeat(filled),
+                ".".repeat(width - filled),
+                self.done,
+                self.total
+            );
+        }
+    }
+}
+
+/// Runs `work` on each of `0..n` on `jobs` threads, and hands each result to `done` on this
+/// thread as it comes in; returns the results in order.
+fn run_jobs<T: Send>(
+    n: usize,
+    jobs: usize,
+    work: impl Fn(usize) -> T + Sync,
+    mut done: impl FnMut(usize, &T),
+) -> Vec<T> {
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let mut out: Vec<Option<T>> = (0..n).map(|_| None).collect();
+    std::thread::scope(|scope| {
+        let (send, receive) = std::sync::mpsc::channel();
+        for _ in 0..jobs.clamp(1, n.max(1)) {
+            let send = send.clone();
+            let (next, work) = (&next, &work);
+            scope.spawn(move || loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                if k >= n || send.send((k, work(k))).is_err() {
+                    break;
+                }
+            });
+        }
+        drop(send);
+        for (k, result) in receive {
+            done(k, &result);
+            out[k] = Some(result);
+        }
+    });
+    out.into_iter().map(|r| r.expect("every job ran")).collect()
 }
 
 fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSettings) -> Result<(), Failure> {
@@ -409,24 +570,33 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
         character: CharacterOptions { binding: s.binding, ..CharacterOptions::default() },
         thresholds: s.thresholds.clone(),
         motion: MotionOptions { keyframes },
-        scene: SceneOptions { height: s.height, keys: s.keys, ..SceneOptions::default() },
+        scene: SceneOptions {
+            height: s.height,
+            keys: s.keys,
+            clips: s.clips,
+            root_motion: s.root_motion,
+            ..SceneOptions::default()
+        },
         fps: s.fps,
         ..ConvertOptions::default()
     };
-    let several = inputs.len() > 1;
+    let folder_given = inputs.iter().any(|i| i.is_dir());
+    let listed = expand_inputs(inputs)?;
+    let several = listed.len() > 1 || folder_given || s.shard.is_some();
     if several {
         std::fs::create_dir_all(output)
             .map_err(|e| fail("io", format!("{}: cannot create the folder: {e}", output.display())))?;
     }
     let stem_of =
         |p: &PathBuf| p.file_stem().map_or_else(|| "out".into(), |x| x.to_string_lossy().into_owned());
-    let targets: Vec<(PathBuf, bool)> = inputs
+    let targets: Vec<(PathBuf, bool)> = listed
         .iter()
         .map(|input| {
             if several {
-                // Inputs that share a stem (walker.json, walker.svg) keep their extension apart.
+                // Inputs that share a stem (walker.json, walker.svg) keep their extension apart,
+                // over all the inputs, so that every shard names them alike.
                 let mut stem = stem_of(input);
-                if inputs.iter().filter(|i| stem_of(i) == stem).count() > 1 {
+                if listed.iter().filter(|i| stem_of(i) == stem).count() > 1 {
                     let ext =
                         input.extension().map_or_else(String::new, |e| e.to_string_lossy().into_owned());
                     stem = format!("{stem}-{ext}");
@@ -439,8 +609,18 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
             }
         })
         .collect();
+    // This shard's share: every N-th input from the K-th, named as among all of them.
+    let (inputs, targets): (Vec<PathBuf>, Vec<(PathBuf, bool)>) = listed
+        .iter()
+        .cloned()
+        .zip(targets)
+        .enumerate()
+        .filter(|(i, _)| s.shard.is_none_or(|(k, n)| i % n == k - 1))
+        .map(|(_, pair)| pair)
+        .unzip();
+    let inputs = &inputs[..];
     // Two inputs to one output would lose the first; an output over any input, the input.
-    let resolved = Inputs::new(inputs);
+    let resolved = Inputs::new(&listed);
     let mut first_to: std::collections::BTreeMap<&PathBuf, usize> = std::collections::BTreeMap::new();
     for (k, (out, _)) in targets.iter().enumerate() {
         if let Some(&j) = first_to.get(out) {
@@ -457,7 +637,11 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
         first_to.insert(out, k);
         resolved.refuse(out)?;
     }
-    for (input, (out, gltf)) in inputs.iter().zip(&targets) {
+    if let Some(r) = &s.report {
+        resolved.refuse(r)?;
+    }
+    let convert_one = |k: usize| -> Result<Converted, Failure> {
+        let (input, (out, gltf)) = (&inputs[k], &targets[k]);
         if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir)
                 .map_err(|e| fail("io", format!("{}: cannot create the folder: {e}", dir.display())))?;
@@ -472,13 +656,74 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
         } else {
             doodle_export::write_atomic(out, &doodle_export::to_glb(&done.scene)).map_err(cannot)?;
         }
-        for w in sketch.warnings().iter().chain(&done.warnings) {
-            eprintln!("warning: {}: {w}", input.display());
+        Ok(Converted {
+            segments: done.doodle.as_ref().map_or(0, |d| d.segments.len()),
+            warnings: sketch
+                .warnings()
+                .iter()
+                .map(ToString::to_string)
+                .chain(done.warnings.iter().map(ToString::to_string))
+                .collect(),
+        })
+    };
+    // Each input's lines as it finishes, above the progress bar; a bad input does not stop the
+    // others when there are several.
+    let jobs = s.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
+    let mut progress = Progress::new(inputs.len());
+    progress.draw();
+    let results = run_jobs(inputs.len(), jobs, convert_one, |k, r| {
+        progress.clear();
+        match r {
+            Ok(c) => {
+                for w in &c.warnings {
+                    eprintln!("warning: {}: {w}", inputs[k].display());
+                }
+                say!("{} -> {} ({} segments)", inputs[k].display(), targets[k].0.display(), c.segments);
+            }
+            Err(f) if several => {
+                eprintln!("error: {}", f.message);
+                progress.failed += 1;
+            }
+            Err(_) => {}
         }
-        let what = done.doodle.as_ref().map_or(0, |d| d.segments.len());
-        say!("{} -> {} ({what} segments)", input.display(), out.display());
+        progress.done += 1;
+        progress.draw();
+    });
+    progress.clear();
+    if let Some(path) = &s.report {
+        let mut lines = String::new();
+        for (k, r) in results.iter().enumerate() {
+            let line = match r {
+                Ok(c) => serde_json::json!({
+                    "input": inputs[k].display().to_string(),
+                    "output": targets[k].0.display().to_string(),
+                    "segments": c.segments,
+                    "warnings": c.warnings,
+                    "error": null,
+                }),
+                Err(f) => serde_json::json!({
+                    "input": inputs[k].display().to_string(),
+                    "output": null,
+                    "segments": null,
+                    "warnings": [],
+                    "error": f.message,
+                }),
+            };
+            lines.push_str(&line.to_string());
+            lines.push('\n');
+        }
+        doodle_export::write_atomic(path, lines.as_bytes())
+            .map_err(|e| fail("io", format!("{}: cannot write: {e}", path.display())))?;
     }
-    Ok(())
+    let failed = results.iter().filter(|r| r.is_err()).count();
+    match results.into_iter().find_map(Result::err) {
+        Some(f) if !several => Err(f),
+        Some(_) => Err(fail(
+            "batch",
+            format!("{failed} of {} inputs could not be converted (each named above)", inputs.len()),
+        )),
+        None => Ok(()),
+    }
 }
 
 fn addon_command(output: &std::path::Path) -> Result<(), Failure> {

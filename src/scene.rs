@@ -6,7 +6,7 @@ use crate::motion::Clip;
 use crate::rig::{Character, Pose, Side, StrokeKind};
 use doodle_export::reduce::Tolerance;
 use doodle_export::ribbon::{tessellate, PlaneStroke};
-use doodle_export::{Animation, Joint, Material, MeshNode, OrthoCamera, Primitive, Scene};
+use doodle_export::{Animation, Cut, Joint, Material, MeshNode, OrthoCamera, Primitive, Scene};
 use doodle_import::{Color, Layer, Sketch};
 use glam::{DVec2, Quat, Vec2, Vec3};
 
@@ -32,11 +32,22 @@ pub struct SceneOptions {
     pub tolerance: Tolerance,
     /// Where the keys fall. Default: on whole frames.
     pub keys: Keys,
+    /// Also one animation per recognized segment, cut on whole frames. Default: no.
+    pub clips: bool,
+    /// A `root` joint on the ground under `hips` carries the horizontal travel, for engines
+    /// that extract root motion. Default: no.
+    pub root_motion: bool,
 }
 
 impl Default for SceneOptions {
     fn default() -> Self {
-        Self { height: 1.75, tolerance: Tolerance::default(), keys: Keys::default() }
+        Self {
+            height: 1.75,
+            tolerance: Tolerance::default(),
+            keys: Keys::default(),
+            clips: false,
+            root_motion: false,
+        }
     }
 }
 
@@ -205,7 +216,13 @@ pub fn build(
         }
     }
 
-    let animation = clip.map(|c| animation(ch, &on_keys(c, opts.keys), &frame, &joints, opts.tolerance));
+    let animation = clip.map(|c| {
+        let mut a = animation(ch, &on_keys(c, opts.keys), &frame, &joints, opts.tolerance);
+        if opts.clips {
+            a.clips = cuts(c, &a);
+        }
+        a
+    });
     let mut scene = Scene {
         joints,
         skinned,
@@ -215,7 +232,47 @@ pub fn build(
         camera: None,
     };
     scene.camera = Some(camera(&scene, ch, clip, &frame));
+    if opts.root_motion {
+        scene.with_root_motion();
+    }
     scene
+}
+
+/// One clip per recognized segment, named by its number and what it is (`03-jump-forward`,
+/// `01-tiptoe-step-forward`, `05-stand`), from the last sample at or before its start to the
+/// first at or after its end: with keys on frames, whole frames.
+fn cuts(clip: &Clip, anim: &Animation) -> Vec<Cut> {
+    let times = &anim.times;
+    let Some(&last) = times.last() else { return Vec::new() };
+    clip.segments
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let a = times.partition_point(|&t| f64::from(t) <= s.start + 1e-6).saturating_sub(1);
+            let b = times.partition_point(|&t| f64::from(t) < s.end - 1e-6).min(times.len() - 1).max(a + 1);
+            let (start, end) = (times[a], times.get(b).copied().unwrap_or(last));
+            let kind = s.kind.as_str().replace('_', "-");
+            let mut name = format!("{:02}-", i + 1);
+            if s.kind == crate::doodle::Kind::Step && s.style != crate::doodle::Style::Normal {
+                name += &format!("{}-", s.style.as_str());
+            }
+            name += &kind;
+            if s.kind != crate::doodle::Kind::Stand && s.kind != crate::doodle::Kind::StompInPlace {
+                name += &format!("-{}", s.direction.as_str().replace('_', "-"));
+            }
+            let extras = serde_json::json!({
+                "segment": i,
+                "kind": s.kind.as_str(),
+                "style": s.style.as_str(),
+                "direction": s.direction.as_str(),
+                "rotations": s.rotations,
+                "start": start,
+                "end": end,
+                "fps": clip.fps,
+            });
+            Cut { name, start, end, extras }
+        })
+        .collect()
 }
 
 /// The clip's samples where `keys` lets keys fall: for [`Keys::Frames`], those on whole frames
@@ -341,6 +398,7 @@ fn animation(ch: &Character, clip: &Clip, frame: &Frame, joints: &[Joint], tol: 
         rotations: animated.iter().copied().zip(rotations).collect(),
         translations: vec![(0, translations)],
         extras: serde_json::json!({ "segments": segments, "fps": clip.fps }),
+        clips: Vec::new(),
     }
 }
 

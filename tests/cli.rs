@@ -458,3 +458,107 @@ fn a_reader_that_stops_early_is_no_panic() {
         assert_eq!(out.status.code(), Some(0), "{args:?}: {err}");
     }
 }
+
+/// A folder of sketches with two bad files among them: every good one is converted, each bad
+/// one gets one error line naming it, the report has one line per input, and the exit status
+/// is 1.
+#[test]
+fn a_batch_goes_on_past_bad_files_and_reports_every_input() {
+    let dir = std::env::temp_dir().join(format!("doodle-batch-{}", std::process::id()));
+    let (inputs, outputs) = (dir.join("in"), dir.join("out"));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&inputs).unwrap();
+    let examples = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples");
+    for name in ["walker.json", "leaper.svg", "stick.quickdraw.ndjson"] {
+        std::fs::copy(examples.join(name), inputs.join(name)).unwrap();
+    }
+    std::fs::write(inputs.join("bad.json"), b"{\"nope\": 1}").unwrap();
+    std::fs::write(inputs.join("broken.svg"), b"<svg").unwrap();
+    std::fs::write(inputs.join("notes.txt"), b"not a sketch").unwrap();
+    let report = dir.join("report.jsonl");
+    let out = doodle(&[
+        "convert",
+        inputs.to_str().unwrap(),
+        "-o",
+        outputs.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(!err.contains('\r'), "a progress bar on a pipe: {err:?}");
+    let errors: Vec<&str> = err.lines().filter(|l| l.starts_with("error: ")).collect();
+    assert_eq!(errors.len(), 3, "{err}");
+    assert!(
+        errors[..2].iter().any(|l| l.contains("bad.json"))
+            && errors[..2].iter().any(|l| l.contains("broken.svg"))
+    );
+    assert!(errors[2].contains("2 of 5 inputs"), "{err}");
+    for name in ["walker.glb", "leaper.glb", "stick.quickdraw.glb"] {
+        assert!(outputs.join(name).is_file(), "{name} missing");
+    }
+    let lines: Vec<Value> =
+        std::fs::read_to_string(&report).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 5);
+    for l in &lines {
+        let input = l["input"].as_str().unwrap();
+        if input.ends_with("bad.json") || input.ends_with("broken.svg") {
+            assert!(l["error"].as_str().unwrap().contains(input), "{l}");
+            assert!(l["output"].is_null());
+        } else {
+            assert!(l["error"].is_null(), "{l}");
+            assert!(PathBuf::from(l["output"].as_str().unwrap()).is_file());
+            assert!(l["segments"].as_u64().is_some() && l["warnings"].is_array());
+        }
+    }
+    assert_eq!(
+        lines.iter().find(|l| l["input"].as_str().unwrap().ends_with("walker.json")).unwrap()["segments"],
+        8
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// One job or four write the same bytes; and `--shard K/N` over N runs converts every input
+/// exactly once between them.
+#[test]
+fn jobs_write_the_same_files_and_shards_cover_every_input_once() {
+    let dir = std::env::temp_dir().join(format!("doodle-shards-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let examples = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let inputs: Vec<String> =
+        ["walker.json", "leaper.json", "stomper.json", "flipper.svg", "stick.quickdraw.ndjson"]
+            .iter()
+            .map(|n| examples.join(n).to_str().unwrap().to_string())
+            .collect();
+    let run = |out: &str, extra: &[&str]| {
+        let mut args = vec!["convert"];
+        args.extend(inputs.iter().map(String::as_str));
+        let out = dir.join(out);
+        let out = out.to_str().unwrap().to_string();
+        args.extend(["-o", &out]);
+        args.extend(extra);
+        let o = doodle(&args);
+        assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8(o.stdout).unwrap()
+    };
+    run("one", &["--jobs", "1"]);
+    run("four", &["--jobs", "4"]);
+    let mut seen = Vec::new();
+    for k in 1..=3 {
+        let shard = format!("{k}/3");
+        let said = run("shards", &["--shard", &shard]);
+        seen.extend(said.lines().map(|l| l.split(" -> ").next().unwrap().to_string()));
+    }
+    seen.sort();
+    let mut want = inputs.clone();
+    want.sort();
+    assert_eq!(seen, want, "each input once over the shards");
+    for name in ["walker.glb", "leaper.glb", "stomper.glb", "flipper.glb", "stick.quickdraw.glb"] {
+        let one = std::fs::read(dir.join("one").join(name)).unwrap();
+        assert_eq!(one, std::fs::read(dir.join("four").join(name)).unwrap(), "{name}: --jobs 4 differs");
+        assert_eq!(one, std::fs::read(dir.join("shards").join(name)).unwrap(), "{name}: a shard differs");
+    }
+    let bad = doodle(&["convert", &inputs[0], "-o", dir.join("x").to_str().unwrap(), "--shard", "4/3"]);
+    assert_eq!(bad.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -90,7 +90,12 @@ samples=tests/data/samples
   "$samples/figure.quickdraw.ndjson" -o "$out/glb" > /dev/null
 "$doodle" convert "$out"/batch/*.json -o "$out/glb" > /dev/null
 "$doodle" convert examples/walker.svg -o "$out/gltf/walker.gltf" > /dev/null
-files=("$out"/glb/*.glb "$out/gltf/walker.gltf")
+# For engines: a root joint carrying the travel, and one clip per segment.
+mkdir -p "$out/engine"
+for e in walker.json flipper.svg; do
+  "$doodle" convert "examples/$e" --root-motion --clips -o "$out/engine/${e%%.*}.glb" > /dev/null
+done
+files=("$out"/glb/*.glb "$out/gltf/walker.gltf" "$out"/engine/*.glb)
 
 # A full disk: the conversion fails with one error line and the old output stays whole,
 # also when the new .bin fits and only its .gltf does not.
@@ -131,7 +136,8 @@ fi
 
 echo "== Khronos glTF-Validator: 0 errors and 0 warnings"
 if [ ! -d "$repo/tests/validator/node_modules/gltf-validator" ] ||
-  [ ! -d "$repo/tests/validator/node_modules/@gltf-transform/functions" ]; then
+  [ ! -d "$repo/tests/validator/node_modules/@gltf-transform/functions" ] ||
+  [ ! -d "$repo/tests/validator/node_modules/three" ]; then
   (cd "$repo/tests/validator" && npm install --no-audit --no-fund --silent)
 fi
 node "$repo/tests/validator/validate.mjs" "${files[@]}" > "$out/validator.txt" ||
@@ -140,13 +146,18 @@ validated=$(wc -l < "$out/validator.txt")
 echo "$validated files: 0 errors, 0 warnings"
 
 # Lean files leave glTF-Transform's resample (tolerance 1e-4) next to nothing: under 2% of the
-# walker's keys, and of any file's under 3.4% (a flip's steady turn keeps a key every 20° for
-# Blender, which resample would drop).
+# walker's keys, and of any file's under 0.5% beyond the keys that hold neighbouring rotations
+# within 20° for Blender's component-wise interpolation (a flip's steady turn).
 echo "== glTF-Transform resample finds next to nothing to drop"
-node "$repo/tests/validator/resample.mjs" 2 "$out/glb/walker-json.glb"
-node "$repo/tests/validator/resample.mjs" 3.4 "$out"/glb/*.glb > "$out/resample.txt" ||
+node "$repo/tests/validator/resample.mjs" 2 0.5 "$out/glb/walker-json.glb"
+node "$repo/tests/validator/resample.mjs" 100 0.5 "$out"/glb/*.glb "$out"/engine/*.glb > "$out/resample.txt" ||
   { cat "$out/resample.txt"; exit 1; }
-echo "$(wc -l < "$out/resample.txt") files: under 3.4% of keys each"
+echo "$(wc -l < "$out/resample.txt") files: under 0.5% of keys each beyond the 20° spans"
+
+# three.js's GLTFLoader, in node, plays every animation of every file frame by frame: the
+# clips pose as the whole doodle does, and the root stays on the ground under the hips.
+echo "== three.js GLTFLoader plays every clip"
+node "$repo/tests/validator/three.mjs" "$out"/engine/*.glb "$out/glb/walker-json.glb"
 
 # PyPI's Blenders live in the checkout's target folder, kept between runs.
 echo "== Blender: bones, action, frame range, posed joints within 1 mm"
@@ -166,7 +177,7 @@ for b in "${blenders[@]}"; do
   version=$(sed -n '1s/^  blender \(.*\): [0-9]* bones.*/\1/p' "$out/seen.txt")
   versions+=("$version")
   worst=$(awk '{ for (i = 1; i < NF; i++) if ($i == "within" && $(i + 1) > m) m = $(i + 1) } END { print m }' "$out/seen.txt")
-  echo "Blender $version ($path): ${#files[@]} files, 22 bones and the action each, posed joints within $worst mm"
+  echo "Blender $version ($path): ${#files[@]} files, 22 bones (23 with root motion) and the action each, posed joints within $worst mm"
 done
 
 # The README's Blender line imports walker.glb and saves walker.blend; it is run as written

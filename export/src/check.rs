@@ -197,7 +197,15 @@ pub fn check(loaded: &Loaded) -> Report {
             parent_of.insert(c.index(), n.index());
         }
     }
-    for (name, parent) in contract_hierarchy() {
+    // With root motion, `root` stands between the armature and `hips`.
+    let root_motion = by_name.get(crate::ROOT).is_some_and(|r| {
+        parent_of.get(&r.index()).and_then(|p| doc.nodes().nth(*p)).and_then(|p| p.name().map(str::to_string))
+            == Some(crate::write::ARMATURE.to_string())
+    });
+    for (name, mut parent) in contract_hierarchy() {
+        if root_motion && name == "hips" {
+            parent = Some(crate::ROOT.to_string());
+        }
         match by_name.get(&name) {
             None => r.problems.push(format!("nodes: no joint named {name}")),
             Some(n) => {

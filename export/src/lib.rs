@@ -14,5 +14,5 @@ pub mod scene;
 pub mod write;
 
 pub use files::{same_file, write_atomic, write_gltf};
-pub use scene::{Animation, Joint, Material, MeshNode, OrthoCamera, Primitive, Scene};
+pub use scene::{Animation, Cut, Joint, Material, MeshNode, OrthoCamera, Primitive, Scene, ROOT};
 pub use write::{to_glb, to_gltf};

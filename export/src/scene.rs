@@ -4,6 +4,9 @@
 use crate::reduce::Tolerance;
 use glam::{Mat4, Quat, Vec3};
 
+/// The name of the root-motion joint (see [`Scene::with_root_motion`]).
+pub const ROOT: &str = "root";
+
 /// A joint node.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Joint {
@@ -69,6 +72,21 @@ pub struct Animation {
     /// Per translated joint, one translation per time.
     pub translations: Vec<(usize, Vec<Vec3>)>,
     /// `extras` of the animation (the recognized segments).
+    pub extras: serde_json::Value,
+    /// Clips cut from it, each written as an animation of its own after this one.
+    pub clips: Vec<Cut>,
+}
+
+/// A clip cut from the animation: its keys from `start` to `end`, shifted to start at 0.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cut {
+    /// Animation name (`03-jump-forward`).
+    pub name: String,
+    /// Start, seconds of the whole animation; a sample time of it.
+    pub start: f32,
+    /// End, seconds of the whole animation, after `start`; a sample time of it.
+    pub end: f32,
+    /// `extras` of the clip's animation.
     pub extras: serde_json::Value,
 }
 
@@ -149,6 +167,56 @@ impl Scene {
             }
         }
         None
+    }
+
+    /// Root motion for engines: a joint `root` on the ground under the skeleton's root, which
+    /// takes over its horizontal travel, the skeleton's root keeping its height (and its
+    /// depth, across) relative to it. The world motion is unchanged. Joint indices shift by
+    /// one: the new root is joint 0.
+    pub fn with_root_motion(&mut self) {
+        if self.joints.is_empty() {
+            return;
+        }
+        let hips = self.joints[0].translation;
+        for j in &mut self.joints {
+            j.parent = Some(j.parent.map_or(0, |p| p + 1));
+        }
+        self.joints[0].translation = Vec3::new(hips.x, hips.y, 0.0);
+        self.joints.insert(
+            0,
+            Joint {
+                name: ROOT.to_string(),
+                parent: None,
+                translation: Vec3::new(0.0, 0.0, hips.z),
+                rotation: Quat::IDENTITY,
+            },
+        );
+        if let Some(body) = &mut self.skinned {
+            for p in &mut body.primitives {
+                for (j, w) in p.joints.iter_mut().zip(&p.weights) {
+                    for c in 0..4 {
+                        if w[c] > 0.0 {
+                            j[c] += 1;
+                        }
+                    }
+                }
+            }
+        }
+        if let Some(a) = &mut self.animation {
+            for (j, _) in &mut a.rotations {
+                *j += 1;
+            }
+            let mut translations = Vec::new();
+            for (j, vs) in std::mem::take(&mut a.translations) {
+                if j == 0 {
+                    translations.push((0, vs.iter().map(|v| Vec3::new(0.0, 0.0, v.z)).collect()));
+                    translations.push((1, vs.iter().map(|v| Vec3::new(v.x, v.y, 0.0)).collect()));
+                } else {
+                    translations.push((j + 1, vs));
+                }
+            }
+            a.translations = translations;
+        }
     }
 
     /// World rest transform of every joint.

@@ -332,6 +332,49 @@ impl Doc {
     }
 }
 
+/// A cut's channels: each channel's keys strictly between the cut's ends, and at both ends the
+/// unreduced sample there, times shifted so that the cut starts at 0.
+fn cut_channels(anim: &crate::Animation, channels: &[Channel], cut: &crate::Cut) -> Vec<Channel> {
+    let sample =
+        |t: f32| anim.times.partition_point(|&x| x < t - 1e-6).min(anim.times.len().saturating_sub(1));
+    let (a, b) = (sample(cut.start), sample(cut.end));
+    let (t0, t1) = (anim.times[a], anim.times[b]);
+    let mut out = Vec::new();
+    for c in channels {
+        let inside: Vec<usize> = (0..c.times.len()).filter(|&k| c.times[k] > t0 && c.times[k] < t1).collect();
+        let mut times = vec![0.0];
+        times.extend(inside.iter().map(|&k| c.times[k] - t0));
+        times.push(t1 - t0);
+        let values = match &c.values {
+            Values::Rotation(qs) => {
+                let full = &anim.rotations.iter().find(|(j, _)| *j == c.joint).expect("a rotation channel").1;
+                let end =
+                    |k: usize| if c.quantized { crate::reduce::snap(full[k]) } else { full[k].normalize() };
+                let mut v = vec![end(a)];
+                v.extend(inside.iter().map(|&k| qs[k]));
+                v.push(end(b));
+                // Neighbours in one hemisphere.
+                for k in 1..v.len() {
+                    if v[k].dot(v[k - 1]) < 0.0 {
+                        v[k] = -v[k];
+                    }
+                }
+                Values::Rotation(v)
+            }
+            Values::Translation(vs) => {
+                let full =
+                    &anim.translations.iter().find(|(j, _)| *j == c.joint).expect("a translation channel").1;
+                let mut v = vec![full[a]];
+                v.extend(inside.iter().map(|&k| vs[k]));
+                v.push(full[b]);
+                Values::Translation(v)
+            }
+        };
+        out.push(Channel { joint: c.joint, times, values, quantized: c.quantized });
+    }
+    out
+}
+
 /// Weights summing to one as normalized 16-bit integers summing to exactly 65535: the
 /// largest weight takes what rounding the others leaves.
 fn unit_weights(w: [f32; 4]) -> [u16; 4] {
@@ -483,6 +526,9 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
     if let Some(a) = &scene.animation {
         let (channels, _) = reduce_animation(scene, a, a.tolerance);
         doc.animation(&a.name, &channels, &a.extras);
+        for cut in &a.clips {
+            doc.animation(&cut.name, &cut_channels(a, &channels, cut), &cut.extras);
+        }
     }
     let scene_index = doc.root.push(json::Scene {
         extensions: None,

@@ -1,0 +1,72 @@
+// Loads each file named on the command line with three.js's GLTFLoader (in node, as a game's
+// web client would) and plays every animation with an AnimationMixer, frame by frame at
+// 60 fps. Checks, and prints one line per file:
+// - every bone's world transform is finite at every frame of every animation;
+// - each clip after `doodle` lasts as its extras say (end - start), and at every frame poses
+//   the skeleton as `doodle` does at the same moment (start + t), within 1.5 mm;
+// - with a `root` bone: it stays on the ground (y = 0) and `hips` stays over it.
+// Exits 1 on the first file that fails.
+import { readFile } from 'node:fs/promises';
+import * as THREE from 'three';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+
+const fail = (file, what) => {
+  console.error(`${file}: ${what}`);
+  process.exit(1);
+};
+
+for (const file of process.argv.slice(2)) {
+  const data = await readFile(file);
+  const buffer = data.buffer.slice(data.byteOffset, data.byteOffset + data.byteLength);
+  const gltf = await new Promise((resolve, reject) => new GLTFLoader().parse(buffer, '', resolve, reject));
+  const bones = [];
+  gltf.scene.traverse((o) => {
+    if (o.isBone) bones.push(o);
+  });
+  if (bones.length === 0) fail(file, 'no bones');
+  const pose = (mixer, t) => {
+    mixer.setTime(t);
+    gltf.scene.updateMatrixWorld(true);
+    return bones.map((b) => new THREE.Vector3().setFromMatrixPosition(b.matrixWorld));
+  };
+  const whole = gltf.animations.find((a) => a.name === 'doodle');
+  const clips = gltf.animations.filter((a) => a !== whole);
+  let frames = 0;
+  let worst = 0;
+  const root = bones.find((b) => b.name === 'root');
+  const hips = bones.find((b) => b.name === 'hips');
+  for (const clip of gltf.animations) {
+    const mixer = new THREE.AnimationMixer(gltf.scene);
+    mixer.clipAction(clip).play();
+    const extras = gltf.parser.json.animations.find((a) => a.name === clip.name).extras ?? {};
+    let reference = null;
+    if (clip !== whole && whole) {
+      const length = extras.end - extras.start;
+      if (!(Math.abs(clip.duration - length) < 1e-4)) fail(file, `${clip.name} lasts ${clip.duration} s, not ${length}`);
+      reference = new THREE.AnimationMixer(gltf.scene);
+      reference.clipAction(whole).play();
+    }
+    for (let t = 0; t <= clip.duration + 1e-9; t += 1 / 60) {
+      let want = null;
+      if (reference) want = pose(reference, extras.start + t);
+      const got = pose(mixer, t);
+      frames += 1;
+      got.forEach((p, k) => {
+        if (![p.x, p.y, p.z].every(Number.isFinite)) fail(file, `${clip.name}: ${bones[k].name} not finite at ${t}`);
+        if (want) worst = Math.max(worst, p.distanceTo(want[k]));
+      });
+      if (root) {
+        const r = got[bones.indexOf(root)];
+        const h = got[bones.indexOf(hips)];
+        if (Math.abs(r.y) > 1e-6) fail(file, `${clip.name}: root off the ground (${r.y}) at ${t}`);
+        if (Math.abs(h.z - r.z) > 1e-5) fail(file, `${clip.name}: hips not over root at ${t}`);
+      }
+    }
+    mixer.stopAllAction();
+  }
+  if (worst > 0.0015) fail(file, `a clip strays ${(worst * 1000).toFixed(2)} mm from doodle`);
+  console.log(
+    `${file}: three.js ${THREE.REVISION} played ${gltf.animations.length} animations (${clips.length} clips), ` +
+      `${frames} frames, ${bones.length} bones${root ? ', root motion' : ''}; clips within ${(worst * 1000).toFixed(3)} mm of doodle`,
+  );
+}
