@@ -391,31 +391,38 @@ fn reduce_with(
     out
 }
 
-/// The grid points of normalized 16-bit integers around `q` that a reader takes for a unit
-/// quaternion (length within 2e-5 of one) and that turn at most a step and a half from it;
-/// [`snap`]'s choice when there is none.
-fn grid_around(q: Quat) -> Vec<Quat> {
+/// The grid points of normalized 16-bit integers around `q` (each component rounded, and one
+/// step either way) that a reader takes for a unit quaternion (length within 2e-5 of one) and
+/// that turn at most a step and a half from it; [`snap`]'s choice when there is none. Up to 81,
+/// and 9 for a turn about one axis.
+fn grid_around(q: Quat) -> ([Quat; 81], usize) {
     const S: f32 = 32767.0;
     let q = q.normalize();
     let base = q.to_array().map(|c| (c * S).round());
-    let live: Vec<usize> = (0..4).filter(|&c| base[c] != 0.0).collect();
-    let mut out = Vec::new();
-    for t in 0..3usize.pow(live.len() as u32) {
-        let mut cand = base;
-        let mut code = t;
-        for &c in &live {
-            cand[c] += (code % 3) as f32 - 1.0;
-            code /= 3;
+    let mut out = [Quat::IDENTITY; 81];
+    let mut count = 0;
+    for t in 0..81usize {
+        // Digit c of `t` in base 3 moves component c by -1, 0 or +1; a zero component stays.
+        let step = |c: usize| (t / 3usize.pow(c as u32) % 3) as f32 - 1.0;
+        if (0..4).any(|c| base[c] == 0.0 && step(c) != 0.0) {
+            continue;
         }
-        let g = Quat::from_xyzw(cand[0] / S, cand[1] / S, cand[2] / S, cand[3] / S);
+        let g = Quat::from_xyzw(
+            (base[0] + step(0)) / S,
+            (base[1] + step(1)) / S,
+            (base[2] + step(2)) / S,
+            (base[3] + step(3)) / S,
+        );
         if (g.length() - 1.0).abs() <= 2e-5 && between(g.normalize(), q) <= 1.5 / S {
-            out.push(g);
+            out[count] = g;
+            count += 1;
         }
     }
-    if out.is_empty() {
-        out.push(snap(q));
+    if count == 0 {
+        out[0] = snap(q);
+        count = 1;
     }
-    out
+    (out, count)
 }
 
 /// Snaps the rotation keys to the grid of normalized 16-bit integers, down each chain in
@@ -483,28 +490,40 @@ fn snap_chains(
                     let (a, b, u) = value(&channels[c].0, next[c]);
                     let Values::Rotation(qs) = &mut channels[c].0.values else { unreachable!() };
                     if at_key {
-                        let targets: Vec<(Vec3, Vec3)> = children[i]
-                            .iter()
-                            .map(|&ch| (joints[ch].translation, truth[offsets[k] + origin[ch]]))
-                            .chain(
+                        // Where the joint's children and its furthest vertex end up, for a
+                        // rotation `q`: parent * (translation + q * local).
+                        let mut targets = [(Vec3::ZERO, Vec3::ZERO); 8];
+                        let mut count = 0;
+                        let locals =
+                            children[i].iter().map(|&ch| (joints[ch].translation, origin[ch])).chain(
                                 probes[i]
                                     .iter()
                                     .enumerate()
                                     .skip(1)
-                                    .map(|(p, local)| (*local, truth[offsets[k] + origin[i] + p])),
-                            )
-                            .collect();
+                                    .map(|(p, local)| (*local, origin[i] + p)),
+                            );
+                        for (local, at) in locals.take(targets.len()) {
+                            targets[count] = (local, truth[offsets[k] + at]);
+                            count += 1;
+                        }
+                        let targets = &targets[..count];
                         let miss = |q: Quat| -> f32 {
-                            let m = parent * Mat4::from_rotation_translation(q.normalize(), translation);
+                            let q = q.normalize();
                             targets
                                 .iter()
-                                .map(|(local, want)| m.transform_point3(*local).distance(*want))
+                                .map(|(local, want)| {
+                                    parent.transform_point3(translation + q * *local).distance(*want)
+                                })
                                 .sum()
                         };
-                        let best = grid_around(qs[b])
-                            .into_iter()
-                            .min_by(|x, y| miss(*x).total_cmp(&miss(*y)))
-                            .expect("at least one grid point");
+                        let (grid, count) = grid_around(qs[b]);
+                        let best = grid[..count]
+                            .iter()
+                            .copied()
+                            .map(|g| (miss(g), g))
+                            .min_by(|x, y| x.0.total_cmp(&y.0))
+                            .expect("at least one grid point")
+                            .1;
                         qs[b] = best;
                         best.normalize()
                     } else {
