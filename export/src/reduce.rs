@@ -221,25 +221,32 @@ const STILL: f32 = 1e-4;
 /// frame, which adds up over a long contact to a visible slide.
 const TIGHT: f32 = 0.05;
 
-/// Each joint's lever: the furthest, along the bones, that anything it moves (its descendant
-/// joints and the skinned vertices they carry) can be from it.
-fn levers(scene: &Scene) -> Vec<f32> {
-    let rest = scene.rest_world();
+/// Per joint, the skinned vertex bound to it (with any weight) that is furthest from it in the
+/// rest pose: its distance and its rest position.
+fn furthest_vertices(scene: &Scene, rest: &[Vec3]) -> Vec<Option<(f32, Vec3)>> {
     let n = scene.joints.len();
-    let mut lever = vec![0.0f32; n];
-    if let Some(body) = &scene.skinned {
-        for p in &body.primitives {
-            for ((v, j), w) in p.positions.iter().zip(&p.joints).zip(&p.weights) {
-                for c in 0..4 {
-                    let d = usize::from(j[c]);
-                    if w[c] > 0.0 && d < n {
-                        lever[d] = lever[d].max(v.distance(rest[d]));
+    let mut far: Vec<Option<(f32, Vec3)>> = vec![None; n];
+    for p in scene.skinned.iter().flat_map(|b| &b.primitives) {
+        for ((v, j), w) in p.positions.iter().zip(&p.joints).zip(&p.weights) {
+            for c in 0..4 {
+                let d = usize::from(j[c]);
+                if w[c] > 0.0 && d < n {
+                    let r = v.distance(rest[d]);
+                    if far[d].is_none_or(|(best, _)| r > best) {
+                        far[d] = Some((r, *v));
                     }
                 }
             }
         }
     }
-    for d in (0..n).rev() {
+    far
+}
+
+/// Each joint's lever: the furthest, along the bones, that anything it moves (its descendant
+/// joints and the skinned vertices they carry) can be from it.
+fn levers(scene: &Scene, far: &[Option<(f32, Vec3)>], rest: &[Vec3]) -> Vec<f32> {
+    let mut lever: Vec<f32> = far.iter().map(|f| f.map_or(0.0, |(r, _)| r)).collect();
+    for d in (0..lever.len()).rev() {
         if let Some(p) = scene.joints[d].parent {
             lever[p] = lever[p].max(rest[d].distance(rest[p]) + lever[d]);
         }
@@ -249,26 +256,14 @@ fn levers(scene: &Scene) -> Vec<f32> {
 
 /// What the error is measured at, per joint: the joint itself and, rigid with it, the skinned
 /// vertex bound to it that is furthest from it (in the joint's rest frame).
-fn probes(scene: &Scene) -> Vec<Vec<Vec3>> {
+fn probes(scene: &Scene, far: &[Option<(f32, Vec3)>]) -> Vec<Vec<Vec3>> {
     let rest = scene.rest_world_matrices();
-    let n = scene.joints.len();
-    let mut far: Vec<Option<(f32, Vec3)>> = vec![None; n];
-    if let Some(body) = &scene.skinned {
-        for p in &body.primitives {
-            for ((v, j), w) in p.positions.iter().zip(&p.joints).zip(&p.weights) {
-                for c in 0..4 {
-                    let d = usize::from(j[c]);
-                    if w[c] > 0.0 && d < n {
-                        let r = v.distance(rest[d].w_axis.truncate());
-                        if far[d].is_none_or(|(best, _)| r > best) {
-                            far[d] = Some((r, rest[d].inverse().transform_point3(*v)));
-                        }
-                    }
-                }
-            }
-        }
-    }
-    far.iter().map(|f| std::iter::once(Vec3::ZERO).chain(f.map(|(_, p)| p)).collect()).collect()
+    far.iter()
+        .zip(&rest)
+        .map(|(f, m)| {
+            std::iter::once(Vec3::ZERO).chain(f.map(|(_, v)| m.inverse().transform_point3(v))).collect()
+        })
+        .collect()
 }
 
 /// Where the bounds tighten: per joint, at each sample, whether its rotation (or translation)
@@ -682,8 +677,10 @@ fn error_against(
 /// beside them.
 #[must_use]
 pub fn reduce_animation(scene: &Scene, anim: &Animation, tol: Tolerance) -> (Vec<Channel>, f32) {
-    let lever = levers(scene);
-    let probes = probes(scene);
+    let rest = scene.rest_world();
+    let far = furthest_vertices(scene, &rest);
+    let lever = levers(scene, &far, &rest);
+    let probes = probes(scene, &far);
     let truth = truth(scene, anim, &probes);
     let still = Still::find(scene, &probes, &truth);
     let bound = tol.distance.max(0.0);
