@@ -87,46 +87,8 @@ enum Command {
         /// Output file (one input) or folder (several).
         #[arg(short, long)]
         output: PathBuf,
-        /// Output format in a folder (a single output file's extension decides otherwise).
-        #[arg(long, value_enum, default_value = "glb")]
-        format: OutFormat,
-        /// Animation frames a second.
-        #[arg(long, default_value_t = motion_doodles::pipeline::DEFAULT_FPS)]
-        fps: f64,
-        /// The character's height, sole to head top, metres.
-        #[arg(long, default_value_t = 1.75)]
-        height: f64,
-        /// Where the animation's keys fall: on the whole frames of --fps only (the clip a
-        /// whole number of frames long), or also on stage boundaries and between frames
-        /// where the body turns fast.
-        #[arg(long, value_enum, default_value = "frames")]
-        keys: KeysArg,
-        /// How annotations follow the skeleton.
-        #[arg(long, value_enum, default_value = "per-vertex")]
-        binding: BindingArg,
-        /// A keyframe database to use instead of the built-in one.
-        #[arg(long)]
-        keyframes: Option<PathBuf>,
-        /// Also one animation per recognized segment (`03-jump-forward`), cut on whole
-        /// frames, beside the whole `doodle`.
-        #[arg(long)]
-        clips: bool,
-        /// A `root` joint on the ground under `hips` carries the horizontal travel, for
-        /// engines that extract root motion.
-        #[arg(long)]
-        root_motion: bool,
-        /// Inputs converted at once (default: one per core).
-        #[arg(long, value_name = "N")]
-        jobs: Option<usize>,
-        /// Write one JSON line per input (input, output, segments, warnings, error).
-        #[arg(long, value_name = "FILE.jsonl")]
-        report: Option<PathBuf>,
-        /// Convert only the K-th of N equal shares of the inputs (1-based, in input order,
-        /// folders expanded): the same command on N machines converts each input once.
-        #[arg(long, value_name = "K/N", value_parser = parse_shard)]
-        shard: Option<(usize, usize)>,
         #[command(flatten)]
-        thresholds: ThresholdArgs,
+        settings: ConvertSettings,
     },
     /// Write the Blender add-on (File > Import > Motion Doodle sketch; Object > Animate Grease
     /// Pencil drawing) as a .zip to install in Blender 3.4 to 5.x.
@@ -301,36 +263,7 @@ fn main() -> ExitCode {
         Command::Motion { input, json, thresholds } => {
             (json, motion_command(&input, json, &thresholds.into()))
         }
-        Command::Convert {
-            inputs,
-            output,
-            format,
-            fps,
-            height,
-            keys,
-            binding,
-            keyframes,
-            clips,
-            root_motion,
-            jobs,
-            report,
-            shard,
-            thresholds,
-        } => {
-            let settings = ConvertSettings {
-                format,
-                fps,
-                height,
-                keys: keys.into(),
-                binding: binding.into(),
-                keyframes,
-                clips,
-                root_motion,
-                jobs,
-                report,
-                shard,
-                thresholds: thresholds.into(),
-            };
+        Command::Convert { inputs, output, settings } => {
             (false, convert_command(&inputs, &output, &settings))
         }
         Command::Check { file, json, blender, blender_python } => {
@@ -411,19 +344,49 @@ fn motion_command(input: &std::path::Path, json: bool, thresholds: &Thresholds) 
     Ok(())
 }
 
+/// The options of `doodle convert`.
+#[derive(clap::Args)]
 struct ConvertSettings {
+    /// Output format in a folder (a single output file's extension decides otherwise).
+    #[arg(long, value_enum, default_value = "glb")]
     format: OutFormat,
+    /// Animation frames a second.
+    #[arg(long, default_value_t = motion_doodles::pipeline::DEFAULT_FPS)]
     fps: f64,
+    /// The character's height, sole to head top, metres.
+    #[arg(long, default_value_t = 1.75)]
     height: f64,
-    keys: motion_doodles::scene::Keys,
-    binding: Binding,
+    /// Where the animation's keys fall: on the whole frames of --fps only (the clip a
+    /// whole number of frames long), or also on stage boundaries and between frames
+    /// where the body turns fast.
+    #[arg(long, value_enum, default_value = "frames")]
+    keys: KeysArg,
+    /// How annotations follow the skeleton.
+    #[arg(long, value_enum, default_value = "per-vertex")]
+    binding: BindingArg,
+    /// A keyframe database to use instead of the built-in one.
+    #[arg(long)]
     keyframes: Option<PathBuf>,
+    /// Also one animation per recognized segment (`03-jump-forward`), cut on whole
+    /// frames, beside the whole `doodle`.
+    #[arg(long)]
     clips: bool,
+    /// A `root` joint on the ground under `hips` carries the horizontal travel, for
+    /// engines that extract root motion.
+    #[arg(long)]
     root_motion: bool,
+    /// Inputs converted at once (default: one per core).
+    #[arg(long, value_name = "N")]
     jobs: Option<usize>,
+    /// Write one JSON line per input (input, output, segments, warnings, error).
+    #[arg(long, value_name = "FILE.jsonl")]
     report: Option<PathBuf>,
+    /// Convert only the K-th of N equal shares of the inputs (1-based, in input order,
+    /// folders expanded): the same command on N machines converts each input once.
+    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
     shard: Option<(usize, usize)>,
-    thresholds: Thresholds,
+    #[command(flatten)]
+    thresholds: ThresholdArgs,
 }
 
 /// `--shard K/N`.
@@ -567,12 +530,12 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
         }
     };
     let opts = ConvertOptions {
-        character: CharacterOptions { binding: s.binding, ..CharacterOptions::default() },
-        thresholds: s.thresholds.clone(),
+        character: CharacterOptions { binding: s.binding.into(), ..CharacterOptions::default() },
+        thresholds: s.thresholds.clone().into(),
         motion: MotionOptions { keyframes },
         scene: SceneOptions {
             height: s.height,
-            keys: s.keys,
+            keys: s.keys.into(),
             clips: s.clips,
             root_motion: s.root_motion,
             ..SceneOptions::default()
