@@ -194,20 +194,40 @@ fn resample_like(kept: &mut Vec<usize>, times: &[f32], close: impl Fn(usize, usi
 
 /// [`resample_like`] again on a channel's rotations once they are on the integer grid, as
 /// that tool will read them: the rounding moves components by up to a step and a half, which
-/// is not small beside its tolerance.
-fn resample_snapped(c: &mut Channel) {
+/// is not small beside its tolerance. A key goes only where both slerp and component-wise
+/// interpolation stay within `bound(sample)` (a chord) of it, `samples` being where the keys
+/// are.
+fn resample_snapped(c: &mut Channel, samples: &[usize], bound: impl Fn(usize) -> f32) {
     let Values::Rotation(qs) = &c.values else { return };
     let mut kept: Vec<usize> = (0..qs.len()).collect();
     resample_like(&mut kept, &c.times, |a, x, b, u| {
         let (qa, qb) = (qs[a], if qs[a].dot(qs[b]) < 0.0 { -qs[b] } else { qs[b] });
+        let bound = bound(samples[x]);
         between(qa, qb) <= chord_of(MAX_KEY_TURN)
             && (Vec4::from(qa.slerp(qb, u)) - Vec4::from(qs[x])).abs().max_element() <= RESAMPLE
+            && between(qa.slerp(qb, u), qs[x]) <= bound
+            && between(nlerp(qa, qb, u), qs[x]) <= bound
     });
     if kept.len() < qs.len() {
         let values = kept.iter().map(|&k| qs[k]).collect();
         c.times = kept.iter().map(|&k| c.times[k]).collect();
         c.values = Values::Rotation(values);
     }
+}
+
+/// Interpolation of each component on its own, then normalized, as Blender's importer does
+/// between rotation keys; `b` in `a`'s hemisphere.
+fn nlerp(a: Quat, b: Quat, u: f32) -> Quat {
+    Quat::from_vec4(Vec4::from(a).lerp(Vec4::from(b), u)).normalize()
+}
+
+/// A rotation channel's chord bounds for an angle bound of `angle`: where what it moves is
+/// free, and where it moves a joint that stands still (tighter by [`TIGHT`], but never under
+/// what glTF-Transform's resample would drop: a key it would drop as redundant is one that
+/// another tool would drop anyway).
+fn chords(angle: f32) -> (f32, f32) {
+    let loose = chord_of(angle);
+    (loose, chord_of(angle * TIGHT).max(2.0 * RESAMPLE).min(loose))
 }
 
 /// The component tolerance of glTF-Transform's `resample`.
@@ -330,15 +350,16 @@ fn reduce_with(
     let mut out = Vec::new();
     for (joint, qs) in &anim.rotations {
         let tight = &still.rotation[*joint];
-        // Tight, but never under what glTF-Transform's resample would drop: a key it would drop
-        // as redundant is one that another tool would drop anyway.
-        let loose = chord_of(angle(*joint));
-        let strict = chord_of(angle(*joint) * TIGHT).max(2.0 * RESAMPLE).min(loose);
+        let (loose, strict) = chords(angle(*joint));
+        // Reproduced both by a slerp and by interpolating the components one by one (then
+        // normalizing), as Blender's importer does: over a wide span the two part.
         let fits = |a: usize, b: usize| {
-            between(qs[a], qs[b]) <= chord_of(MAX_KEY_TURN)
+            let (qa, qb) = (qs[a], if qs[a].dot(qs[b]) < 0.0 { -qs[b] } else { qs[b] });
+            between(qa, qb) <= chord_of(MAX_KEY_TURN)
                 && (a + 1..b).all(|k| {
                     let bound = if tight[k] { strict } else { loose };
-                    between(qs[a].slerp(qs[b], u(a, b, k)), qs[k]) <= bound
+                    let t = u(a, b, k);
+                    between(qa.slerp(qb, t), qs[k]) <= bound && between(nlerp(qa, qb, t), qs[k]) <= bound
                 })
         };
         let mut kept = spans(n, &keep, fits);
@@ -347,9 +368,12 @@ fn reduce_with(
             // neighbour bound apart.
             resample_like(&mut kept, times, |a, x, b, u| {
                 let (qa, qb) = (qs[a], if qs[a].dot(qs[b]) < 0.0 { -qs[b] } else { qs[b] });
+                let bound = if tight[x] { strict } else { loose };
                 !keep[x]
                     && between(qa, qb) <= chord_of(MAX_KEY_TURN)
                     && (Vec4::from(qa.slerp(qb, u)) - Vec4::from(qs[x])).abs().max_element() <= RESAMPLE
+                    && between(qa.slerp(qb, u), qs[x]) <= bound
+                    && between(nlerp(qa, qb, u), qs[x]) <= bound
             });
         }
         let channel = Channel {
@@ -386,38 +410,70 @@ fn reduce_with(
     out
 }
 
-/// The grid points of normalized 16-bit integers around `q` (each component rounded, and one
-/// step either way) that a reader takes for a unit quaternion (length within 2e-5 of one) and
-/// that turn at most a step and a half from it; [`snap`]'s choice when there is none. Up to 81,
-/// and 9 for a turn about one axis.
-fn grid_around(q: Quat) -> ([Quat; 81], usize) {
+/// Of the grid points of normalized 16-bit integers around `q` (each component rounded, and
+/// one step either way) that a reader takes for a unit quaternion (length within 2e-5 of one)
+/// and that turn at most a step and a half from it, the one that puts `targets` (offsets rigid
+/// with the joint, and where each should end up) nearest, for the joint at `translation` in
+/// `parent`; [`snap`]'s choice when there is none.
+///
+/// A grid step turns by a thirty-thousandth, over which the targets move linearly: an offset
+/// `d` of the components turns the joint by `ω = 2 vec(d q*)` (its part along `q` only
+/// rescales it), which moves a target at `v` (from the joint) by `ω × v`. Each grid point then
+/// costs a few multiplications per target.
+fn snap_toward(q: Quat, parent: &Mat4, translation: Vec3, targets: &[(Vec3, Vec3)]) -> Quat {
     const S: f32 = 32767.0;
     let q = q.normalize();
-    let base = q.to_array().map(|c| (c * S).round());
-    let mut out = [Quat::IDENTITY; 81];
-    let mut count = 0;
-    for t in 0..81usize {
-        // Digit c of `t` in base 3 moves component c by -1, 0 or +1; a zero component stays.
-        let step = |c: usize| (t / 3usize.pow(c as u32) % 3) as f32 - 1.0;
-        if (0..4).any(|c| base[c] == 0.0 && step(c) != 0.0) {
-            continue;
-        }
-        let g = Quat::from_xyzw(
-            (base[0] + step(0)) / S,
-            (base[1] + step(1)) / S,
-            (base[2] + step(2)) / S,
-            (base[3] + step(3)) / S,
-        );
-        if (g.length() - 1.0).abs() <= 2e-5 && between(g.normalize(), q) <= 1.5 / S {
-            out[count] = g;
-            count += 1;
+    let qa = q.to_array();
+    let base = qa.map(|c| (c * S).round());
+    // Per target: how far it is from where it should be, and where it is from the joint.
+    let n = targets.len().min(8);
+    let mut off = [Vec3::ZERO; 8];
+    let mut arm = [Vec3::ZERO; 8];
+    for (t, (local, want)) in targets.iter().take(n).enumerate() {
+        arm[t] = parent.transform_vector3(q * *local);
+        off[t] = parent.transform_point3(translation) + arm[t] - *want;
+    }
+    // The turn, in the parent's frame, of a unit offset of each component.
+    let conj = q.conjugate();
+    let turn: [Vec3; 4] = std::array::from_fn(|c| {
+        let mut e = [0.0; 4];
+        e[c] = 2.0 / S;
+        parent.transform_vector3((Quat::from_array(e) * conj).xyz())
+    });
+    // Lengths (squared, in grid steps) a reader takes for one.
+    let (lo, hi) = (f64::from(S) * (1.0 - 2e-5), f64::from(S) * (1.0 + 2e-5));
+    let (lo, hi) = (lo * lo, hi * hi);
+    // A zero component stays zero; the others may move a step either way.
+    let range = |c: usize| if base[c] == 0.0 { 0..=0 } else { -1..=1 };
+    let mut best = None;
+    let mut best_miss = f32::INFINITY;
+    for s0 in range(0) {
+        for s1 in range(1) {
+            for s2 in range(2) {
+                for s3 in range(3) {
+                    let g =
+                        [base[0] + s0 as f32, base[1] + s1 as f32, base[2] + s2 as f32, base[3] + s3 as f32];
+                    let len2: f64 = g.iter().map(|&c| f64::from(c) * f64::from(c)).sum();
+                    if !(lo..=hi).contains(&len2) {
+                        continue;
+                    }
+                    // The turn from `q`, in steps: the part of the offset across `q`.
+                    let d: [f32; 4] = std::array::from_fn(|c| g[c] - qa[c] * S);
+                    let along: f32 = (0..4).map(|c| d[c] * qa[c]).sum();
+                    if d.iter().map(|x| x * x).sum::<f32>() - along * along > 1.5 * 1.5 {
+                        continue;
+                    }
+                    let omega = turn[0] * d[0] + turn[1] * d[1] + turn[2] * d[2] + turn[3] * d[3];
+                    let miss: f32 = (0..n).map(|t| (off[t] + omega.cross(arm[t])).length()).sum();
+                    if miss < best_miss {
+                        best_miss = miss;
+                        best = Some(g);
+                    }
+                }
+            }
         }
     }
-    if count == 0 {
-        out[0] = snap(q);
-        count = 1;
-    }
-    (out, count)
+    best.map_or_else(|| snap(q), |g| Quat::from_array(g.map(|c| c / S)))
 }
 
 /// Snaps the rotation keys to the grid of normalized 16-bit integers, down each chain in
@@ -501,24 +557,7 @@ fn snap_chains(
                             targets[count] = (local, truth[offsets[k] + at]);
                             count += 1;
                         }
-                        let targets = &targets[..count];
-                        let miss = |q: Quat| -> f32 {
-                            let q = q.normalize();
-                            targets
-                                .iter()
-                                .map(|(local, want)| {
-                                    parent.transform_point3(translation + q * *local).distance(*want)
-                                })
-                                .sum()
-                        };
-                        let (grid, count) = grid_around(qs[b]);
-                        let best = grid[..count]
-                            .iter()
-                            .copied()
-                            .map(|g| (miss(g), g))
-                            .min_by(|x, y| x.0.total_cmp(&y.0))
-                            .expect("at least one grid point")
-                            .1;
+                        let best = snap_toward(qs[b], &parent, translation, &targets[..count]);
                         qs[b] = best;
                         best.normalize()
                     } else {
@@ -700,10 +739,14 @@ pub fn reduce_animation(scene: &Scene, anim: &Animation, tol: Tolerance) -> (Vec
         if tol.quantize {
             snap_chains(scene, anim, &mut channels, &probes, &truth);
         }
-        let mut channels: Vec<Channel> = channels.into_iter().map(|(c, _)| c).collect();
         if tol.quantize && bound > 0.0 {
-            channels.iter_mut().for_each(resample_snapped);
+            for (c, samples) in &mut channels {
+                let (loose, strict) = chords(angle(share)(c.joint));
+                let tight = &still.rotation[c.joint];
+                resample_snapped(c, samples, |k| if tight[k] { strict } else { loose });
+            }
         }
+        let channels: Vec<Channel> = channels.into_iter().map(|(c, _)| c).collect();
         let err = largest_error(scene, anim, &channels, &probes, &truth);
         (channels, err)
     };
@@ -799,6 +842,48 @@ mod tests {
             for c in s.to_array() {
                 assert_eq!((c * 32767.0).round() / 32767.0, c);
             }
+        }
+    }
+
+    /// The linear search picks a grid point whose true miss (each grid point normalized and
+    /// applied exactly) is as small as the best one's, within a tenth of a micrometre.
+    #[test]
+    fn the_linear_grid_search_finds_the_exact_best() {
+        const S: f32 = 32767.0;
+        for k in 0..300 {
+            let a = k as f32 * 0.173;
+            let q = Quat::from_rotation_z(a) * Quat::from_rotation_x(0.7 * (a * 0.61).sin());
+            let parent =
+                Mat4::from_rotation_translation(Quat::from_rotation_y(a * 0.3), Vec3::new(0.1, 0.9, -0.2));
+            let translation = Vec3::new(0.0, 0.3, 0.05);
+            let locals = [Vec3::new(0.0, -0.45, 0.0), Vec3::new(0.04, -0.2, 0.09)];
+            // Where the targets should be: a little off the unsnapped rotation, as after the
+            // errors of the joints above.
+            let nudge = Vec3::new(1e-5, -2e-5, 1.5e-5) * (a.cos() + 0.2);
+            let targets: Vec<(Vec3, Vec3)> =
+                locals.iter().map(|l| (*l, parent.transform_point3(translation + q * *l) + nudge)).collect();
+            let miss = |g: Quat| -> f32 {
+                let g = g.normalize();
+                targets.iter().map(|(l, w)| parent.transform_point3(translation + g * *l).distance(*w)).sum()
+            };
+            let base = q.to_array().map(|c| (c * S).round());
+            let mut exact = f32::INFINITY;
+            for code in 0..81usize {
+                let g: [f32; 4] =
+                    std::array::from_fn(|c| base[c] + (code / 3usize.pow(c as u32) % 3) as f32 - 1.0);
+                // A zero component stays zero (a turn about one axis stays about it).
+                let moves_zero = (0..4).any(|c| base[c] == 0.0 && g[c] != 0.0);
+                let g = Quat::from_array(g.map(|c| c / S));
+                if !moves_zero && (g.length() - 1.0).abs() <= 2e-5 && between(g.normalize(), q) <= 1.5 / S {
+                    exact = exact.min(miss(g));
+                }
+            }
+            let chosen = snap_toward(q, &parent, translation, &targets);
+            for c in chosen.to_array() {
+                assert_eq!((c * S).round() / S, c);
+            }
+            assert!((chosen.length() - 1.0).abs() <= 2e-5);
+            assert!(miss(chosen) <= exact + 1e-7, "{k}: {} against {exact}", miss(chosen));
         }
     }
 }
