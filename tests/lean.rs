@@ -161,6 +161,58 @@ fn files_are_lean_and_core_gltf_only() {
     }
 }
 
+/// How many of a file's first animation's keys glTF-Transform's `resample` would drop, and
+/// how many of those are kept so that no rotation span passes 20° (see
+/// [`resample_finds_almost_nothing_to_drop`]): (keys, dropped, kept for Blender).
+fn resample_drops(bytes: &[u8]) -> (usize, usize, usize) {
+    use glam::DQuat;
+    let g = document(bytes);
+    let blob = g.blob.as_deref().unwrap();
+    let Some(anim) = g.document.animations().next() else { return (0, 0, 0) };
+    let (mut total, mut dropped, mut for_blender) = (0, 0, 0);
+    for c in anim.channels() {
+        let r = c.reader(|_| Some(blob));
+        let times: Vec<f32> = r.read_inputs().unwrap().collect();
+        let values: Vec<Vec<f64>> = match r.read_outputs().unwrap() {
+            gltf::animation::util::ReadOutputs::Rotations(q) => {
+                q.into_f32().map(|v| v.iter().map(|&x| f64::from(x)).collect()).collect()
+            }
+            gltf::animation::util::ReadOutputs::Translations(t) => {
+                t.map(|v| v.iter().map(|&x| f64::from(x)).collect()).collect()
+            }
+            _ => continue,
+        };
+        let rotation = values[0].len() == 4;
+        let mut last = 0;
+        for i in 1..times.len() - 1 {
+            let u = f64::from(times[i] - times[last]) / f64::from(times[i + 1] - times[last]);
+            let (a, b) = (&values[last], &values[i + 1]);
+            let s: Vec<f64> = if rotation {
+                let qa = DQuat::from_slice(a);
+                let mut qb = DQuat::from_slice(b);
+                if qa.dot(qb) < 0.0 {
+                    qb = -qb;
+                }
+                qa.slerp(qb, u).to_array().to_vec()
+            } else {
+                a.iter().zip(b).map(|(x, y)| x + (y - x) * u).collect()
+            };
+            if s.iter().zip(&values[i]).all(|(x, y)| (x - y).abs() <= 1e-4) {
+                dropped += 1;
+                let wide = rotation && {
+                    let dot: f64 = a.iter().zip(b).map(|(x, y)| x * y).sum();
+                    2.0 * dot.abs().min(1.0).acos() > 20f64.to_radians()
+                };
+                for_blender += usize::from(wide);
+            } else {
+                last = i;
+            }
+        }
+        total += times.len();
+    }
+    (total, dropped, for_blender)
+}
+
 /// glTF-Transform's `resample`, written out from its source (keyframe-resample's
 /// `resampleDebug`): walking a channel's keys in order, a key goes when every component is
 /// within 1e-4 of the interpolation between the last key kept and the key after it. Fewer than
@@ -170,52 +222,11 @@ fn files_are_lean_and_core_gltf_only() {
 /// example's keys go.
 #[test]
 fn resample_finds_almost_nothing_to_drop() {
-    use glam::DQuat;
     for name in EXAMPLES {
         let bytes = glb(name, Tolerance::default());
-        let g = document(&bytes);
-        let blob = g.blob.as_deref().unwrap();
-        let Some(anim) = g.document.animations().next() else { continue };
-        let (mut total, mut dropped, mut for_blender) = (0, 0, 0);
-        for c in anim.channels() {
-            let r = c.reader(|_| Some(blob));
-            let times: Vec<f32> = r.read_inputs().unwrap().collect();
-            let values: Vec<Vec<f64>> = match r.read_outputs().unwrap() {
-                gltf::animation::util::ReadOutputs::Rotations(q) => {
-                    q.into_f32().map(|v| v.iter().map(|&x| f64::from(x)).collect()).collect()
-                }
-                gltf::animation::util::ReadOutputs::Translations(t) => {
-                    t.map(|v| v.iter().map(|&x| f64::from(x)).collect()).collect()
-                }
-                _ => continue,
-            };
-            let rotation = values[0].len() == 4;
-            let mut last = 0;
-            for i in 1..times.len() - 1 {
-                let u = f64::from(times[i] - times[last]) / f64::from(times[i + 1] - times[last]);
-                let (a, b) = (&values[last], &values[i + 1]);
-                let s: Vec<f64> = if rotation {
-                    let qa = DQuat::from_slice(a);
-                    let mut qb = DQuat::from_slice(b);
-                    if qa.dot(qb) < 0.0 {
-                        qb = -qb;
-                    }
-                    qa.slerp(qb, u).to_array().to_vec()
-                } else {
-                    a.iter().zip(b).map(|(x, y)| x + (y - x) * u).collect()
-                };
-                if s.iter().zip(&values[i]).all(|(x, y)| (x - y).abs() <= 1e-4) {
-                    dropped += 1;
-                    let wide = rotation && {
-                        let dot: f64 = a.iter().zip(b).map(|(x, y)| x * y).sum();
-                        2.0 * dot.abs().min(1.0).acos() > 20f64.to_radians()
-                    };
-                    for_blender += usize::from(wide);
-                } else {
-                    last = i;
-                }
-            }
-            total += times.len();
+        let (total, dropped, for_blender) = resample_drops(&bytes);
+        if total == 0 {
+            continue;
         }
         println!(
             "{name}: resample would drop {dropped} of {total} keys, {for_blender} of them kept for Blender"
@@ -224,5 +235,84 @@ fn resample_finds_almost_nothing_to_drop() {
             assert!(dropped * 50 < total, "{name}: resample drops {dropped} of {total} keys");
         }
         assert!((dropped - for_blender) * 200 < total, "{name}: resample drops {dropped} of {total} keys");
+    }
+}
+
+/// The walker's sketch with its motion doodle drawn `times` times over, one after another
+/// (each copy further along and later, by the doodle's own travel and length, 0.3 s apart).
+fn walker_times(times: usize) -> Vec<u8> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/walker.json");
+    let mut doc: serde_json::Value = serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap();
+    let strokes = doc["strokes"].as_array_mut().unwrap();
+    let motion = strokes.iter_mut().find(|s| s["layer"] == "motion").unwrap();
+    let points: Vec<[f64; 3]> = motion["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| [0, 1, 2].map(|k| p[k].as_f64().unwrap()))
+        .collect();
+    let (first, last) = (points[0], points[points.len() - 1]);
+    let (dx, dt) = (last[0] - first[0], last[2] - first[2] + 300.0);
+    let repeated: Vec<serde_json::Value> = (0..times)
+        .flat_map(|k| {
+            points.iter().map(move |p| serde_json::json!([p[0] + k as f64 * dx, p[1], p[2] + k as f64 * dt]))
+        })
+        .collect();
+    motion["points"] = serde_json::Value::Array(repeated);
+    serde_json::to_vec(&doc).unwrap()
+}
+
+/// A long doodle (40 s, reduced in blocks that share their end keys) keeps the bound at
+/// every joint and vertex over its whole length, its keys in strictly increasing time, and
+/// leaves resample as little to drop as a short one.
+#[test]
+fn long_doodles_keep_the_bound_across_blocks() {
+    let bytes = walker_times(6);
+    let sketch = motion_doodles::import::from_bytes(&bytes, &Options::default()).unwrap();
+    let at = |tolerance| {
+        let opts = ConvertOptions {
+            scene: SceneOptions { tolerance, ..SceneOptions::default() },
+            ..Default::default()
+        };
+        doodle_export::to_glb(&convert(&sketch, &opts).unwrap().scene)
+    };
+    let (lean, full) = (at(Tolerance::default()), at(UNREDUCED));
+    let (a, b) = (Read::new(&lean), Read::new(&full));
+    assert!(b.duration > 39.0, "{} s", b.duration);
+    let steps = (b.duration * 120.0).ceil() as usize;
+    let (mut joint, mut vertex) = (0.0f32, 0.0f32);
+    for k in 0..=steps {
+        let t = (k as f32 / 120.0).min(b.duration);
+        let (wa, wb) = (a.world_at(t), b.world_at(t));
+        for (j, _) in b.joints() {
+            joint = joint.max(wa[j].w_axis.truncate().distance(wb[j].w_axis.truncate()));
+        }
+        for (p, q) in a.skinned(&wa).iter().zip(b.skinned(&wb)) {
+            vertex = vertex.max(p.distance(q));
+        }
+    }
+    let g = document(&lean);
+    let anim = g.document.animations().next().unwrap();
+    for c in anim.channels() {
+        let t: Vec<f32> = c.reader(|_| g.blob.as_deref()).read_inputs().unwrap().collect();
+        assert!(t.windows(2).all(|w| w[0] < w[1]), "node {}: key times", c.target().node().index());
+    }
+    let (total, dropped, for_blender) = resample_drops(&lean);
+    println!(
+        "walker x6: {} of {} bytes, {total} keys; worst joint {:.3} mm, vertex {:.3} mm; resample drops {dropped} ({for_blender} kept for Blender)",
+        lean.len(),
+        full.len(),
+        joint * 1e3,
+        vertex * 1e3
+    );
+    assert!(joint <= 0.000_51, "a joint strays {:.3} mm", joint * 1e3);
+    assert!(vertex <= 0.000_55, "a vertex strays {:.3} mm", vertex * 1e3);
+    assert!(dropped * 50 < total, "resample drops {dropped} of {total} keys");
+    assert!((dropped - for_blender) * 200 < total, "resample drops {dropped} of {total} keys");
+    // Quantized all through: no block fell back to floats.
+    for c in anim.channels() {
+        if c.target().property() == gltf::animation::Property::Rotation {
+            assert_eq!(c.sampler().output().data_type(), gltf::accessor::DataType::I16);
+        }
     }
 }

@@ -288,12 +288,19 @@ fn probes(scene: &Scene, far: &[Option<(f32, Vec3)>]) -> Vec<Vec<Vec3>> {
 
 /// Where the bounds tighten: per joint, at each sample, whether its rotation (or translation)
 /// moves a joint that stands still there in the unreduced motion, such as a planted foot.
+#[derive(Clone)]
 struct Still {
     rotation: Vec<Vec<bool>>,
     translation: Vec<Vec<bool>>,
 }
 
 impl Still {
+    /// Samples `s..=e` of it.
+    fn slice(&self, s: usize, e: usize) -> Self {
+        let cut = |v: &Vec<Vec<bool>>| v.iter().map(|x| x[s..=e].to_vec()).collect();
+        Self { rotation: cut(&self.rotation), translation: cut(&self.translation) }
+    }
+
     /// A joint stands still at a sample where it moves less than [`STILL`] from the samples
     /// either side of it.
     fn find(scene: &Scene, probes: &[Vec<Vec3>], (truth, offsets): &(Vec<Vec3>, Vec<usize>)) -> Self {
@@ -714,6 +721,12 @@ fn error_against(
 /// The animation's channels, reduced so that no joint and no skinned vertex strays more than
 /// `tol.distance` from the unreduced motion at any sample; the error it measured is returned
 /// beside them.
+///
+/// A long clip is reduced in blocks of [`BLOCK`] samples that share their end samples, where
+/// every channel keeps a key. Each block's keys then depend on its own samples only (a shared
+/// key snaps alike in both, from the same samples), so the cost grows with the clip's length
+/// and no faster: each block is tried and measured on its own, and a block that misses the
+/// bound is reduced again without the rest.
 #[must_use]
 pub fn reduce_animation(scene: &Scene, anim: &Animation, tol: Tolerance) -> (Vec<Channel>, f32) {
     let rest = scene.rest_world();
@@ -722,52 +735,170 @@ pub fn reduce_animation(scene: &Scene, anim: &Animation, tol: Tolerance) -> (Vec
     let probes = probes(scene, &far);
     let truth = truth(scene, anim, &probes);
     let still = Still::find(scene, &probes, &truth);
-    let bound = tol.distance.max(0.0);
-    // The bound each channel gets is `bound / (share * lever)`. With `share` at the most
-    // channels any one joint depends on (the root translation among them), the errors cannot
-    // add up past the bound; the errors of a limb's joints seldom peak together, so a smaller
-    // share is tried first, measured, and grown by what it missed by.
-    let mut depth = vec![1usize; scene.joints.len()];
-    for (i, j) in scene.joints.iter().enumerate() {
-        depth[i] = j.parent.map_or(2, |p| depth[p] + 1);
-    }
-    let most = depth.iter().copied().max().unwrap_or(1) as f32;
-    let lever = &lever;
-    let angle = |share: f32| move |j: usize| bound / (share * lever.get(j).copied().unwrap_or(0.0).max(1e-3));
-    let attempt = |share: f32| {
-        let mut channels = reduce_with(anim, angle(share), bound / share, &still, bound > 0.0);
-        if tol.quantize {
-            snap_chains(scene, anim, &mut channels, &probes, &truth);
+    let fit = Fit { scene, tol, lever: &lever, probes: &probes };
+    let n = anim.times.len();
+    let mut merged: Vec<Channel> = Vec::new();
+    let mut worst = 0.0f32;
+    for (s, e) in blocks(n) {
+        let (block, block_truth, block_still) = if (s, e) == (0, n.saturating_sub(1)) {
+            (
+                std::borrow::Cow::Borrowed(anim),
+                std::borrow::Cow::Borrowed(&truth),
+                std::borrow::Cow::Borrowed(&still),
+            )
+        } else {
+            let (t, o) = &truth;
+            let sub_truth = (t[o[s]..o[e + 1]].to_vec(), o[s..=e + 1].iter().map(|x| x - o[s]).collect());
+            (
+                std::borrow::Cow::Owned(slice(anim, s, e)),
+                std::borrow::Cow::Owned(sub_truth),
+                std::borrow::Cow::Owned(still.slice(s, e)),
+            )
+        };
+        let Some((channels, err)) = fit.block(&block, &block_truth, &block_still) else {
+            // The bounds that hold by construction, in floats, over the whole clip.
+            return fit.floats(anim, &truth, &still);
+        };
+        worst = worst.max(err);
+        if merged.is_empty() {
+            merged = channels;
+            continue;
         }
-        if tol.quantize && bound > 0.0 {
-            for (c, samples) in &mut channels {
-                let (loose, strict) = chords(angle(share)(c.joint));
-                let tight = &still.rotation[c.joint];
-                resample_snapped(c, samples, |k| if tight[k] { strict } else { loose });
+        // The block's first key is the last one's last, at the same sample.
+        for (m, c) in merged.iter_mut().zip(channels) {
+            m.quantized &= c.quantized;
+            m.times.extend_from_slice(&c.times[1..]);
+            match (&mut m.values, c.values) {
+                (Values::Rotation(a), Values::Rotation(b)) => a.extend_from_slice(&b[1..]),
+                (Values::Translation(a), Values::Translation(b)) => a.extend_from_slice(&b[1..]),
+                _ => unreachable!("the blocks' channels come in the same order"),
             }
         }
-        let channels: Vec<Channel> = channels.into_iter().map(|(c, _)| c).collect();
-        let err = largest_error(scene, anim, &channels, &probes, &truth);
-        (channels, err)
-    };
-    // A share that holds for most clips on the first try (each try measures the whole clip
-    // twice over); grown by what it missed by otherwise.
-    let mut share = 2.5f32.min(most);
-    for _ in 0..ATTEMPTS {
-        let (channels, err) = attempt(share);
-        if err <= bound {
-            return (channels, err);
-        }
-        if share >= most {
-            break;
-        }
-        share = (share * (err / bound) * 1.1).min(most);
     }
-    // The bounds that hold by construction, in floats.
-    let channels: Vec<Channel> =
-        reduce_with(anim, angle(most), bound / most, &still, false).into_iter().map(|(c, _)| c).collect();
-    let err = largest_error(scene, anim, &channels, &probes, &truth);
-    (channels, err)
+    (merged, worst)
+}
+
+/// How many samples a block of [`reduce_animation`] spans at most: at 60 fps, 8.5 s.
+pub const BLOCK: usize = 512;
+
+/// The blocks of a clip of `n` samples: inclusive sample ranges, each sharing its first
+/// sample with the last of the one before; the last block takes in a remainder under half a
+/// block.
+fn blocks(n: usize) -> Vec<(usize, usize)> {
+    let last = n.saturating_sub(1);
+    let mut out = Vec::new();
+    let mut s = 0;
+    while s < last || out.is_empty() {
+        let e = if last - s < BLOCK + BLOCK / 2 { last } else { s + BLOCK };
+        out.push((s, e));
+        s = e;
+    }
+    out
+}
+
+/// Samples `s..=e` of an animation, as an animation of their own.
+fn slice(anim: &Animation, s: usize, e: usize) -> Animation {
+    Animation {
+        name: anim.name.clone(),
+        times: anim.times[s..=e].to_vec(),
+        keep: (s..=e).map(|k| anim.keep.get(k).copied().unwrap_or(false)).collect(),
+        tolerance: anim.tolerance,
+        rotations: anim.rotations.iter().map(|(j, q)| (*j, q[s..=e].to_vec())).collect(),
+        translations: anim.translations.iter().map(|(j, v)| (*j, v[s..=e].to_vec())).collect(),
+        extras: serde_json::Value::Null,
+        clips: Vec::new(),
+    }
+}
+
+/// What the reduction of one block needs of the scene.
+struct Fit<'a> {
+    scene: &'a Scene,
+    tol: Tolerance,
+    lever: &'a [f32],
+    probes: &'a [Vec<Vec3>],
+}
+
+impl Fit<'_> {
+    fn bound(&self) -> f32 {
+        self.tol.distance.max(0.0)
+    }
+
+    /// The most channels any one joint depends on (the root translation among them): with the
+    /// bound shared out that many times, the errors cannot add up past it.
+    fn most(&self) -> f32 {
+        let joints = &self.scene.joints;
+        let mut depth = vec![1usize; joints.len()];
+        for (i, j) in joints.iter().enumerate() {
+            depth[i] = j.parent.map_or(2, |p| depth[p] + 1);
+        }
+        depth.iter().copied().max().unwrap_or(1) as f32
+    }
+
+    /// Joint `j`'s angle bound when the distance bound is shared out `share` times.
+    fn angle(&self, share: f32, j: usize) -> f32 {
+        self.bound() / (share * self.lever.get(j).copied().unwrap_or(0.0).max(1e-3))
+    }
+
+    /// A block's channels, reduced, snapped and measured; `None` when no share held.
+    ///
+    /// The bound each channel gets is `bound / (share * lever)`. The errors of a limb's joints
+    /// seldom peak together, so a share that holds for most blocks on the first try is tried
+    /// first (each try measures the whole block twice over), measured, and grown by what it
+    /// missed by.
+    fn block(
+        &self,
+        anim: &Animation,
+        truth: &(Vec<Vec3>, Vec<usize>),
+        still: &Still,
+    ) -> Option<(Vec<Channel>, f32)> {
+        let (scene, tol, bound) = (self.scene, self.tol, self.bound());
+        let attempt = |share: f32| {
+            let mut channels = reduce_with(anim, |j| self.angle(share, j), bound / share, still, bound > 0.0);
+            if tol.quantize {
+                snap_chains(scene, anim, &mut channels, self.probes, truth);
+            }
+            if tol.quantize && bound > 0.0 {
+                for (c, samples) in &mut channels {
+                    let (loose, strict) = chords(self.angle(share, c.joint));
+                    let tight = &still.rotation[c.joint];
+                    resample_snapped(c, samples, |k| if tight[k] { strict } else { loose });
+                }
+            }
+            let channels: Vec<Channel> = channels.into_iter().map(|(c, _)| c).collect();
+            let err = largest_error(scene, anim, &channels, self.probes, truth);
+            (channels, err)
+        };
+        let most = self.most();
+        let mut share = 2.5f32.min(most);
+        for _ in 0..ATTEMPTS {
+            let (channels, err) = attempt(share);
+            if err <= bound {
+                return Some((channels, err));
+            }
+            if share >= most {
+                break;
+            }
+            share = (share * (err / bound) * 1.1).min(most);
+        }
+        None
+    }
+
+    /// The bounds that hold by construction, in floats.
+    fn floats(
+        &self,
+        anim: &Animation,
+        truth: &(Vec<Vec3>, Vec<usize>),
+        still: &Still,
+    ) -> (Vec<Channel>, f32) {
+        let most = self.most();
+        let channels: Vec<Channel> =
+            reduce_with(anim, |j| self.angle(most, j), self.bound() / most, still, false)
+                .into_iter()
+                .map(|(c, _)| c)
+                .collect();
+        let err = largest_error(self.scene, anim, &channels, self.probes, truth);
+        (channels, err)
+    }
 }
 
 #[cfg(test)]
