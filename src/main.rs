@@ -48,7 +48,7 @@ struct Cli {
 enum Command {
     /// Report what sketch files hold: format, strokes per layer, timing, ground, warnings.
     Inspect {
-        /// Sketch files (.svg, .json, .ndjson).
+        /// Sketch files (.svg, .json, .ndjson, .inkml).
         #[arg(required = true)]
         inputs: Vec<PathBuf>,
         /// Print one JSON document on stdout.
@@ -403,7 +403,7 @@ fn parse_shard(text: &str) -> Result<(usize, usize), String> {
 /// The sketch files of a folder input, sorted by name (not its subfolders); a file input as
 /// it is.
 fn expand_inputs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Failure> {
-    const SKETCHES: [&str; 3] = ["json", "svg", "ndjson"];
+    const SKETCHES: [&str; 4] = ["json", "svg", "ndjson", "inkml"];
     let mut out = Vec::new();
     for input in inputs {
         if !input.is_dir() {
@@ -424,7 +424,7 @@ fn expand_inputs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Failure> {
         if found.is_empty() {
             return Err(Failure::new(
                 "io",
-                format!("{}: no sketch files (.json, .svg, .ndjson) in the folder", input.display()),
+                format!("{}: no sketch files (.json, .svg, .ndjson, .inkml) in the folder", input.display()),
             ));
         }
         found.sort();

@@ -99,13 +99,48 @@ fn missing_file_fails_the_whole_command() {
     assert!(err.starts_with("error: /nonexistent/x.svg: "), "{err}");
 }
 
+/// InkML goes through the same commands: `inspect --json` names its format, `convert` writes
+/// the walker's file from its InkML twin, and a broken trace is one `error:` line naming the
+/// file and the trace, with the `inkml` code in `--json`.
+#[test]
+fn inkml_inspects_converts_and_fails_in_one_line() {
+    let examples = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let ink = examples.join("walker.inkml");
+    let out = doodle(&["inspect", ink.to_str().unwrap(), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc = stdout_json(&out);
+    assert_eq!(doc["files"][0]["format"], "inkml");
+    assert_eq!(doc["files"][0]["strokes"][13]["layer"], "motion");
+    assert_eq!(doc["files"][0]["strokes"][13]["timing"], "recorded");
+    let glb = std::env::temp_dir().join(format!("doodle-cli-{}-walker-ink.glb", std::process::id()));
+    let out = doodle(&["convert", ink.to_str().unwrap(), "-o", glb.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains("(8 segments)"),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let _ = std::fs::remove_file(&glb);
+    let bad = temp_file(
+        "broken.inkml",
+        br#"<ink xmlns="http://www.w3.org/2003/InkML"><trace xml:id="arm">0 0, 1 1, 2 zz</trace></ink>"#,
+    );
+    let out = doodle(&["inspect", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.starts_with(&format!("error: {}: <trace xml:id=\"arm\">: point 2:", bad.display())), "{err}");
+    let out = doodle(&["inspect", bad.to_str().unwrap(), "--json"]);
+    assert_eq!(stdout_json(&out)["error"]["code"], "inkml");
+}
+
 #[test]
 fn unknown_format_says_what_is_accepted() {
     let bad = temp_file("notes.txt", b"just some text");
     let out = doodle(&["inspect", bad.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8(out.stderr).unwrap();
-    assert!(err.contains("accepted are SVG, a motion-doodles.strokes JSON log"), "{err}");
+    assert!(err.contains("accepted are SVG, W3C InkML, a motion-doodles.strokes JSON log"), "{err}");
 }
 
 #[test]

@@ -18,7 +18,7 @@ fn examples_are_current_with_the_generator() {
 
 #[test]
 fn examples_import_with_their_layers_and_timing() {
-    let cases: [(&str, Format, usize, Timing, Option<Layer>); 8] = [
+    let cases: [(&str, Format, usize, Timing, Option<Layer>); 9] = [
         ("walker.json", Format::Json, 14, Timing::Recorded, Some(Layer::Background)),
         ("walker.svg", Format::Svg, 14, Timing::DataT, Some(Layer::Background)),
         ("leaper.json", Format::Json, 14, Timing::Recorded, Some(Layer::Water)),
@@ -27,6 +27,7 @@ fn examples_import_with_their_layers_and_timing() {
         ("flipper.quickdraw.ndjson", Format::QuickDraw, 8, Timing::Recorded, None),
         ("stick.quickdraw.ndjson", Format::QuickDraw, 7, Timing::Recorded, None),
         ("stomper.json", Format::Json, 14, Timing::Recorded, Some(Layer::Background)),
+        ("walker.inkml", Format::InkMl, 14, Timing::Recorded, Some(Layer::Background)),
     ];
     for (name, format, n, timing, world) in cases {
         let s = from_file(&examples_dir().join(name), &Options::default()).unwrap_or_else(|e| panic!("{e}"));

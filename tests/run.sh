@@ -85,7 +85,7 @@ cargo build --release --quiet --bin doodle --example batch
 doodle=$CARGO_TARGET_DIR/release/doodle
 "$CARGO_TARGET_DIR/release/examples/batch" "$out/batch" 30
 samples=tests/data/samples
-"$doodle" convert examples/*.json examples/*.svg examples/*.ndjson \
+"$doodle" convert examples/*.json examples/*.svg examples/*.ndjson examples/*.inkml \
   "$samples/walk-jump-flip.json" "$samples/walk-jump-flip.svg" "$samples/inkscape-untimed.svg" \
   "$samples/figure.quickdraw.ndjson" -o "$out/glb" > /dev/null
 "$doodle" convert "$out"/batch/*.json -o "$out/glb" > /dev/null

@@ -19,7 +19,7 @@ pub enum ImportError {
     },
     /// The content is none of the accepted formats.
     #[error(
-        "{0}; accepted are SVG, a motion-doodles.strokes JSON log, and a Quick, Draw! raw \
+        "{0}; accepted are SVG, W3C InkML, a motion-doodles.strokes JSON log, and a Quick, Draw! raw \
          drawing (.json object or first line of .ndjson)"
     )]
     UnknownFormat(String),
@@ -38,6 +38,14 @@ pub enum ImportError {
     #[error("{element}: {message}")]
     Element {
         /// The element (tag and id, else index).
+        element: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// One InkML element is wrong (or the document as a whole).
+    #[error("{element}: {message}")]
+    InkMl {
+        /// The element (tag and `xml:id`, else its place), or the document.
         element: String,
         /// What is wrong.
         message: String,
@@ -77,6 +85,7 @@ impl ImportError {
             ImportError::Json { .. } => "json",
             ImportError::Svg(_) => "svg",
             ImportError::Element { .. } => "svg_element",
+            ImportError::InkMl { .. } => "inkml",
             ImportError::Stroke { error: InvalidStroke::OutOfRange { .. }, .. }
             | ImportError::Sketch(
                 InvalidSketch::DoodleDuration { .. }

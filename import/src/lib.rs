@@ -1,7 +1,8 @@
 //! `doodle-import`: untrusted sketch files in, a validated [`Sketch`] out.
 //!
-//! Reads the three input formats of `docs/formats.md` — SVG (through usvg, with the `data-*`
-//! timing attributes), the `motion-doodles.strokes` JSON log, and Quick, Draw! raw drawings —
+//! Reads the input formats of `docs/formats.md` — SVG (through usvg, with the `data-*` timing
+//! attributes), the `motion-doodles.strokes` JSON log, Quick, Draw! raw drawings and W3C
+//! InkML —
 //! choosing by content, not by file name. Every limit on untrusted input is in [`Options`];
 //! nothing here panics on bad bytes, and no file other than the input is ever read.
 //!
@@ -9,6 +10,7 @@
 
 mod budget;
 mod error;
+mod inkml;
 mod jpath;
 mod json;
 mod layers;
@@ -35,6 +37,7 @@ pub fn from_bytes(bytes: &[u8], opts: &Options) -> Result<Sketch, ImportError> {
     let body = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     let start = body.iter().position(|b| !b.is_ascii_whitespace());
     match start.map(|i| body[i]) {
+        Some(b'<') if xml_root_is(&body[start.unwrap_or(0)..], "ink") => inkml::parse(body, opts),
         Some(b'<') => svg::parse(body, opts),
         Some(b'{') => json::parse(body, opts),
         Some(_) if body.starts_with(&[0x1f, 0x8b]) => {
@@ -42,6 +45,45 @@ pub fn from_bytes(bytes: &[u8], opts: &Options) -> Result<Sketch, ImportError> {
         }
         Some(_) => Err(ImportError::UnknownFormat("the content is neither XML nor a JSON object".into())),
         None => Err(ImportError::UnknownFormat("the file is empty".into())),
+    }
+}
+
+/// Reads bytes as InkML, whatever they look like (for fuzzing and callers that know the format).
+pub fn inkml_from_bytes(bytes: &[u8], opts: &Options) -> Result<Sketch, ImportError> {
+    check_size(bytes, opts)?;
+    inkml::parse(bytes, opts)
+}
+
+/// Whether the first element of an XML text (after its declaration, comments, processing
+/// instructions and doctype) has the local name `name`, in any namespace prefix.
+fn xml_root_is(text: &[u8], name: &str) -> bool {
+    let mut rest = text;
+    loop {
+        let Some(lt) = rest.iter().position(|&b| b == b'<') else { return false };
+        rest = &rest[lt..];
+        let skip_to = |end: &[u8]| rest.windows(end.len()).position(|w| w == end).map(|i| i + end.len());
+        let next = if rest.starts_with(b"<?") {
+            skip_to(b"?>")
+        } else if rest.starts_with(b"<!--") {
+            skip_to(b"-->")
+        } else if rest.starts_with(b"<!") {
+            // A doctype, with an internal subset or not.
+            match rest.iter().position(|&b| b == b'[' || b == b'>') {
+                Some(i) if rest[i] == b'[' => skip_to(b"]>").or_else(|| skip_to(b"] >")),
+                Some(i) => Some(i + 1),
+                None => None,
+            }
+        } else {
+            let tag: Vec<u8> = rest[1..]
+                .iter()
+                .copied()
+                .take_while(|b| !b.is_ascii_whitespace() && *b != b'>' && *b != b'/')
+                .collect();
+            let local = tag.rsplit(|&b| b == b':').next().unwrap_or(&[]);
+            return local == name.as_bytes();
+        };
+        let Some(n) = next else { return false };
+        rest = &rest[n..];
     }
 }
 

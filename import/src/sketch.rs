@@ -133,6 +133,8 @@ pub enum Format {
     QuickDraw,
     /// SVG.
     Svg,
+    /// W3C InkML.
+    InkMl,
 }
 
 impl Format {
@@ -143,6 +145,7 @@ impl Format {
             Format::Json => "json",
             Format::QuickDraw => "quickdraw",
             Format::Svg => "svg",
+            Format::InkMl => "inkml",
         }
     }
 }
@@ -202,6 +205,13 @@ pub enum Source {
         /// The element's `id`.
         id: Option<String>,
     },
+    /// An InkML `<trace>`: its index among the traces in document order, and its `xml:id`.
+    InkTrace {
+        /// Index among the traces (pen-up traces not counted).
+        index: usize,
+        /// The trace's `xml:id`.
+        id: Option<String>,
+    },
 }
 
 impl fmt::Display for Source {
@@ -213,6 +223,8 @@ impl fmt::Display for Source {
             Source::SvgElement { tag, index, id: None } => {
                 write!(f, "<{tag}> (shape element #{index}, no id)")
             }
+            Source::InkTrace { id: Some(id), .. } => write!(f, "<trace xml:id=\"{id}\">"),
+            Source::InkTrace { index, id: None } => write!(f, "<trace> #{index} (no xml:id)"),
         }
     }
 }
