@@ -12,6 +12,8 @@ use std::process::ExitCode;
 
 /// Writes to standard output. When the reader has gone (`doodle … | head`), there is nobody
 /// left to tell: the tool stops quietly instead of panicking on the broken pipe.
+mod draw;
+
 fn emit(args: std::fmt::Arguments<'_>, newline: bool) {
     let mut out = std::io::stdout().lock();
     let written = out.write_fmt(args).and_then(|()| if newline { out.write_all(b"\n") } else { Ok(()) });
@@ -96,6 +98,20 @@ enum Command {
         /// The .zip to write.
         #[arg(short, long, default_value = "motion_doodles.zip")]
         output: PathBuf,
+    },
+    /// Serve the drawing page on 127.0.0.1: draw a character and a motion doodle with a mouse,
+    /// pen or finger, save the stroke log, or convert it to a .glb with the preview sheet.
+    Draw {
+        /// The port to listen on (0: a free one).
+        #[arg(long, default_value_t = 0)]
+        port: u16,
+        /// The folder the conversions are written into (drawing-0001.glb, .png, .json).
+        #[arg(short, long, default_value = "doodle-drawings")]
+        out: PathBuf,
+        /// Write the page as an HTML file to open in a browser (it saves strokes; converting
+        /// needs the server), instead of serving it.
+        #[arg(long, value_name = "FILE.html")]
+        save_page: Option<PathBuf>,
     },
     /// Draw a preview sheet: the inferred rig on the sketch, the reference pose, the read
     /// doodle, and a filmstrip of the motion — from the same rig and clip `convert` exports.
@@ -272,6 +288,7 @@ fn main() -> ExitCode {
             (json, check_command(&file, json, blender.as_ref()))
         }
         Command::BlenderAddon { output } => (false, addon_command(&output)),
+        Command::Draw { port, out, save_page } => (false, draw_command(port, &out, save_page.as_deref())),
         Command::Preview { input, output, frames, every, width, fps } => {
             (false, preview_command(&input, &output, frames.as_deref(), every, width, fps))
         }
@@ -687,6 +704,23 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
         )),
         None => Ok(()),
     }
+}
+
+fn draw_command(
+    port: u16,
+    out: &std::path::Path,
+    save_page: Option<&std::path::Path>,
+) -> Result<(), Failure> {
+    if let Some(page) = save_page {
+        doodle_export::write_atomic(page, draw::PAGE.as_bytes())
+            .map_err(|e| Failure::new("io", format!("{}: cannot write: {e}", page.display())))?;
+        say!("the drawing page -> {}", page.display());
+        return Ok(());
+    }
+    draw::serve(port, out, |url| {
+        say!("doodle draw: open {url} in a browser (Ctrl-C stops); conversions go to {}", out.display());
+    })
+    .map_err(|e| Failure::new("io", format!("doodle draw: {e}")))
 }
 
 fn addon_command(output: &std::path::Path) -> Result<(), Failure> {

@@ -32,6 +32,8 @@ for component in rustfmt clippy; do
 done
 have strace || apt_install strace
 have node || apt_install nodejs npm
+# Debian's Chromium drives the drawing page headless (tests/validator/draw.mjs).
+have chromium || apt_install chromium
 # Debian's Blender 3.4 is a third Blender beside PyPI's 4.5 and 5.0, where Debian has it.
 have blender || apt_install blender python3-numpy ||
   echo "tests/run.sh: no Debian Blender here; checking in PyPI's Blender 4.5 and 5.0 only" >&2
@@ -137,13 +139,28 @@ fi
 echo "== Khronos glTF-Validator: 0 errors and 0 warnings"
 if [ ! -d "$repo/tests/validator/node_modules/gltf-validator" ] ||
   [ ! -d "$repo/tests/validator/node_modules/@gltf-transform/functions" ] ||
-  [ ! -d "$repo/tests/validator/node_modules/three" ]; then
+  [ ! -d "$repo/tests/validator/node_modules/three" ] ||
+  [ ! -d "$repo/tests/validator/node_modules/playwright-core" ]; then
   (cd "$repo/tests/validator" && npm install --no-audit --no-fund --silent)
 fi
 node "$repo/tests/validator/validate.mjs" "${files[@]}" > "$out/validator.txt" ||
   { cat "$out/validator.txt"; exit 1; }
 validated=$(wc -l < "$out/validator.txt")
 echo "$validated files: 0 errors, 0 warnings"
+
+# The drawing page in Chromium, with real pointer events: the walker drawn stroke by stroke
+# at its own pace (annotations with a pen's pressure), the ground dragged, saved, converted
+# through `doodle draw`; a rig error marked on its stroke; the page opened as a file.
+echo "== the drawing page in headless Chromium"
+node "$repo/tests/validator/draw.mjs" "$doodle" "$repo/examples/walker.json" "$out/draw" > "$out/draw.log" 2>&1 ||
+  { cat "$out/draw.log"; exit 1; }
+grep -c '^ok ' "$out/draw.log" | sed 's/$/ checks of the page passed/'
+node "$repo/tests/validator/validate.mjs" "$out/draw/converted.glb" "$out/draw/saved.glb" > "$out/validator.txt" ||
+  { cat "$out/validator.txt"; exit 1; }
+echo "the page's .glb and the saved log's: 0 errors, 0 warnings"
+# Kept for a look: the page after drawing, after converting, and with the rig error.
+mkdir -p "$repo/target/draw"
+cp "$out"/draw/draw-*.png "$repo/target/draw/"
 
 # Lean files leave glTF-Transform's resample (tolerance 1e-4) next to nothing: under 2% of the
 # walker's keys, and of any file's under 0.5% beyond the keys that hold neighbouring rotations

@@ -150,7 +150,7 @@ class IMPORT_SCENE_OT_motion_doodle(bpy.types.Operator, ImportHelper):
     bl_label = "Import Motion Doodle sketch"
     bl_options = {"REGISTER", "UNDO"}
 
-    filter_glob: StringProperty(default="*.svg;*.json;*.ndjson", options={"HIDDEN"})
+    filter_glob: StringProperty(default="*.svg;*.json;*.ndjson;*.inkml", options={"HIDDEN"})
 
     def execute(self, context):
         name = os.path.splitext(os.path.basename(self.filepath))[0] or "doodle"
@@ -250,7 +250,7 @@ class OBJECT_OT_motion_doodle_grease_pencil(bpy.types.Operator):
 
 
 def _menu_import(self, context):
-    self.layout.operator(IMPORT_SCENE_OT_motion_doodle.bl_idname, text="Motion Doodle sketch (.svg, .json, .ndjson)")
+    self.layout.operator(IMPORT_SCENE_OT_motion_doodle.bl_idname, text="Motion Doodle sketch (.svg, .json, .ndjson, .inkml)")
 
 
 def _menu_object(self, context):

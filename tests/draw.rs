@@ -1,0 +1,161 @@
+//! `doodle draw`'s server, over raw HTTP: the page, a conversion and its files, and what it
+//! refuses (other sites' pages, oversized drawings, names outside its folder); outputs never
+//! go over a file already there. The page itself is driven in Chromium by
+//! `tests/validator/draw.mjs`, from `tests/run.sh`.
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+
+struct Server {
+    child: Child,
+    port: u16,
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn start(out: &Path) -> Server {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_doodle"))
+        .args(["draw", "--out", out.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().unwrap()).read_line(&mut line).unwrap();
+    let port =
+        line.split("http://127.0.0.1:").nth(1).and_then(|r| r.split('/').next()).and_then(|p| p.parse().ok());
+    Server { child, port: port.unwrap_or_else(|| panic!("no URL in {line:?}")) }
+}
+
+/// Sends raw request bytes; returns the status and the body.
+fn send(port: u16, request: &[u8]) -> (u16, Vec<u8>) {
+    let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
+    s.write_all(request).unwrap();
+    let mut answer = Vec::new();
+    let _ = s.read_to_end(&mut answer);
+    let head_end = answer.windows(4).position(|w| w == b"\r\n\r\n").expect("a whole answer");
+    let status = String::from_utf8_lossy(&answer[9..12]).parse().unwrap();
+    (status, answer[head_end + 4..].to_vec())
+}
+
+fn post(port: u16, host: &str, extra: &str, body: &[u8]) -> (u16, serde_json::Value) {
+    let mut req = format!(
+        "POST /convert HTTP/1.1\r\nHost: {host}\r\nContent-Type: application/json\r\n{extra}Content-Length: {}\r\n\r\n",
+        body.len()
+    )
+    .into_bytes();
+    req.extend_from_slice(body);
+    let (status, body) = send(port, &req);
+    (status, serde_json::from_slice(&body).unwrap_or(serde_json::Value::Null))
+}
+
+fn folder(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("doodle-draw-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn the_server_converts_its_pages_drawings_and_refuses_the_rest() {
+    let out = folder("serve");
+    // A file already there keeps its name and bytes.
+    std::fs::write(out.join("drawing-0002.glb"), b"mine").unwrap();
+    let server = start(&out);
+    let port = server.port;
+    let host = format!("127.0.0.1:{port}");
+    let (status, page) = send(port, format!("GET / HTTP/1.1\r\nHost: {host}\r\n\r\n").as_bytes());
+    assert_eq!(status, 200);
+    assert!(String::from_utf8_lossy(&page).contains("<canvas id=\"canvas\""));
+
+    let walker =
+        std::fs::read(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/walker.json")).unwrap();
+    let (status, a) = post(port, &host, &format!("Origin: http://{host}\r\n"), &walker);
+    assert_eq!(status, 200, "{a}");
+    assert_eq!(a["glb"], "/out/drawing-0001.glb");
+    assert_eq!(a["segments"].as_array().unwrap().len(), 8);
+    let (status, b) = post(port, &format!("localhost:{port}"), "", &walker);
+    assert_eq!((status, &b["glb"]), (200, &serde_json::json!("/out/drawing-0003.glb")), "{b}");
+    assert_eq!(std::fs::read(out.join("drawing-0002.glb")).unwrap(), b"mine");
+    for name in ["drawing-0001.glb", "drawing-0001.png", "drawing-0001.json", "drawing-0003.glb"] {
+        assert!(out.join(name).is_file(), "{name}");
+    }
+    let (status, glb) =
+        send(port, format!("GET /out/drawing-0001.glb HTTP/1.1\r\nHost: {host}\r\n\r\n").as_bytes());
+    assert_eq!((status, &glb[..4]), (200, &b"glTF"[..]));
+    assert_eq!(glb, std::fs::read(out.join("drawing-0001.glb")).unwrap());
+
+    // A rig error names its strokes.
+    let mut doc: serde_json::Value = serde_json::from_slice(&walker).unwrap();
+    doc["strokes"].as_array_mut().unwrap().remove(3);
+    let (status, e) = post(port, &host, "", &serde_json::to_vec(&doc).unwrap());
+    assert_eq!(status, 422);
+    assert!(e["error"]["message"].as_str().unwrap().contains("the skeleton needs exactly 7 strokes"), "{e}");
+    let (status, e) = post(port, &host, "", b"{\"format\": \"motion-doodles.strokes\", \"version\": 1}");
+    assert_eq!(status, 422);
+    assert!(e["error"]["message"].as_str().unwrap().starts_with("the drawing: strokes: missing"), "{e}");
+
+    // Other sites, through the browser: a name that resolves here, or another origin.
+    let (status, _) = post(port, &format!("evil.example:{port}"), "", &walker);
+    assert_eq!(status, 403);
+    let (status, _) = post(port, &host, "Origin: http://evil.example\r\n", &walker);
+    assert_eq!(status, 403);
+    let (status, _) = post(port, &host, "Origin: null\r\n", &walker);
+    assert_eq!(status, 403);
+    // Sizes past the importer's limit, refused before the body is read.
+    let req = format!("POST /convert HTTP/1.1\r\nHost: {host}\r\nContent-Length: 99999999999\r\n\r\n");
+    assert_eq!(send(port, req.as_bytes()).0, 413);
+    let long = format!("GET / HTTP/1.1\r\nHost: {host}\r\nX-Long: {}\r\n\r\n", "a".repeat(20_000));
+    assert_eq!(send(port, long.as_bytes()).0, 431);
+    // Nothing but its own outputs.
+    for path in [
+        "/out/../Cargo.toml",
+        "/out/drawing-0001.glb/../../x",
+        "/out/notes.txt",
+        "/out/drawing-.glb",
+        "/etc/passwd",
+    ] {
+        let (status, _) = send(port, format!("GET {path} HTTP/1.1\r\nHost: {host}\r\n\r\n").as_bytes());
+        assert_eq!(status, 404, "{path}");
+    }
+    let mut listed: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    listed.sort();
+    assert_eq!(
+        listed,
+        [
+            "drawing-0001.glb",
+            "drawing-0001.json",
+            "drawing-0001.png",
+            "drawing-0002.glb",
+            "drawing-0003.glb",
+            "drawing-0003.json",
+            "drawing-0003.png"
+        ]
+    );
+    drop(server);
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn the_page_saves_as_a_file() {
+    let out = folder("page");
+    let page = out.join("draw.html");
+    let status = Command::new(env!("CARGO_BIN_EXE_doodle"))
+        .args(["draw", "--save-page", page.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.starts_with("<!DOCTYPE html>") && html.contains("motion-doodles.strokes"));
+    let _ = std::fs::remove_dir_all(&out);
+}

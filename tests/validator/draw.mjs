@@ -1,0 +1,199 @@
+// The drawing page in a real browser: Debian's Chromium, headless, driven by playwright-core
+// with real pointer events (through the DevTools protocol, a pen with pressure for some
+// strokes). It draws the walker of examples/walker.json stroke by stroke at its own pace,
+// sets the ground, saves the stroke log and the SVG, converts against `doodle draw`, and
+// checks what comes back; then a rig error, marked on its stroke; then the page opened as a
+// file.
+//
+//   node draw.mjs DOODLE WALKER.json OUT
+//
+// OUT gets draw-page.png (after drawing), draw-converted.png, drawing.json, drawing.svg,
+// converted.glb (to validate), and the server's folder.
+import { chromium } from "playwright-core";
+import { spawn, execFileSync } from "node:child_process";
+import { readFileSync, writeFileSync, mkdirSync } from "node:fs";
+import { join, resolve } from "node:path";
+
+const [doodle, walkerPath, out] = process.argv.slice(2).map((p) => resolve(p));
+mkdirSync(out, { recursive: true });
+const walker = JSON.parse(readFileSync(walkerPath, "utf8"));
+const failures = [];
+const check = (ok, what) => {
+  if (!ok) failures.push(what);
+  console.log(`${ok ? "ok  " : "FAIL"} ${what}`);
+};
+const sleepUntil = async (t) => {
+  for (;;) {
+    const left = t - performance.now();
+    if (left <= 0) return;
+    await new Promise((r) => setTimeout(r, left > 4 ? left - 2 : 0));
+  }
+};
+
+// The server, on a free port.
+const server = spawn(doodle, ["draw", "--out", join(out, "server")], { stdio: ["ignore", "pipe", "inherit"] });
+const url = await new Promise((res, rej) => {
+  let text = "";
+  server.stdout.on("data", (d) => {
+    text += d;
+    const m = text.match(/http:\/\/127\.0\.0\.1:\d+\//);
+    if (m) res(m[0]);
+  });
+  server.on("exit", (code) => rej(new Error(`doodle draw exited with ${code}`)));
+  setTimeout(() => rej(new Error("doodle draw printed no URL")), 10000);
+});
+
+const browser = await chromium.launch({
+  executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
+  args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync"],
+});
+try {
+  const context = await browser.newContext({ acceptDownloads: true, viewport: { width: 1400, height: 820 } });
+  const page = await context.newPage();
+  page.on("dialog", (d) => d.accept());
+  page.on("pageerror", (e) => check(false, `no error on the page: ${e}`));
+  await page.goto(url);
+  const cdp = await context.newCDPSession(page);
+
+  // Canvas px to page px.
+  const at = async () => {
+    const box = await page.locator("canvas").boundingBox();
+    return ([x, y]) => [box.x + (x * box.width) / 1000, box.y + (y * box.height) / 600];
+  };
+  // One stroke with real pointer events at the pace of its points (times in ms from its start).
+  const stroke = async (points, pen) => {
+    const map = await at();
+    const mouse = (type, p) => {
+      const [x, y] = map(p);
+      const pressure = pen ? { pointerType: "pen", force: p[3] ?? 0.5 } : {};
+      return cdp.send("Input.dispatchMouseEvent", { type, x, y, button: "left", buttons: type === "mouseReleased" ? 0 : 1, clickCount: 1, ...pressure });
+    };
+    // Each event is sent at its time, without waiting for the page to take the one before:
+    // the browser delivers moves once a frame, as a pen's, the others as coalesced events.
+    const start = performance.now();
+    const t0 = points[0][2];
+    const sent = [mouse("mousePressed", points[0])];
+    for (const p of points.slice(1)) {
+      await sleepUntil(start + p[2] - t0);
+      sent.push(mouse("mouseMoved", p));
+    }
+    sent.push(mouse("mouseReleased", points[points.length - 1]));
+    await Promise.all(sent);
+  };
+  const keys = { skeleton: "1", annotation: "2", motion: "3", background: "4", foreground: "5", water: "6" };
+
+  // The ground, dragged along the page's ground line to y = 480.
+  await page.keyboard.press("g");
+  await stroke([[300, 470, 0], [500, 476, 40], [700, 480, 80]], false);
+  await page.keyboard.press("1");
+  // The walker, stroke by stroke; the annotations with a pen whose pressure rises.
+  for (const s of walker.strokes) {
+    await page.keyboard.press(keys[s.layer]);
+    const pen = s.layer === "annotation";
+    const pts = s.points.map((p, k) => (pen ? [p[0], p[1], p[2], 0.2 + (0.7 * k) / s.points.length] : p));
+    await stroke(pts, pen);
+    await new Promise((r) => setTimeout(r, 60));
+  }
+  await page.screenshot({ path: join(out, "draw-page.png") });
+
+  // Save: the stroke log and the SVG.
+  const saved = [];
+  const downloads = new Promise((res) => {
+    page.on("download", async (d) => {
+      saved.push(d);
+      if (saved.length === 2) res();
+    });
+  });
+  await page.click("#save");
+  await downloads;
+  page.removeAllListeners("download");
+  for (const d of saved) await d.saveAs(join(out, d.suggestedFilename()));
+  const log = JSON.parse(readFileSync(join(out, "drawing.json"), "utf8"));
+  check(log.format === "motion-doodles.strokes" && log.version === 1, "the saved log is a stroke log");
+  check(Math.abs(log.ground_y - 480) < 1, `the ground is where it was dragged (${log.ground_y})`);
+  check(log.strokes.length === walker.strokes.length, `${log.strokes.length} strokes saved of ${walker.strokes.length}`);
+  check(log.strokes.every((s, i) => s.layer === walker.strokes[i]?.layer), "every stroke on the layer it was drawn on");
+  let times = true, pressure = true, shape = true;
+  log.strokes.forEach((s, i) => {
+    const w = walker.strokes[i];
+    const d = (p) => p[p.length - 1][2] - p[0][2];
+    // Each stroke lasts as long as it was drawn (within a frame or two of the browser's).
+    if (!(Math.abs(d(s.points) - d(w.points)) <= 0.05 * d(w.points) + 40)) times = false;
+    if (!s.points.every((p, k) => k === 0 || p[2] >= s.points[k - 1][2])) times = false;
+    const pen = w.layer === "annotation";
+    if (pen !== s.points.every((p) => p.length === 4 && p[3] > 0 && p[3] <= 1)) pressure = false;
+    // Most samples arrive (coalesced events), and where they were drawn.
+    if (s.points.length < 0.8 * w.points.length) shape = false;
+    const end = s.points[s.points.length - 1], wend = w.points[w.points.length - 1];
+    if (Math.hypot(end[0] - wend[0], end[1] - wend[1]) > 1) shape = false;
+  });
+  check(times, "every stroke lasts as long as it was drawn, its times never going back");
+  check(pressure, "the pen strokes carry pressure, the mouse strokes none");
+  check(shape, "the samples arrive where they were drawn");
+  const inspect = JSON.parse(execFileSync(doodle, ["inspect", "--json", join(out, "drawing.json"), join(out, "drawing.svg")]));
+  const [fj, fs] = inspect.files;
+  check(fj.format === "json" && fj.strokes.every((s) => s.timing === "recorded"), "the log imports, timed as recorded");
+  check(fs.format === "svg" && fs.strokes.every((s) => s.timing === "data-t"), "the SVG imports, timed by data-t");
+  check(fs.strokes.map((s) => s.layer).join() === fj.strokes.map((s) => s.layer).join(), "the SVG's layers are the log's");
+  const kinds = (file) => JSON.parse(execFileSync(doodle, ["motion", "--json", file])).segments.map((s) => s.kind).join(" ");
+  const want = kinds(walkerPath);
+  check(kinds(join(out, "drawing.json")) === want, `the saved doodle reads as the walker's: ${kinds(join(out, "drawing.json"))}`);
+  execFileSync(doodle, ["convert", join(out, "drawing.json"), "-o", join(out, "saved.glb")]);
+
+  // Convert against the server: the preview sheet in the page, the .glb downloaded.
+  const glb = page.waitForEvent("download");
+  await page.click("#convert");
+  const download = await glb;
+  await download.saveAs(join(out, "converted.glb"));
+  await page.waitForFunction(() => document.querySelector("#preview")?.complete && document.querySelector("#preview").naturalWidth > 0);
+  const shown = await page.evaluate(() => [document.querySelector("#preview").naturalWidth, document.querySelector("#result p").textContent]);
+  check(shown[0] >= 1000, `the preview sheet is shown (${shown[0]} px wide)`);
+  check(shown[1].startsWith(`${want.split(" ").length} segments: ${want.split(" ").join(", ")}`), `the page lists the segments: ${shown[1]}`);
+  check(readFileSync(join(out, "converted.glb")).subarray(0, 4).toString() === "glTF", "the download is a .glb");
+  await page.screenshot({ path: join(out, "draw-converted.png") });
+
+  // A rig error: the message on the page, and the stroke it names marked.
+  await page.click("#clear");
+  await page.keyboard.press("1");
+  const sk = walker.strokes.filter((s) => s.layer === "skeleton");
+  for (const [i, s] of sk.entries()) {
+    // The third link drawn as a dot.
+    const pts = i === 2 ? [s.points[0], [s.points[0][0] + 0.5, s.points[0][1], s.points[0][2] + 30]] : s.points;
+    await stroke(pts, false);
+  }
+  await page.click("#convert");
+  await page.waitForFunction(() => document.querySelector("#error").textContent.length > 0);
+  const [message, marked] = await page.evaluate(() => [document.querySelector("#error").textContent, state.marked]);
+  check(/stroke 2 is a dot/.test(message), `the rig error is on the page: ${message}`);
+  check(marked.length === 1 && marked[0] === 2, `the stroke it names is marked (${marked})`);
+  await page.screenshot({ path: join(out, "draw-error.png") });
+
+  // The page opened as a file: it draws and saves; Convert is for the server.
+  execFileSync(doodle, ["draw", "--save-page", join(out, "page.html")]);
+  const filePage = await context.newPage();
+  await filePage.goto("file://" + join(out, "page.html"));
+  check(await filePage.locator("#convert").isHidden(), "opened as a file, the page has no Convert button");
+  const fileCdp = await context.newCDPSession(filePage);
+  const box = await filePage.locator("canvas").boundingBox();
+  const px = (x, y) => ({ x: box.x + (x * box.width) / 1000, y: box.y + (y * box.height) / 600 });
+  await fileCdp.send("Input.dispatchMouseEvent", { type: "mousePressed", ...px(100, 100), button: "left", buttons: 1, clickCount: 1 });
+  for (let k = 1; k <= 10; k++) {
+    await new Promise((r) => setTimeout(r, 10));
+    await fileCdp.send("Input.dispatchMouseEvent", { type: "mouseMoved", ...px(100 + 10 * k, 100 + 5 * k), button: "left", buttons: 1 });
+  }
+  await fileCdp.send("Input.dispatchMouseEvent", { type: "mouseReleased", ...px(200, 150), button: "left", buttons: 0, clickCount: 1 });
+  const fileSaved = filePage.waitForEvent("download");
+  await filePage.keyboard.press("s");
+  const fd = await fileSaved;
+  await fd.saveAs(join(out, "file-page.json"));
+  const fileLog = JSON.parse(readFileSync(join(out, "file-page.json"), "utf8"));
+  check(fileLog.strokes.length === 1 && fileLog.strokes[0].points.length >= 10, "opened as a file, the page saves its strokes");
+} finally {
+  await browser.close();
+  server.kill();
+}
+writeFileSync(join(out, "draw.txt"), failures.length ? failures.join("\n") + "\n" : "ok\n");
+if (failures.length) {
+  console.error(`${failures.length} check(s) of the drawing page failed`);
+  process.exit(1);
+}
