@@ -264,6 +264,23 @@ fn hostile_inkml_is_bounded() {
     let mut bytes = ink("<trace>0 0</trace>").into_bytes();
     bytes[60] = 0xff;
     assert!(from_bytes(&bytes, &Options::default()).is_err());
+    // Bytes overwritten here and there: never a panic, and errors in one line.
+    let walker_text =
+        std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/walker.inkml")).unwrap();
+    let mut seed = 0x2545_f491_u64;
+    for _ in 0..300 {
+        let mut bytes = walker_text.clone();
+        for _ in 0..4 {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            let at = (seed % bytes.len() as u64) as usize;
+            bytes[at] = b"<>&\"',!'-.0e9 \n/"[(seed >> 32) as usize % 16];
+        }
+        if let Err(e) = from_bytes(&bytes, &Options::default()) {
+            assert!(!e.to_string().contains('\n'), "{e}");
+        }
+    }
     // Truncated at every few bytes: never a panic.
     let walker =
         std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/walker.inkml")).unwrap();

@@ -95,6 +95,14 @@ try {
     await new Promise((r) => setTimeout(r, 60));
   }
   await page.screenshot({ path: join(out, "draw-page.png") });
+  // A stray stroke on the foreground, by its button, then undone with Z.
+  const count = () => page.evaluate(() => state.strokes.length);
+  await page.click("#layer-foreground");
+  await stroke([[100, 100, 0], [150, 120, 30], [200, 100, 60]], false);
+  const drawn = await count();
+  const layer = await page.evaluate(() => state.strokes[state.strokes.length - 1].layer);
+  await page.keyboard.press("z");
+  check(drawn === walker.strokes.length + 1 && layer === "foreground" && (await count()) === walker.strokes.length, "a layer button picks the layer, and Z undoes the stroke");
 
   // Save: the stroke log and the SVG.
   const saved = [];
