@@ -194,19 +194,16 @@ fn resample_like(kept: &mut Vec<usize>, times: &[f32], close: impl Fn(usize, usi
 
 /// [`resample_like`] again on a channel's rotations once they are on the integer grid, as
 /// that tool will read them: the rounding moves components by up to a step and a half, which
-/// is not small beside its tolerance. A key goes only where both slerp and component-wise
-/// interpolation stay within `bound(sample)` (a chord) of it, `samples` being where the keys
-/// are.
-fn resample_snapped(c: &mut Channel, samples: &[usize], bound: impl Fn(usize) -> f32) {
+/// is not small beside its tolerance. `samples` are where the keys are; a key stays whose
+/// dropping would span a sample that `protect` holds.
+fn resample_snapped(c: &mut Channel, samples: &[usize], protect: &Missed) {
     let Values::Rotation(qs) = &c.values else { return };
     let mut kept: Vec<usize> = (0..qs.len()).collect();
     resample_like(&mut kept, &c.times, |a, x, b, u| {
         let (qa, qb) = (qs[a], if qs[a].dot(qs[b]) < 0.0 { -qs[b] } else { qs[b] });
-        let bound = bound(samples[x]);
-        between(qa, qb) <= chord_of(MAX_KEY_TURN)
+        !protect.spans(samples[a], samples[b])
+            && between(qa, qb) <= chord_of(MAX_KEY_TURN)
             && (Vec4::from(qa.slerp(qb, u)) - Vec4::from(qs[x])).abs().max_element() <= RESAMPLE
-            && between(qa.slerp(qb, u), qs[x]) <= bound
-            && between(nlerp(qa, qb, u), qs[x]) <= bound
     });
     if kept.len() < qs.len() {
         let values = kept.iter().map(|&k| qs[k]).collect();
@@ -228,6 +225,30 @@ fn nlerp(a: Quat, b: Quat, u: f32) -> Quat {
 fn chords(angle: f32) -> (f32, f32) {
     let loose = chord_of(angle);
     (loose, chord_of(angle * TIGHT).max(2.0 * RESAMPLE).min(loose))
+}
+
+/// The samples where a try missed the bound: the keys whose dropping by glTF-Transform's rule
+/// would span one of them stay on the next try.
+struct Missed {
+    /// How many samples before each missed.
+    before: Vec<u32>,
+}
+
+impl Missed {
+    fn new(missed: &[bool]) -> Self {
+        let mut before = Vec::with_capacity(missed.len() + 1);
+        before.push(0);
+        for &m in missed {
+            before.push(before[before.len() - 1] + u32::from(m));
+        }
+        Self { before }
+    }
+
+    /// Whether a sample in `a..=b` missed.
+    fn spans(&self, a: usize, b: usize) -> bool {
+        let at = |k: usize| self.before.get(k).or(self.before.last()).copied().unwrap_or(0);
+        at(b + 1) > at(a)
+    }
 }
 
 /// The component tolerance of glTF-Transform's `resample`.
@@ -341,6 +362,7 @@ fn reduce_with(
     distance: f32,
     still: &Still,
     resample: bool,
+    protect: &Missed,
 ) -> Vec<(Channel, Vec<usize>)> {
     let times = &anim.times;
     let n = times.len();
@@ -375,12 +397,10 @@ fn reduce_with(
             // neighbour bound apart.
             resample_like(&mut kept, times, |a, x, b, u| {
                 let (qa, qb) = (qs[a], if qs[a].dot(qs[b]) < 0.0 { -qs[b] } else { qs[b] });
-                let bound = if tight[x] { strict } else { loose };
                 !keep[x]
+                    && !protect.spans(a, b)
                     && between(qa, qb) <= chord_of(MAX_KEY_TURN)
                     && (Vec4::from(qa.slerp(qb, u)) - Vec4::from(qs[x])).abs().max_element() <= RESAMPLE
-                    && between(qa.slerp(qb, u), qs[x]) <= bound
-                    && between(nlerp(qa, qb, u), qs[x]) <= bound
             });
         }
         let channel = Channel {
@@ -403,7 +423,9 @@ fn reduce_with(
         let mut kept = spans(n, &keep, fits);
         if resample {
             resample_like(&mut kept, times, |a, x, b, u| {
-                !keep[x] && (vs[a].lerp(vs[b], u) - vs[x]).abs().max_element() <= RESAMPLE
+                !keep[x]
+                    && !protect.spans(a, b)
+                    && (vs[a].lerp(vs[b], u) - vs[x]).abs().max_element() <= RESAMPLE
             });
         }
         let channel = Channel {
@@ -622,9 +644,11 @@ fn largest_error(
     channels: &[Channel],
     probes: &[Vec<Vec3>],
     truth: &(Vec<Vec3>, Vec<usize>),
+    bound: f32,
+    over: &mut [bool],
 ) -> f32 {
-    let slerp = error_against(scene, anim, channels, probes, truth, false);
-    slerp.max(error_against(scene, anim, channels, probes, truth, true))
+    let slerp = error_against(scene, anim, channels, probes, truth, false, (bound, &mut *over));
+    slerp.max(error_against(scene, anim, channels, probes, truth, true, (bound, over)))
 }
 
 /// The unreduced motion's probes, sample after sample, and where each sample's start.
@@ -664,6 +688,7 @@ fn error_against(
     probes: &[Vec<Vec3>],
     (truth, offsets): &(Vec<Vec3>, Vec<usize>),
     component_wise: bool,
+    (bound, over): (f32, &mut [bool]),
 ) -> f32 {
     let n = anim.times.len();
     let nj = scene.joints.len();
@@ -711,7 +736,13 @@ fn error_against(
         },
         |k, p| {
             for (x, y) in p.iter().zip(&truth[offsets[k]..offsets[k + 1]]) {
-                worst = worst.max(x.distance(*y));
+                let d = x.distance(*y);
+                worst = worst.max(d);
+                if d > bound {
+                    if let Some(o) = over.get_mut(k) {
+                        *o = true;
+                    }
+                }
             }
         },
     );
@@ -844,7 +875,9 @@ impl Fit<'_> {
     /// The bound each channel gets is `bound / (share * lever)`. The errors of a limb's joints
     /// seldom peak together, so a share that holds for most blocks on the first try is tried
     /// first (each try measures the whole block twice over), measured, and grown by what it
-    /// missed by.
+    /// missed by. Keys whose dropping by glTF-Transform's rule spans a sample that missed also
+    /// stay on the next try: on a long lever its tolerance is more than the bound, and what
+    /// its drops cost does not shrink with the share.
     fn block(
         &self,
         anim: &Animation,
@@ -852,26 +885,28 @@ impl Fit<'_> {
         still: &Still,
     ) -> Option<(Vec<Channel>, f32)> {
         let (scene, tol, bound) = (self.scene, self.tol, self.bound());
-        let attempt = |share: f32| {
-            let mut channels = reduce_with(anim, |j| self.angle(share, j), bound / share, still, bound > 0.0);
+        let n = anim.times.len();
+        let attempt = |share: f32, protect: &Missed, over: &mut [bool]| {
+            let mut channels =
+                reduce_with(anim, |j| self.angle(share, j), bound / share, still, bound > 0.0, protect);
             if tol.quantize {
                 snap_chains(scene, anim, &mut channels, self.probes, truth);
             }
             if tol.quantize && bound > 0.0 {
                 for (c, samples) in &mut channels {
-                    let (loose, strict) = chords(self.angle(share, c.joint));
-                    let tight = &still.rotation[c.joint];
-                    resample_snapped(c, samples, |k| if tight[k] { strict } else { loose });
+                    resample_snapped(c, samples, protect);
                 }
             }
             let channels: Vec<Channel> = channels.into_iter().map(|(c, _)| c).collect();
-            let err = largest_error(scene, anim, &channels, self.probes, truth);
+            let err = largest_error(scene, anim, &channels, self.probes, truth, bound, over);
             (channels, err)
         };
         let most = self.most();
         let mut share = 2.5f32.min(most);
+        let mut missed = vec![false; n];
         for _ in 0..ATTEMPTS {
-            let (channels, err) = attempt(share);
+            let mut over = vec![false; n];
+            let (channels, err) = attempt(share, &Missed::new(&missed), &mut over);
             if err <= bound {
                 return Some((channels, err));
             }
@@ -879,6 +914,9 @@ impl Fit<'_> {
                 break;
             }
             share = (share * (err / bound) * 1.1).min(most);
+            for (m, o) in missed.iter_mut().zip(&over) {
+                *m |= *o;
+            }
         }
         None
     }
@@ -892,11 +930,11 @@ impl Fit<'_> {
     ) -> (Vec<Channel>, f32) {
         let most = self.most();
         let channels: Vec<Channel> =
-            reduce_with(anim, |j| self.angle(most, j), self.bound() / most, still, false)
+            reduce_with(anim, |j| self.angle(most, j), self.bound() / most, still, false, &Missed::new(&[]))
                 .into_iter()
                 .map(|(c, _)| c)
                 .collect();
-        let err = largest_error(self.scene, anim, &channels, self.probes, truth);
+        let err = largest_error(self.scene, anim, &channels, self.probes, truth, self.bound(), &mut []);
         (channels, err)
     }
 }
