@@ -285,6 +285,114 @@ fn closest_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
     best.2
 }
 
+/// The link an annotation stroke belongs to:
+/// - one that the stroke crosses right through its middle, its centre on the link's axis (a
+///   belt across the torso, a cuff across the forearm), the link crossed nearest the middle
+///   if several are;
+/// - else the innermost link whose closed outline holds most of the stroke (an eye in the
+///   head), or one it crosses less near its middle;
+/// - else the link nearest along the stroke.
+fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
+    if points.len() < 2 {
+        return closest_link(points, rig);
+    }
+    // Arc length at each point, to place crossings along the stroke.
+    let mut along = vec![0.0];
+    for w in points.windows(2) {
+        along.push(along[along.len() - 1] + w[0].distance(w[1]));
+    }
+    let total = along[along.len() - 1].max(1e-9);
+    let centre = points.iter().copied().sum::<DVec2>() / points.len() as f64;
+    let mut crossed: Option<(f64, LinkRole)> = None;
+    let closed = |link: &crate::rig::Link| {
+        let s = &link.fit.samples;
+        s.len() > 3 && s[0].distance(s[s.len() - 1]) < 0.3 * link.fit.length()
+    };
+    for link in &rig.links {
+        // A link drawn as a line, crossed through, not only near an end: the stroke's centre
+        // is on the link's axis. (Crossing an outline is straddling its edge; what an outline
+        // holds is for the rule after.)
+        if closed(link) {
+            continue;
+        }
+        let f = &link.fit;
+        let t = (centre - f.centre).dot(f.major).clamp(-f.half_length, f.half_length);
+        if centre.distance(f.centre + f.major * t) > 0.25 * total + f.half_width {
+            continue;
+        }
+        let s = &link.fit.samples;
+        for (k, w) in points.windows(2).enumerate() {
+            for v in s.windows(2) {
+                if let Some(u) = crossing(w[0], w[1], v[0], v[1]) {
+                    let off = ((along[k] + u * w[0].distance(w[1])) / total - 0.5).abs();
+                    if off <= 0.35 && crossed.is_none_or(|(o, _)| off < o) {
+                        crossed = Some((off, link.role));
+                    }
+                }
+            }
+        }
+    }
+    // Crossed right through its middle: that link's, whatever outline holds it.
+    if let Some((off, role)) = crossed {
+        if off < CENTRED {
+            return role;
+        }
+    }
+    let mut inside: Option<(f64, LinkRole)> = None;
+    for link in rig.links.iter().filter(|l| closed(l)) {
+        let s = &link.fit.samples;
+        let within = points.iter().filter(|&&p| winds(s, p)).count();
+        if within * 5 >= points.len() * 4 {
+            let area = polygon_area(s);
+            if inside.is_none_or(|(a, _)| area < a) {
+                inside = Some((area, link.role));
+            }
+        }
+    }
+    if let Some((_, role)) = inside.or(crossed.map(|(_, r)| (0.0, r))) {
+        return role;
+    }
+    closest_link(points, rig)
+}
+
+/// How near the middle of an annotation stroke, as a fraction of its length, a link must cross
+/// it to claim it over an outline that holds it.
+const CENTRED: f64 = 0.2;
+
+/// Where segment `a`–`b` crosses segment `c`–`d`, as a fraction along `a`–`b`.
+fn crossing(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> Option<f64> {
+    let (r, s) = (b - a, d - c);
+    let den = r.perp_dot(s);
+    if den.abs() < 1e-12 {
+        return None;
+    }
+    let u = (c - a).perp_dot(s) / den;
+    let v = (c - a).perp_dot(r) / den;
+    ((0.0..=1.0).contains(&u) && (0.0..=1.0).contains(&v)).then_some(u)
+}
+
+/// Whether `p` is inside the closed polygon `poly` (even-odd rule).
+fn winds(poly: &[DVec2], p: DVec2) -> bool {
+    let mut inside = false;
+    let mut j = poly.len() - 1;
+    for i in 0..poly.len() {
+        let (a, b) = (poly[i], poly[j]);
+        if (a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x {
+            inside = !inside;
+        }
+        j = i;
+    }
+    inside
+}
+
+fn polygon_area(poly: &[DVec2]) -> f64 {
+    let mut a2 = 0.0;
+    for i in 0..poly.len() {
+        a2 += poly[i].perp_dot(poly[(i + 1) % poly.len()]);
+    }
+    a2.abs() / 2.0
+}
+
 /// Area and centroid of a drawn outline: the closed polygon's when the stroke closes on
 /// itself, else its box with a minimum thickness.
 fn area_and_centre(b: &OrientedBox, min_thickness: f64) -> (f64, DVec2) {
@@ -454,7 +562,7 @@ pub fn build(sketch: &Sketch, rig: &SketchRig, opts: &CharacterOptions) -> Chara
     // each vertex is closest to, blended over `blend` px of the stroke where that changes.
     for (i, s) in sketch.layer(Layer::Annotation) {
         let pts: Vec<DVec2> = s.points().iter().map(|p| p.pos).collect();
-        let closest = closest_link(&pts, rig);
+        let closest = annotation_link(&pts, rig);
         let roles: Vec<(LinkRole, LinkRole, f64)> = match opts.binding {
             Binding::Rigid => vec![(closest, closest, 0.0); pts.len()],
             Binding::PerVertex => blend_roles(&pts, rig, blend),
