@@ -123,6 +123,50 @@ impl Pose {
         }
     }
 
+    /// The poses the paper's method gives up on (its §4: arms along the torso, hands near the
+    /// head, raised knees), wider than [`Pose::hard`]: an arm within 40° of the torso, a
+    /// forearm folded back to the head, a knee raised 60° to 100° with the shin hanging or
+    /// tucked and the foot flat or pointing up (seated, kneeling), and mixes of them. The
+    /// torso leans a little; the placement turns the whole figure, up to upside down.
+    #[must_use]
+    pub fn failure(rng: &mut Rng) -> Self {
+        let mut pose = Self::random(rng);
+        pose.torso = rng.range(-0.35, 0.35);
+        let arm = |pose: &mut Self, rng: &mut Rng| match rng.below(2) {
+            // Along the torso, in front or behind, the forearm hanging or bent forward.
+            0 => {
+                pose.upper_arm = rng.range(-0.7, 0.7);
+                pose.lower_arm = pose.upper_arm + rng.range(-0.3, 1.6);
+            }
+            // Up and forward, the forearm folded back towards the head.
+            _ => {
+                pose.upper_arm = rng.range(1.8, 2.9);
+                pose.lower_arm = pose.upper_arm + rng.range(2.2, 2.7);
+            }
+        };
+        let knee = |pose: &mut Self, rng: &mut Rng| {
+            pose.upper_leg = rng.range(1.05, 1.75);
+            if rng.chance(0.5) {
+                // Seated: the shin hangs, the foot forward.
+                pose.lower_leg = rng.range(-0.35, 0.35);
+                pose.foot = rng.range(-0.15, 0.2);
+            } else {
+                // Kneeling or tucked: the shin back under the thigh, the foot pointing up.
+                pose.lower_leg = pose.upper_leg - rng.range(1.9, 2.6);
+                pose.foot = rng.range(0.9, 1.6);
+            }
+        };
+        match rng.below(3) {
+            0 => arm(&mut pose, rng),
+            1 => knee(&mut pose, rng),
+            _ => {
+                arm(&mut pose, rng);
+                knee(&mut pose, rng);
+            }
+        }
+        pose
+    }
+
     /// A random pose in which no two connected links are near parallel and the limbs stay
     /// clear of the head and torso.
     #[must_use]
