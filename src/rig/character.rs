@@ -291,7 +291,8 @@ fn closest_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
 ///   if several are;
 /// - else the innermost link whose closed outline holds most of the stroke (an eye in the
 ///   head), or one it crosses less near its middle;
-/// - else the link nearest along the stroke.
+/// - else the link nearest along the stroke, a stroke drawn along a link counting nearer it
+///   than one it meets at an angle.
 fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
     if points.len() < 2 {
         return closest_link(points, rig);
@@ -308,21 +309,17 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
         let s = &link.fit.samples;
         s.len() > 3 && s[0].distance(s[s.len() - 1]) < 0.3 * link.fit.length()
     };
-    for link in &rig.links {
-        // A link drawn as a line, crossed through, not only near an end: the stroke's centre
-        // is on the link's axis. (Crossing an outline is straddling its edge; what an outline
-        // holds is for the rule after.)
-        if closed(link) {
-            continue;
-        }
+    for link in rig.links.iter().filter(|l| l.role != LinkRole::Head) {
+        // The link's axis (a line's own course, an outline's middle) crossed through, not only
+        // near an end: the stroke's centre is on it. (A head's axis means little: it is round.)
         let f = &link.fit;
         let t = (centre - f.centre).dot(f.major).clamp(-f.half_length, f.half_length);
         if centre.distance(f.centre + f.major * t) > 0.25 * total + f.half_width {
             continue;
         }
-        let s = &link.fit.samples;
+        let axis: Vec<DVec2> = if closed(link) { f.ends().to_vec() } else { f.samples.clone() };
         for (k, w) in points.windows(2).enumerate() {
-            for v in s.windows(2) {
+            for v in axis.windows(2) {
                 if let Some(u) = crossing(w[0], w[1], v[0], v[1]) {
                     let off = ((along[k] + u * w[0].distance(w[1])) / total - 0.5).abs();
                     if off <= 0.35 && crossed.is_none_or(|(o, _)| off < o) {
@@ -352,7 +349,21 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
     if let Some((_, role)) = inside.or(crossed.map(|(_, r)| (0.0, r))) {
         return role;
     }
-    closest_link(points, rig)
+    // Else the nearest, where a line drawn along a link (laces along a foot) is nearer that
+    // link than one it meets at an angle (the shin above the laces).
+    let n = points.len() as f64;
+    let chord = points[points.len() - 1] - points[0];
+    let long = chord.length() > 0.5 * total;
+    let mut best = (f64::INFINITY, LinkRole::Torso);
+    for link in &rig.links {
+        let mean = points.iter().map(|&p| link.fit.distance_to_stroke(p)).sum::<f64>() / n;
+        let across = if long { chord.normalize().perp_dot(link.fit.major).abs() } else { 0.0 };
+        let score = mean * (1.0 + across);
+        if score < best.0 {
+            best = (score, link.role);
+        }
+    }
+    best.1
 }
 
 /// How near the middle of an annotation stroke, as a fraction of its length, a link must cross
