@@ -136,6 +136,9 @@ pub struct RigReport {
     pub joints: serde_json::Map<String, serde_json::Value>,
     /// Each annotation stroke and the link it is bound to.
     pub annotations: Vec<AnnotationReport>,
+    /// What the sketch leaves unclear, with what to redraw (absent when nothing is).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub doubts: Vec<String>,
 }
 
 /// One labelled link.
@@ -180,7 +183,7 @@ impl RigReport {
                 StrokeKind::Link(_) => None,
             })
             .collect();
-        Self { facing: rig.facing.as_str(), links, joints, annotations }
+        Self { facing: rig.facing.as_str(), links, joints, annotations, doubts: rig.doubts.clone() }
     }
 
     /// The human-readable form.
@@ -197,6 +200,9 @@ impl RigReport {
         }
         for a in &self.annotations {
             let _ = writeln!(out, "  annotation stroke {:>3} -> {}", a.stroke, a.link);
+        }
+        for d in &self.doubts {
+            let _ = writeln!(out, "  unclear: {d}");
         }
         out
     }

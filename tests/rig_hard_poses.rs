@@ -7,7 +7,7 @@
 //!
 //! Seed 1818 is for tuning (its misses are printed); seed 18060 is only evaluated. Issue 18
 //! asks for 59 of 60 on both kinds of pose at the evaluation seed. The floors below are a
-//! little under what the inference reaches now (88 of 120 tuning, 48 and 58 of 60 evaluated),
+//! little under what the inference reaches now (90 of 120 tuning, 50 and 58 of 60 evaluated),
 //! so that it cannot get worse unseen.
 
 use glam::DVec2;
@@ -148,7 +148,7 @@ fn report(name: &str, (right, misses): &(usize, Vec<String>), n: usize) {
 fn hard_poses_on_the_tuning_seed() {
     let hard = evaluate(1818, 120, true);
     report("hard poses, tuning seed 1818", &hard, 120);
-    assert!(hard.0 >= 85, "{} of 120", hard.0);
+    assert!(hard.0 >= 87, "{} of 120", hard.0);
 }
 
 #[test]
@@ -157,6 +157,39 @@ fn hard_and_ordinary_poses_on_the_evaluation_seed() {
     let ordinary = evaluate(18060 + 1, 60, false);
     report("hard poses, evaluation seed 18060", &hard, 60);
     report("ordinary poses, evaluation seed 18061", &ordinary, 60);
-    assert!(hard.0 >= 45, "hard poses: {} of 60", hard.0);
+    assert!(hard.0 >= 47, "hard poses: {} of 60", hard.0);
     assert!(ordinary.0 >= 57, "ordinary poses: {} of 60", ordinary.0);
+}
+
+/// A figure whose leg is straight, whose foot points up along the shin and whose arm is
+/// straight shows no way it faces: the rig says so, names the strokes, and says what to
+/// redraw, in its report as in `doodle rig --json`.
+#[test]
+fn an_unclear_facing_is_named() {
+    let mut rng = Rng::new(7);
+    let props = Proportions::typical(120.0);
+    let pose = Pose {
+        torso: 0.0,
+        head: 0.0,
+        upper_arm: 0.4,
+        lower_arm: 0.4,
+        upper_leg: 0.3,
+        lower_leg: 0.3,
+        foot: std::f64::consts::FRAC_PI_2,
+    };
+    let at = Placement { hip: DVec2::new(500.0, 400.0), rotation: 0.0, mirror: false };
+    let style = Style { outline_chance: 0.0, bumps: false, shuffle: false, annotations: false };
+    let fig = figure(&props, &pose, &at, &style, &Hand::default(), &mut rng);
+    let gen = GenSketch { canvas: DVec2::new(1000.0, 800.0), ground_y: None, strokes: fig.strokes.clone() };
+    let sketch = motion_doodles::import::from_bytes(to_json(&gen).as_bytes(), &Default::default()).unwrap();
+    let rig = infer(&sketch, &RigOptions::default()).unwrap();
+    let foot = rig.link(LinkRole::Foot).stroke;
+    assert_eq!(rig.doubts.len(), 1, "{:?}", rig.doubts);
+    let d = &rig.doubts[0];
+    assert!(d.starts_with("the facing is unclear") && d.contains(&format!("foot (stroke {foot})")), "{d}");
+    assert!(d.contains("draw the foot pointing forward"), "{d}");
+    let report = RigReport::new(&rig, &build(&sketch, &rig, &CharacterOptions::default()));
+    let json = serde_json::to_value(&report).unwrap();
+    assert_eq!(json["doubts"][0], serde_json::json!(d));
+    assert!(report.to_text("x.json").contains("unclear: the facing is unclear"));
 }

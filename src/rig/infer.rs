@@ -90,6 +90,9 @@ pub struct SketchRig {
     pub facing: Facing,
     /// How the labelling scored.
     pub labelling: Labelling,
+    /// What the sketch leaves unclear (the facing, when the foot, knee and elbow disagree),
+    /// with what to redraw.
+    pub doubts: Vec<String>,
 }
 
 impl SketchRig {
@@ -252,12 +255,49 @@ pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> 
     j[Joint::UpperBack] = j[Joint::Hip].lerp(j[Joint::Neck], opts.upper_back_fraction);
     j[Joint::Ball] = j[Joint::Ankle].lerp(j[Joint::Toe], opts.ball_fraction);
 
-    // Facing: the toe's side of the leg once the torso is turned upright.
+    // Facing, by the evidence of the leg and the arm once the torso is turned upright: the
+    // toe points forward, a knee bends backwards, an elbow forwards. Each counts by how
+    // clearly it shows (the sine of its angle), the foot most.
     let up = (j[Joint::Neck] - j[Joint::Hip]).normalize_or(DVec2::NEG_Y);
-    let toe = j[Joint::Toe] - j[Joint::Ankle];
-    let facing = if up.perp_dot(toe) >= 0.0 { Facing::Right } else { Facing::Left };
-    Ok(SketchRig { links, joints: j, facing, labelling })
+    let dir = |a: Joint, b: Joint| (j[b] - j[a]).normalize_or(DVec2::ZERO);
+    let foot = up.perp_dot(dir(Joint::Ankle, Joint::Toe));
+    let knee = dir(Joint::Hip, Joint::Knee).perp_dot(dir(Joint::Knee, Joint::Ankle));
+    let elbow = -dir(Joint::Shoulder, Joint::Elbow).perp_dot(dir(Joint::Elbow, Joint::Wrist));
+    let evidence = FOOT_WEIGHT * foot + KNEE_WEIGHT * knee + ELBOW_WEIGHT * elbow;
+    let facing = if evidence >= 0.0 { Facing::Right } else { Facing::Left };
+    let mut doubts = Vec::new();
+    if evidence.abs() < FACING_DOUBT {
+        let side = |x: f64, right: &str, left: &str| {
+            if x.abs() < 0.2 {
+                "neither way".to_string()
+            } else if x > 0.0 {
+                right.to_string()
+            } else {
+                left.to_string()
+            }
+        };
+        doubts.push(format!(
+            "the facing is unclear: the foot (stroke {}) points {}, the knee (strokes {} and {}) bends {}; \
+             read as facing {}: draw the foot pointing forward from the ankle, or the knee bent",
+            l(LinkRole::Foot).stroke,
+            side(foot, "right", "left"),
+            l(LinkRole::UpperLeg).stroke,
+            l(LinkRole::LowerLeg).stroke,
+            side(knee, "as facing right", "as facing left"),
+            facing.as_str()
+        ));
+    }
+    Ok(SketchRig { links, joints: j, facing, labelling, doubts })
 }
+
+/// How much the foot's direction, the knee's bend and the elbow's bend count towards the
+/// facing.
+const FOOT_WEIGHT: f64 = 1.0;
+const KNEE_WEIGHT: f64 = 0.6;
+const ELBOW_WEIGHT: f64 = 0.2;
+
+/// Evidence for the facing under which the rig says the facing is unclear.
+const FACING_DOUBT: f64 = 0.25;
 
 /// The point of the torso axis nearest `p`, clamped to the torso's box.
 fn nearest_on_axis(b: &OrientedBox, p: DVec2) -> DVec2 {
