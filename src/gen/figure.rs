@@ -5,7 +5,7 @@ use super::Rng;
 use crate::rig::LinkRole;
 use doodle_import::Layer;
 use glam::{DMat2, DVec2};
-use std::f64::consts::TAU;
+use std::f64::consts::{FRAC_PI_2, TAU};
 
 /// Link lengths in canvas px.
 #[derive(Clone, Debug)]
@@ -125,8 +125,9 @@ impl Pose {
 
     /// The poses the paper's method gives up on (its §4: arms along the torso, hands near the
     /// head, raised knees), wider than [`Pose::hard`]: an arm within 40° of the torso, a
-    /// forearm folded back to the head, a knee raised 60° to 100° with the shin hanging or
-    /// tucked and the foot flat or pointing up (seated, kneeling), and mixes of them. The
+    /// forearm folded back to the head, a knee raised 60° to 100° with the shin hanging, lying
+    /// forward or tucked back (seated on a chair or the floor, kneeling), the foot as an
+    /// ankle holds it, and mixes of them. The
     /// torso leans a little; the placement turns the whole figure, up to upside down.
     #[must_use]
     pub fn failure(rng: &mut Rng) -> Self {
@@ -146,15 +147,17 @@ impl Pose {
         };
         let knee = |pose: &mut Self, rng: &mut Rng| {
             pose.upper_leg = rng.range(1.05, 1.75);
-            if rng.chance(0.5) {
-                // Seated: the shin hangs, the foot forward.
-                pose.lower_leg = rng.range(-0.35, 0.35);
-                pose.foot = rng.range(-0.15, 0.2);
-            } else {
-                // Kneeling or tucked: the shin back under the thigh, the foot pointing up.
-                pose.lower_leg = pose.upper_leg - rng.range(1.9, 2.6);
-                pose.foot = rng.range(0.9, 1.6);
-            }
+            pose.lower_leg = match rng.below(3) {
+                // Seated on a chair: the shin hangs.
+                0 => rng.range(-0.35, 0.35),
+                // Seated on the floor, the leg out: the shin along the thigh, the foot up.
+                1 => pose.upper_leg - rng.range(0.0, 0.5),
+                // Kneeling or tucked: the shin back under the thigh.
+                _ => pose.upper_leg - rng.range(1.9, 2.6),
+            };
+            // The foot as an ankle holds it: 70° to 130° forward of the shin (a standing
+            // figure's is 90°), so that it points up when the shin lies forward.
+            pose.foot = pose.lower_leg + rng.range(70f64.to_radians(), 130f64.to_radians()) - FRAC_PI_2;
         };
         match rng.below(3) {
             0 => arm(&mut pose, rng),
