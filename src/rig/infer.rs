@@ -255,15 +255,35 @@ pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> 
     j[Joint::UpperBack] = j[Joint::Hip].lerp(j[Joint::Neck], opts.upper_back_fraction);
     j[Joint::Ball] = j[Joint::Ankle].lerp(j[Joint::Toe], opts.ball_fraction);
 
-    // Facing, by the evidence of the leg and the arm once the torso is turned upright: the
-    // toe points forward, a knee bends backwards, an elbow forwards. Each counts by how
-    // clearly it shows (the sine of its angle), the foot most.
+    // Facing, by the evidence of the leg, the arm and the face once the torso is turned
+    // upright: the toe points forward, a knee bends backwards, an elbow forwards, the eyes
+    // and mouth sit on the front of the head. Each counts by how clearly it shows (the sine
+    // of its angle, the marks' offset), the foot and the face most.
     let up = (j[Joint::Neck] - j[Joint::Hip]).normalize_or(DVec2::NEG_Y);
     let dir = |a: Joint, b: Joint| (j[b] - j[a]).normalize_or(DVec2::ZERO);
     let foot = up.perp_dot(dir(Joint::Ankle, Joint::Toe));
     let knee = dir(Joint::Hip, Joint::Knee).perp_dot(dir(Joint::Knee, Joint::Ankle));
     let elbow = -dir(Joint::Shoulder, Joint::Elbow).perp_dot(dir(Joint::Elbow, Joint::Wrist));
-    let evidence = FOOT_WEIGHT * foot + KNEE_WEIGHT * knee + ELBOW_WEIGHT * elbow;
+    // The face: what is drawn inside the head (eyes, a mouth) sits on the side it faces.
+    let head_fit = &l(LinkRole::Head).fit;
+    let radius = (head_fit.length() / 2.0).max(1e-9);
+    let head_axis = (j[Joint::HeadTop] - j[Joint::Neck]).normalize_or(up);
+    let mut offsets = Vec::new();
+    for (_, s) in sketch.layer(Layer::Annotation) {
+        let n = s.points().len().max(1) as f64;
+        let c = s.points().iter().map(|p| p.pos).sum::<DVec2>() / n;
+        if c.distance(head_fit.centre) < radius {
+            let off = c - head_fit.centre;
+            offsets.push((off - head_axis * off.dot(head_axis)) / radius);
+        }
+    }
+    let face = if offsets.is_empty() {
+        0.0
+    } else {
+        let mean = offsets.iter().copied().sum::<DVec2>() / offsets.len() as f64;
+        up.perp_dot(mean).clamp(-1.0, 1.0)
+    };
+    let evidence = FOOT_WEIGHT * foot + KNEE_WEIGHT * knee + ELBOW_WEIGHT * elbow + FACE_WEIGHT * face;
     let facing = if evidence >= 0.0 { Facing::Right } else { Facing::Left };
     let mut doubts = Vec::new();
     if evidence.abs() < FACING_DOUBT {
@@ -295,6 +315,9 @@ pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> 
 const FOOT_WEIGHT: f64 = 1.0;
 const KNEE_WEIGHT: f64 = 0.6;
 const ELBOW_WEIGHT: f64 = 0.2;
+/// How much the side of the head that its marks (eyes, a mouth) sit on counts, per head radius
+/// of their mean offset.
+const FACE_WEIGHT: f64 = 1.5;
 
 /// Evidence for the facing under which the rig says the facing is unclear.
 const FACING_DOUBT: f64 = 0.25;
