@@ -53,28 +53,10 @@ fn bench(c: &mut Criterion) {
     }
 }
 
-/// The walker's sketch with its motion doodle drawn `times` times over, one after another
-/// (each copy further along and later, by the doodle's own travel and length).
+/// The walker's sketch with its motion doodle drawn `times` times over, 0.3 s apart.
 fn walker_times(times: usize) -> (Vec<u8>, f64) {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/walker.json");
-    let mut doc: serde_json::Value = serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap();
-    let strokes = doc["strokes"].as_array_mut().unwrap();
-    let motion = strokes.iter_mut().find(|s| s["layer"] == "motion").unwrap();
-    let points: Vec<[f64; 3]> = motion["points"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| [0, 1, 2].map(|k| p[k].as_f64().unwrap()))
-        .collect();
-    let (first, last) = (points[0], points[points.len() - 1]);
-    let (dx, dt) = (last[0] - first[0], last[2] - first[2] + 300.0);
-    let repeated: Vec<serde_json::Value> = (0..times)
-        .flat_map(|k| {
-            points.iter().map(move |p| serde_json::json!([p[0] + k as f64 * dx, p[1], p[2] + k as f64 * dt]))
-        })
-        .collect();
-    motion["points"] = serde_json::Value::Array(repeated);
-    (serde_json::to_vec(&doc).unwrap(), (times as f64 * dt - 300.0) / 1000.0)
+    motion_doodles::gen::write::doodle_repeated(&std::fs::read(path).unwrap(), times, 300.0).unwrap()
 }
 
 /// Parsing against the whole conversion (as `doodle convert` does it: parse, convert, write

@@ -48,6 +48,24 @@ fn keys(glb: &[u8]) -> usize {
         .sum()
 }
 
+/// The largest distance of any skin joint and of any skinned vertex between two files'
+/// motions, read at 120 Hz over the second's length: every frame of 60 fps and halfway between.
+fn worst_offsets(a: &Read, b: &Read) -> (f32, f32) {
+    let steps = (b.duration * 120.0).ceil() as usize;
+    let (mut joint, mut vertex) = (0.0f32, 0.0f32);
+    for k in 0..=steps {
+        let t = (k as f32 / 120.0).min(b.duration);
+        let (wa, wb) = (a.world_at(t), b.world_at(t));
+        for (j, _) in b.joints() {
+            joint = joint.max(wa[j].w_axis.truncate().distance(wb[j].w_axis.truncate()));
+        }
+        for (p, q) in a.skinned(&wa).iter().zip(b.skinned(&wb)) {
+            vertex = vertex.max(p.distance(q));
+        }
+    }
+    (joint, vertex)
+}
+
 /// The distance bound, read at every frame of 60 fps and halfway between frames, over every
 /// joint of the skin and every vertex of the skinned body.
 #[test]
@@ -56,18 +74,7 @@ fn reduced_keys_keep_every_joint_and_vertex_within_half_a_millimetre() {
         let (lean, full) = (glb(name, Tolerance::default()), glb(name, UNREDUCED));
         let (a, b) = (Read::new(&lean), Read::new(&full));
         assert!((a.duration - b.duration).abs() < 1e-6, "{name}: durations");
-        let steps = (b.duration * 120.0).ceil() as usize;
-        let (mut joint, mut vertex) = (0.0f32, 0.0f32);
-        for k in 0..=steps {
-            let t = (k as f32 / 120.0).min(b.duration);
-            let (wa, wb) = (a.world_at(t), b.world_at(t));
-            for (j, _) in b.joints() {
-                joint = joint.max(wa[j].w_axis.truncate().distance(wb[j].w_axis.truncate()));
-            }
-            for (p, q) in a.skinned(&wa).iter().zip(b.skinned(&wb)) {
-                vertex = vertex.max(p.distance(q));
-            }
-        }
+        let (joint, vertex) = worst_offsets(&a, &b);
         let (kl, kf) = (keys(&lean), keys(&full));
         println!(
             "{name}: {kl} of {kf} keys, {} of {} bytes; worst joint {:.3} mm, vertex {:.3} mm",
@@ -238,28 +245,10 @@ fn resample_finds_almost_nothing_to_drop() {
     }
 }
 
-/// The walker's sketch with its motion doodle drawn `times` times over, one after another
-/// (each copy further along and later, by the doodle's own travel and length, 0.3 s apart).
+/// The walker's sketch with its motion doodle drawn `times` times over, 0.3 s apart.
 fn walker_times(times: usize) -> Vec<u8> {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/walker.json");
-    let mut doc: serde_json::Value = serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap();
-    let strokes = doc["strokes"].as_array_mut().unwrap();
-    let motion = strokes.iter_mut().find(|s| s["layer"] == "motion").unwrap();
-    let points: Vec<[f64; 3]> = motion["points"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| [0, 1, 2].map(|k| p[k].as_f64().unwrap()))
-        .collect();
-    let (first, last) = (points[0], points[points.len() - 1]);
-    let (dx, dt) = (last[0] - first[0], last[2] - first[2] + 300.0);
-    let repeated: Vec<serde_json::Value> = (0..times)
-        .flat_map(|k| {
-            points.iter().map(move |p| serde_json::json!([p[0] + k as f64 * dx, p[1], p[2] + k as f64 * dt]))
-        })
-        .collect();
-    motion["points"] = serde_json::Value::Array(repeated);
-    serde_json::to_vec(&doc).unwrap()
+    motion_doodles::gen::write::doodle_repeated(&std::fs::read(path).unwrap(), times, 300.0).unwrap().0
 }
 
 /// A long doodle (40 s, reduced in blocks that share their end keys) keeps the bound at
@@ -279,18 +268,7 @@ fn long_doodles_keep_the_bound_across_blocks() {
     let (lean, full) = (at(Tolerance::default()), at(UNREDUCED));
     let (a, b) = (Read::new(&lean), Read::new(&full));
     assert!(b.duration > 39.0, "{} s", b.duration);
-    let steps = (b.duration * 120.0).ceil() as usize;
-    let (mut joint, mut vertex) = (0.0f32, 0.0f32);
-    for k in 0..=steps {
-        let t = (k as f32 / 120.0).min(b.duration);
-        let (wa, wb) = (a.world_at(t), b.world_at(t));
-        for (j, _) in b.joints() {
-            joint = joint.max(wa[j].w_axis.truncate().distance(wb[j].w_axis.truncate()));
-        }
-        for (p, q) in a.skinned(&wa).iter().zip(b.skinned(&wb)) {
-            vertex = vertex.max(p.distance(q));
-        }
-    }
+    let (joint, vertex) = worst_offsets(&a, &b);
     let g = document(&lean);
     let anim = g.document.animations().next().unwrap();
     for c in anim.channels() {

@@ -165,3 +165,27 @@ pub fn to_sketch(s: &GenSketch) -> doodle_import::Sketch {
     Sketch::new(Format::Json, Some(s.canvas), s.ground_y, strokes, vec![])
         .expect("generated sketches are valid")
 }
+
+/// A stroke log with its motion doodle drawn `times` times over, one after another: each copy
+/// further along by the doodle's own travel and later by its own length and `pause_ms` (for
+/// long doodles in benchmarks and tests). Returns the log and the doodle's length in seconds;
+/// `None` when the log has no motion stroke of `[x, y, t]` points.
+#[must_use]
+pub fn doodle_repeated(stroke_log: &[u8], times: usize, pause_ms: f64) -> Option<(Vec<u8>, f64)> {
+    let mut doc: serde_json::Value = serde_json::from_slice(stroke_log).ok()?;
+    let motion = doc["strokes"].as_array_mut()?.iter_mut().find(|s| s["layer"] == "motion")?;
+    let points: Vec<[f64; 3]> = motion["points"]
+        .as_array()?
+        .iter()
+        .map(|p| Some([p.get(0)?.as_f64()?, p.get(1)?.as_f64()?, p.get(2)?.as_f64()?]))
+        .collect::<Option<_>>()?;
+    let (first, last) = (*points.first()?, *points.last()?);
+    let (dx, dt) = (last[0] - first[0], last[2] - first[2] + pause_ms);
+    let repeated: Vec<serde_json::Value> = (0..times)
+        .flat_map(|k| {
+            points.iter().map(move |p| serde_json::json!([p[0] + k as f64 * dx, p[1], p[2] + k as f64 * dt]))
+        })
+        .collect();
+    motion["points"] = serde_json::Value::Array(repeated);
+    Some((serde_json::to_vec(&doc).ok()?, (times as f64 * dt - pause_ms) / 1000.0))
+}
