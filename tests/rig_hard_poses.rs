@@ -7,7 +7,7 @@
 //!
 //! Seed 1818 is for tuning (its misses are printed); seed 18060 is only evaluated. Issue 18
 //! asks for 59 of 60 on both kinds of pose at the evaluation seed. The floors below are a
-//! little under what the inference reaches now (99 of 120 tuning, 46 and 58 of 60 evaluated),
+//! little under what the inference reaches now (102 of 120 tuning, 47 and 58 of 60 evaluated),
 //! so that it cannot get worse unseen.
 
 use glam::DVec2;
@@ -148,7 +148,7 @@ fn report(name: &str, (right, misses): &(usize, Vec<String>), n: usize) {
 fn hard_poses_on_the_tuning_seed() {
     let hard = evaluate(1818, 120, true);
     report("hard poses, tuning seed 1818", &hard, 120);
-    assert!(hard.0 >= 96, "{} of 120", hard.0);
+    assert!(hard.0 >= 99, "{} of 120", hard.0);
 }
 
 #[test]
@@ -157,7 +157,7 @@ fn hard_and_ordinary_poses_on_the_evaluation_seed() {
     let ordinary = evaluate(18060 + 1, 60, false);
     report("hard poses, evaluation seed 18060", &hard, 60);
     report("ordinary poses, evaluation seed 18061", &ordinary, 60);
-    assert!(hard.0 >= 43, "hard poses: {} of 60", hard.0);
+    assert!(hard.0 >= 44, "hard poses: {} of 60", hard.0);
     assert!(ordinary.0 >= 57, "ordinary poses: {} of 60", ordinary.0);
 }
 

@@ -42,6 +42,9 @@ pub struct Weights {
     pub head_round: f64,
     /// Per torso length that the shoulder sits below 60% of the torso.
     pub shoulder_low: f64,
+    /// Per torso length that the shoulder sits past the torso's top, towards the head (where
+    /// a hand folded back to the face is, not a shoulder).
+    pub shoulder_high: f64,
     /// Per torso length that the hip sits above 25% of the torso.
     pub hip_high: f64,
     /// Per unit that the foot is longer than the lower leg.
@@ -50,7 +53,7 @@ pub struct Weights {
 
 impl Default for Weights {
     fn default() -> Self {
-        Self { head_round: 0.6, shoulder_low: 2.0, hip_high: 2.0, long_foot: 0.3 }
+        Self { head_round: 0.6, shoulder_low: 2.0, shoulder_high: 1.0, hip_high: 2.0, long_foot: 0.3 }
     }
 }
 
@@ -238,7 +241,7 @@ fn shoulder_raw(tb: &Tables, w: &Weights, t: usize, bottom: usize, ua: usize, e:
     let s = tb.along_torso(t, bottom, ua, e);
     let top = 1 - bottom;
     let touch = tb.end_stroke[ua][e][t].min(tb.end_end(ua, e, t, top));
-    touch + w.shoulder_low * (0.6 - s).max(0.0) * tb.torso_len(t)
+    touch + (w.shoulder_low * (0.6 - s).max(0.0) + w.shoulder_high * (s - 1.0).max(0.0)) * tb.torso_len(t)
 }
 
 /// Hip cost: the upper leg's proximal end at the torso's bottom.
