@@ -84,6 +84,32 @@ fn id_of<'a>(node: Node<'a, '_>) -> Option<&'a str> {
     node.attribute((roxmltree::NS_XML_URI, "id")).or_else(|| node.attribute("id"))
 }
 
+/// Canvas px per unit of length: px at 96 per inch; `px`, `dev` and none are canvas px.
+fn px_per(units: &str) -> Option<f64> {
+    match units {
+        "" | "px" | "dev" => Some(1.0),
+        "mm" => Some(96.0 / 25.4),
+        "cm" => Some(96.0 / 2.54),
+        "in" => Some(96.0),
+        "pt" => Some(96.0 / 72.0),
+        "himetric" => Some(96.0 / 2540.0),
+        _ => None,
+    }
+}
+
+/// An attribute holding a number of milliseconds, if the element has it.
+fn milliseconds(node: Node, attr: &str) -> Result<Option<f64>, ImportError> {
+    node.attribute(attr)
+        .map(|v| {
+            v.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| element_error(node, format!("{attr}=\"{v}\" is not a number of milliseconds")))
+        })
+        .transpose()
+}
+
 fn element_error(node: Node, message: impl Into<String>) -> ImportError {
     ImportError::InkMl { element: describe(node), message: message.into() }
 }
@@ -231,19 +257,17 @@ impl<'a, 'i, 'o> Reader<'a, 'i, 'o> {
     fn channel(&self, ch: Node<'a, 'i>, hops: usize) -> Result<Channel, ImportError> {
         let name = ch.attribute("name").ok_or_else(|| element_error(ch, "has no name"))?.to_string();
         let units = ch.attribute("units").unwrap_or("").trim().to_ascii_lowercase();
-        let mut scale = match (name.as_str(), units.as_str()) {
-            ("X" | "Y", "" | "px" | "dev") => 1.0,
-            ("X" | "Y", "mm") => 96.0 / 25.4,
-            ("X" | "Y", "cm") => 96.0 / 2.54,
-            ("X" | "Y", "in") => 96.0,
-            ("X" | "Y", "pt") => 96.0 / 72.0,
-            ("X" | "Y", "himetric") => 96.0 / 2540.0,
-            ("T", "" | "ms") => 1.0,
-            ("T", "s") => 1000.0,
-            ("T", "us" | "µs") => 0.001,
-            ("X" | "Y" | "T", u) => return Err(element_error(ch, format!("units \"{u}\" are not read"))),
-            _ => 1.0,
+        let scale = match name.as_str() {
+            "X" | "Y" => px_per(&units),
+            "T" => match units.as_str() {
+                "" | "ms" => Some(1.0),
+                "s" => Some(1000.0),
+                "us" | "µs" => Some(0.001),
+                _ => None,
+            },
+            _ => Some(1.0),
         };
+        let mut scale = scale.ok_or_else(|| element_error(ch, format!("units \"{units}\" are not read")))?;
         if ch.attribute("orientation").is_some_and(|o| o.trim() == "-ve") {
             scale = -scale;
         }
@@ -272,15 +296,7 @@ impl<'a, 'i, 'o> Reader<'a, 'i, 'o> {
         if !ts.has_tag_name_local("timestamp") {
             return Err(element_error(ts, "is not a <timestamp>"));
         }
-        let number = |attr: &str| -> Result<Option<f64>, ImportError> {
-            ts.attribute(attr)
-                .map(|v| {
-                    v.trim().parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
-                        element_error(ts, format!("{attr}=\"{v}\" is not a number of milliseconds"))
-                    })
-                })
-                .transpose()
-        };
+        let number = |attr: &str| milliseconds(ts, attr);
         if let Some(t) = number("time")? {
             return Ok(t);
         }
@@ -339,15 +355,9 @@ impl<'a, 'i, 'o> Reader<'a, 'i, 'o> {
             let value = p.attribute("value").unwrap_or("").trim();
             match p.attribute("name").unwrap_or("") {
                 "width" => {
-                    let scale = match p.attribute("units").unwrap_or("").trim() {
-                        "" | "px" | "dev" => 1.0,
-                        "mm" => 96.0 / 25.4,
-                        "cm" => 96.0 / 2.54,
-                        "in" => 96.0,
-                        "pt" => 96.0 / 72.0,
-                        "himetric" => 96.0 / 2540.0,
-                        u => return Err(element_error(p, format!("units \"{u}\" are not read"))),
-                    };
+                    let units = p.attribute("units").unwrap_or("").trim().to_ascii_lowercase();
+                    let scale = px_per(&units)
+                        .ok_or_else(|| element_error(p, format!("units \"{units}\" are not read")))?;
                     let w = value.parse::<f64>().ok().filter(|w| w.is_finite() && *w >= 0.0);
                     brush.width = w
                         .map(|w| w * scale)
@@ -486,16 +496,7 @@ impl<'a, 'i, 'o> Reader<'a, 'i, 'o> {
                 p
             })
             .collect();
-        let number =
-            |attr: &str| -> Result<Option<f64>, ImportError> {
-                node.attribute(attr)
-                    .map(|v| {
-                        v.trim().parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
-                            element_error(node, format!("{attr}=\"{v}\" is not a number of ms"))
-                        })
-                    })
-                    .transpose()
-            };
+        let number = |attr: &str| milliseconds(node, attr);
         let timed = if ti.is_some() {
             Timed::Channel
         } else if let Some(offset) = number("timeOffset")? {

@@ -305,10 +305,7 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
     let total = along[along.len() - 1].max(1e-9);
     let centre = points.iter().copied().sum::<DVec2>() / points.len() as f64;
     let mut crossed: Option<(f64, LinkRole)> = None;
-    let closed = |link: &crate::rig::Link| {
-        let s = &link.fit.samples;
-        s.len() > 3 && s[0].distance(s[s.len() - 1]) < 0.3 * link.fit.length()
-    };
+    let closed = |link: &crate::rig::Link| link.fit.closes();
     for link in rig.links.iter().filter(|l| l.role != LinkRole::Head) {
         // The link's axis (a line's own course, an outline's middle) crossed through, not only
         // near an end: the stroke's centre is on it. (A head's axis means little: it is round.)
@@ -408,8 +405,7 @@ fn polygon_area(poly: &[DVec2]) -> f64 {
 /// itself, else its box with a minimum thickness.
 fn area_and_centre(b: &OrientedBox, min_thickness: f64) -> (f64, DVec2) {
     let s = &b.samples;
-    let closes = s.len() > 3 && s[0].distance(s[s.len() - 1]) < 0.3 * b.length();
-    if closes {
+    if b.closes() {
         let (mut a2, mut c) = (0.0, DVec2::ZERO);
         for i in 0..s.len() {
             let (p, q) = (s[i], s[(i + 1) % s.len()]);

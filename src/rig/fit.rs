@@ -49,6 +49,13 @@ impl OrientedBox {
         4.0 * self.half_length * self.half_width
     }
 
+    /// Whether the stroke closes on itself (an outline): its ends within 0.3 of its length.
+    #[must_use]
+    pub fn closes(&self) -> bool {
+        let s = &self.samples;
+        s.len() > 3 && s[0].distance(s[s.len() - 1]) < 0.3 * self.length()
+    }
+
     /// Width over length, 0 for a straight line, 1 for a circle.
     #[must_use]
     pub fn roundness(&self) -> f64 {
