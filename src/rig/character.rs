@@ -304,9 +304,13 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
     }
     let total = along[along.len() - 1].max(1e-9);
     let centre = points.iter().copied().sum::<DVec2>() / points.len() as f64;
-    let mut crossed: Option<(f64, LinkRole)> = None;
+    let chord = points[points.len() - 1] - points[0];
+    // A ring or a dot (an eye) closes on itself: it has no middle to be crossed at.
+    let ring = chord.length() < 0.3 * total;
+    // (how far from the mark's middle, score, link)
+    let mut crossed: Option<(f64, f64, LinkRole)> = None;
     let closed = |link: &crate::rig::Link| link.fit.closes();
-    for link in rig.links.iter().filter(|l| l.role != LinkRole::Head) {
+    for link in rig.links.iter().filter(|l| l.role != LinkRole::Head && !ring) {
         // The link's axis (a line's own course, an outline's middle) crossed through, not only
         // near an end: the stroke's centre is on it. (A head's axis means little: it is round.)
         let f = &link.fit;
@@ -315,19 +319,29 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
             continue;
         }
         let axis: Vec<DVec2> = if closed(link) { f.ends().to_vec() } else { f.samples.clone() };
+        // A mark drawn across a link spans about its width: an outline's own, a line's as a
+        // limb's usually is. Of two links crossing it (a forearm lying along the torso, both
+        // through the belt), the one whose width it spans better claims it.
+        let span = if closed(link) { 2.0 * f.half_width } else { SPAN_OF_LENGTH * f.length() };
+        let misfit = (total / span.max(1e-9)).ln().abs();
         for (k, w) in points.windows(2).enumerate() {
             for v in axis.windows(2) {
+                let across = chord.normalize_or_zero().perp_dot((v[1] - v[0]).normalize_or_zero()).abs();
+                if across < ACROSS {
+                    continue;
+                }
                 if let Some(u) = crossing(w[0], w[1], v[0], v[1]) {
                     let off = ((along[k] + u * w[0].distance(w[1])) / total - 0.5).abs();
-                    if off <= 0.35 && crossed.is_none_or(|(o, _)| off < o) {
-                        crossed = Some((off, link.role));
+                    let score = off + SPAN_WEIGHT * misfit;
+                    if off <= 0.35 && crossed.is_none_or(|(_, s, _)| score < s) {
+                        crossed = Some((off, score, link.role));
                     }
                 }
             }
         }
     }
     // Crossed right through its middle: that link's, whatever outline holds it.
-    if let Some((off, role)) = crossed {
+    if let Some((off, _, role)) = crossed {
         if off < CENTRED {
             return role;
         }
@@ -343,13 +357,12 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
             }
         }
     }
-    if let Some((_, role)) = inside.or(crossed.map(|(_, r)| (0.0, r))) {
+    if let Some((_, role)) = inside.or(crossed.map(|(_, _, r)| (0.0, r))) {
         return role;
     }
     // Else the nearest, where a line drawn along a link (laces along a foot) is nearer that
     // link than one it meets at an angle (the shin above the laces).
     let n = points.len() as f64;
-    let chord = points[points.len() - 1] - points[0];
     let long = chord.length() > 0.5 * total;
     let mut best = (f64::INFINITY, LinkRole::Torso);
     for link in &rig.links {
@@ -366,6 +379,16 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
 /// How near the middle of an annotation stroke, as a fraction of its length, a link must cross
 /// it to claim it over an outline that holds it.
 const CENTRED: f64 = 0.2;
+
+/// How steeply (the sine of the angle) a mark must cross a link's axis to be drawn across it.
+const ACROSS: f64 = 0.5;
+
+/// The width a line link is taken to have, as a share of its length, for a mark across it.
+const SPAN_OF_LENGTH: f64 = 0.3;
+
+/// How much a mark's length against the width of the link crossing it counts, beside how near
+/// its middle the crossing is (per unit of log ratio).
+const SPAN_WEIGHT: f64 = 0.2;
 
 /// Where segment `a`–`b` crosses segment `c`–`d`, as a fraction along `a`–`b`.
 fn crossing(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> Option<f64> {
