@@ -426,7 +426,7 @@ fn polygon_area(poly: &[DVec2]) -> f64 {
 
 /// Area and centroid of a drawn outline: the closed polygon's when the stroke closes on
 /// itself, else its box with a minimum thickness.
-fn area_and_centre(b: &OrientedBox, min_thickness: f64) -> (f64, DVec2) {
+pub(crate) fn area_and_centre(b: &OrientedBox, min_thickness: f64) -> (f64, DVec2) {
     let s = &b.samples;
     if b.closes() {
         let (mut a2, mut c) = (0.0, DVec2::ZERO);

@@ -247,10 +247,12 @@ pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> 
     let foot = l(LinkRole::Foot);
     j[Joint::Ankle] = meet_point(&ll.fit, ll.distal, &foot.fit, foot.proximal, deg);
     j[Joint::Toe] = foot.distal;
-    // The head top is across the head from the neck.
+    // The head top is across the head from the neck, through the middle of what the outline
+    // holds (a nose or an ear moves that little, the outline's box much more).
     let head = &l(LinkRole::Head).fit;
-    let across = head.centre - j[Joint::Neck];
-    j[Joint::HeadTop] = head.centre + across.normalize_or(head.major) * extent_along(head, across);
+    let middle = crate::rig::character::area_and_centre(head, 0.0).1;
+    let across = middle - j[Joint::Neck];
+    j[Joint::HeadTop] = middle + across.normalize_or(head.major) * extent_from(head, middle, across);
     j[Joint::Waist] = j[Joint::Hip].lerp(j[Joint::Neck], opts.waist_fraction);
     j[Joint::UpperBack] = j[Joint::Hip].lerp(j[Joint::Neck], opts.upper_back_fraction);
     j[Joint::Ball] = j[Joint::Ankle].lerp(j[Joint::Toe], opts.ball_fraction);
@@ -329,9 +331,9 @@ fn nearest_on_axis(b: &OrientedBox, p: DVec2) -> DVec2 {
 }
 
 /// Half the extent of the box's samples along `dir` from its centre (the far side).
-fn extent_along(b: &OrientedBox, dir: DVec2) -> f64 {
+fn extent_from(b: &OrientedBox, from: DVec2, dir: DVec2) -> f64 {
     let d = dir.normalize_or(b.major);
-    b.samples.iter().map(|p| (*p - b.centre).dot(d)).fold(0.0, f64::max)
+    b.samples.iter().map(|p| (*p - from).dot(d)).fold(0.0, f64::max)
 }
 
 /// The neck: where head and torso meet. A round head has no reliable axis, so the neck is
