@@ -286,11 +286,11 @@ fn closest_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
 }
 
 /// The link an annotation stroke belongs to:
-/// - one that the stroke crosses right through its middle, its centre on the link's axis (a
-///   belt across the torso, a cuff across the forearm), the link crossed nearest the middle
-///   if several are;
+/// - one that the open stroke crosses steeply right through its middle, away from the link's
+///   ends, its centre on the link's axis (a belt across the torso, a cuff across the forearm);
+///   of several, the one crossed nearest the middle and whose width the stroke spans best;
 /// - else the innermost link whose closed outline holds most of the stroke (an eye in the
-///   head), or one it crosses less near its middle;
+///   head);
 /// - else the link nearest along the stroke, a stroke drawn along a link counting nearer it
 ///   than one it meets at an angle.
 fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
@@ -318,22 +318,38 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
         if centre.distance(f.centre + f.major * t) > 0.25 * total + f.half_width {
             continue;
         }
-        let axis: Vec<DVec2> = if closed(link) { f.ends().to_vec() } else { f.samples.clone() };
+        // An outline's middle is its bone, from joint to joint, where the box's axis may lie off
+        // it (a belly drawn on one side).
+        let (a, b) = bone(link.role);
+        let axis: Vec<DVec2> =
+            if closed(link) { vec![rig.joints[a], rig.joints[b]] } else { f.samples.clone() };
+        let mut axis_along = vec![0.0];
+        for v in axis.windows(2) {
+            axis_along.push(axis_along[axis_along.len() - 1] + v[0].distance(v[1]));
+        }
+        let axis_total = axis_along[axis_along.len() - 1].max(1e-9);
         // A mark drawn across a link spans about its width: an outline's own, a line's as a
         // limb's usually is. Of two links crossing it (a forearm lying along the torso, both
         // through the belt), the one whose width it spans better claims it.
         let span = if closed(link) { 2.0 * f.half_width } else { SPAN_OF_LENGTH * f.length() };
         let misfit = (total / span.max(1e-9)).ln().abs();
         for (k, w) in points.windows(2).enumerate() {
-            for v in axis.windows(2) {
+            for (i, v) in axis.windows(2).enumerate() {
                 let across = chord.normalize_or_zero().perp_dot((v[1] - v[0]).normalize_or_zero()).abs();
                 if across < ACROSS {
                     continue;
                 }
                 if let Some(u) = crossing(w[0], w[1], v[0], v[1]) {
+                    // Not where the link ends: a mark starting there (laces at the ankle) is
+                    // on the next link.
+                    let x = w[0] + (w[1] - w[0]) * u;
+                    let on_axis = (axis_along[i] + v[0].distance(x)) / axis_total;
+                    if (2.0 * on_axis - 1.0).abs() > LINK_END {
+                        continue;
+                    }
                     let off = ((along[k] + u * w[0].distance(w[1])) / total - 0.5).abs();
                     let score = off + SPAN_WEIGHT * misfit;
-                    if off <= 0.35 && crossed.is_none_or(|(_, s, _)| score < s) {
+                    if off < CENTRED && crossed.is_none_or(|(_, s, _)| score < s) {
                         crossed = Some((off, score, link.role));
                     }
                 }
@@ -357,7 +373,7 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
             }
         }
     }
-    if let Some((_, role)) = inside.or(crossed.map(|(_, _, r)| (0.0, r))) {
+    if let Some((_, role)) = inside {
         return role;
     }
     // Else the nearest, where a line drawn along a link (laces along a foot) is nearer that
@@ -368,7 +384,7 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
     for link in &rig.links {
         let mean = points.iter().map(|&p| link.fit.distance_to_stroke(p)).sum::<f64>() / n;
         let across = if long { chord.normalize().perp_dot(link.fit.major).abs() } else { 0.0 };
-        let score = mean * (1.0 + across);
+        let score = mean * (1.0 + 2.0 * across);
         if score < best.0 {
             best = (score, link.role);
         }
@@ -379,6 +395,22 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
 /// How near the middle of an annotation stroke, as a fraction of its length, a link must cross
 /// it to claim it over an outline that holds it.
 const CENTRED: f64 = 0.2;
+
+/// The joints a link's bone runs between, from the one nearer the hips.
+fn bone(role: LinkRole) -> (Joint, Joint) {
+    match role {
+        LinkRole::Head => (Joint::Neck, Joint::HeadTop),
+        LinkRole::Torso => (Joint::Hip, Joint::Neck),
+        LinkRole::UpperArm => (Joint::Shoulder, Joint::Elbow),
+        LinkRole::LowerArm => (Joint::Elbow, Joint::Wrist),
+        LinkRole::UpperLeg => (Joint::Hip, Joint::Knee),
+        LinkRole::LowerLeg => (Joint::Knee, Joint::Ankle),
+        LinkRole::Foot => (Joint::Ankle, Joint::Toe),
+    }
+}
+
+/// How far along a link from its middle (a share of its half length) a crossing counts.
+const LINK_END: f64 = 0.85;
 
 /// How steeply (the sine of the angle) a mark must cross a link's axis to be drawn across it.
 const ACROSS: f64 = 0.5;
@@ -464,14 +496,11 @@ pub fn build(sketch: &Sketch, rig: &SketchRig, opts: &CharacterOptions) -> Chara
 
     // Sketch frames and reference frames per link (hip at the origin for now).
     let sketch_frame = |role: LinkRole| -> Frame {
-        let (a, b, fallback) = match role {
-            LinkRole::Head => (Joint::Neck, Joint::HeadTop, DVec2::Y),
-            LinkRole::Torso => (Joint::Hip, Joint::Neck, DVec2::Y),
-            LinkRole::UpperArm => (Joint::Shoulder, Joint::Elbow, DVec2::NEG_Y),
-            LinkRole::LowerArm => (Joint::Elbow, Joint::Wrist, DVec2::NEG_Y),
-            LinkRole::UpperLeg => (Joint::Hip, Joint::Knee, DVec2::NEG_Y),
-            LinkRole::LowerLeg => (Joint::Knee, Joint::Ankle, DVec2::NEG_Y),
-            LinkRole::Foot => (Joint::Ankle, Joint::Toe, DVec2::X),
+        let (a, b) = bone(role);
+        let fallback = match role {
+            LinkRole::Head | LinkRole::Torso => DVec2::Y,
+            LinkRole::Foot => DVec2::X,
+            _ => DVec2::NEG_Y,
         };
         Frame::new(j(a), j(b), fallback)
     };
