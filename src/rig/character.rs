@@ -289,8 +289,10 @@ fn closest_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
 /// - one that the open stroke crosses steeply right through its middle, away from the link's
 ///   ends, its centre on the link's axis (a belt across the torso, a cuff across the forearm);
 ///   of several, the one crossed nearest the middle and whose width the stroke spans best;
-/// - else the innermost link whose closed outline holds most of the stroke (an eye in the
-///   head);
+///   on the face (inside the head's outline) only one crossed square claims it (a cuff on a
+///   hand held to the face; a limb over the face crosses a mouth at any angle);
+/// - else the head, for a mark on the face;
+/// - else the innermost link whose closed outline holds most of the stroke;
 /// - else the link nearest along the stroke, a stroke drawn along a link counting nearer it
 ///   than one it meets at an angle.
 fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
@@ -307,9 +309,17 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
     let chord = points[points.len() - 1] - points[0];
     // A ring or a dot (an eye) closes on itself: it has no middle to be crossed at.
     let ring = chord.length() < 0.3 * total;
+    let closed = |link: &crate::rig::Link| link.fit.closes();
+    // A face mark: mostly inside the head's outline. A limb held over the face crosses such
+    // marks by chance, at any angle; one drawn across the limb crosses it square.
+    let on_face = rig.links.iter().find(|l| l.role == LinkRole::Head).is_some_and(|head| {
+        closed(head)
+            && points.iter().filter(|&&p| winds(&head.fit.samples, p)).count() as f64
+                >= FACE_SHARE * points.len() as f64
+    });
+    let steep = if on_face { ACROSS_ON_FACE } else { ACROSS };
     // (how far from the mark's middle, score, link)
     let mut crossed: Option<(f64, f64, LinkRole)> = None;
-    let closed = |link: &crate::rig::Link| link.fit.closes();
     for link in rig.links.iter().filter(|l| l.role != LinkRole::Head && !ring) {
         // The link's axis (a line's own course, an outline's middle) crossed through, not only
         // near an end: the stroke's centre is on it. (A head's axis means little: it is round.)
@@ -336,7 +346,7 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
         for (k, w) in points.windows(2).enumerate() {
             for (i, v) in axis.windows(2).enumerate() {
                 let across = chord.normalize_or_zero().perp_dot((v[1] - v[0]).normalize_or_zero()).abs();
-                if across < ACROSS {
+                if across < steep {
                     continue;
                 }
                 if let Some(u) = crossing(w[0], w[1], v[0], v[1]) {
@@ -348,6 +358,9 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
                         continue;
                     }
                     let off = ((along[k] + u * w[0].distance(w[1])) / total - 0.5).abs();
+                    // A drawn line wavers by about its box's half width: a short mark (a cuff)
+                    // is crossed off its middle by that much.
+                    let off = if closed(link) { off } else { (off - f.half_width / total).max(0.0) };
                     let score = off + SPAN_WEIGHT * misfit;
                     if off < CENTRED && crossed.is_none_or(|(_, s, _)| score < s) {
                         crossed = Some((off, score, link.role));
@@ -361,6 +374,9 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
         if off < CENTRED {
             return role;
         }
+    }
+    if on_face {
+        return LinkRole::Head;
     }
     let mut inside: Option<(f64, LinkRole)> = None;
     for link in rig.links.iter().filter(|l| closed(l)) {
@@ -412,8 +428,13 @@ fn bone(role: LinkRole) -> (Joint, Joint) {
 /// How far along a link from its middle (a share of its half length) a crossing counts.
 const LINK_END: f64 = 0.85;
 
-/// How steeply (the sine of the angle) a mark must cross a link's axis to be drawn across it.
+/// How steeply (the sine of the angle) a mark must cross a link's axis to be drawn across it:
+/// anywhere, and on the face (70°).
 const ACROSS: f64 = 0.5;
+const ACROSS_ON_FACE: f64 = 0.94;
+
+/// The share of a mark inside the head's outline that makes it a face mark.
+const FACE_SHARE: f64 = 0.6;
 
 /// The width a line link is taken to have, as a share of its length, for a mark across it.
 const SPAN_OF_LENGTH: f64 = 0.3;
