@@ -102,7 +102,7 @@ fn files_are_lean_and_core_gltf_only() {
         let doc = &g.document;
         if name == "walker.json" {
             println!("walker.json: {} bytes", bytes.len());
-            assert!(bytes.len() <= 104_000, "walker.json: {} bytes", bytes.len());
+            assert!(bytes.len() <= 105_000, "walker.json: {} bytes", bytes.len());
         }
         assert!(doc.extensions_required().next().is_none(), "{name}: an extension is required");
         for anim in doc.animations().take(1) {

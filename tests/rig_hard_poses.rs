@@ -7,9 +7,10 @@
 //!
 //! Seeds 1818 (hard) and 1819 (ordinary) are for tuning (their misses are printed); seeds
 //! 18060 and 18061 are only evaluated. Issue 18 asks for 59 of 60 on both kinds of pose at the
-//! evaluation seeds. The tuning runs are ten times that, for figures that move by less than a
-//! sketch in 60. The floors below are a little under what the inference reaches now (575 and
-//! 593 of 600 at tuning, 58 and 59 of 60 evaluated), so that it cannot get worse unseen.
+//! evaluation seeds, and the test holds it to that. The tuning runs are ten times as long, for
+//! figures that move by less than a sketch in 60; their floors are a little under what the
+//! inference reaches now (583 and 598 of 600; 59 and 60 of 60 evaluated), so that it cannot
+//! get worse unseen.
 
 use glam::DVec2;
 use motion_doodles::gen::figure::{figure, Placement, Pose, Proportions, Style};
@@ -149,14 +150,14 @@ fn report(name: &str, (right, misses): &(usize, Vec<String>), n: usize) {
 fn hard_poses_on_the_tuning_seed() {
     let hard = evaluate(1818, 600, true);
     report("hard poses, tuning seed 1818", &hard, 600);
-    assert!(hard.0 >= 570, "{} of 600", hard.0);
+    assert!(hard.0 >= 578, "{} of 600", hard.0);
 }
 
 #[test]
 fn ordinary_poses_on_the_tuning_seed() {
     let ordinary = evaluate(1819, 600, false);
     report("ordinary poses, tuning seed 1819", &ordinary, 600);
-    assert!(ordinary.0 >= 588, "{} of 600", ordinary.0);
+    assert!(ordinary.0 >= 594, "{} of 600", ordinary.0);
 }
 
 #[test]
@@ -165,8 +166,8 @@ fn hard_and_ordinary_poses_on_the_evaluation_seed() {
     let ordinary = evaluate(18060 + 1, 60, false);
     report("hard poses, evaluation seed 18060", &hard, 60);
     report("ordinary poses, evaluation seed 18061", &ordinary, 60);
-    assert!(hard.0 >= 56, "hard poses: {} of 60", hard.0);
-    assert!(ordinary.0 >= 58, "ordinary poses: {} of 60", ordinary.0);
+    assert!(hard.0 >= 59, "hard poses: {} of 60", hard.0);
+    assert!(ordinary.0 >= 59, "ordinary poses: {} of 60", ordinary.0);
 }
 
 /// A figure whose leg is straight, whose foot points up along the shin and whose arm is

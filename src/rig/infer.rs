@@ -6,7 +6,7 @@ use super::joint::{Joint, Joints};
 use super::label::{label, Labelling, Placed, Weights};
 use super::LinkRole;
 use doodle_import::{Layer, Sketch, SKELETON_STROKES};
-use glam::DVec2;
+use glam::{DMat2, DVec2};
 
 /// Settings of rig inference.
 #[derive(Clone, Debug)]
@@ -19,9 +19,9 @@ pub struct RigOptions {
     /// Links whose ends are farther apart than this (in median link lengths) do not meet.
     /// Default: 0.75.
     pub max_joint_gap: f64,
-    /// Axes closer than this to parallel (degrees) meet at the midpoint of their nearest ends
-    /// instead of their intersection. Default: 20.
-    pub parallel_degrees: f64,
+    /// How strongly a joint is held to the midpoint of the ends that meet, against the point
+    /// nearest both links' axes (as a weight beside each axis's 1). Default: 0.3.
+    pub joint_prior: f64,
     /// Waist position along the torso from the hip. Default: 0.3.
     pub waist_fraction: f64,
     /// Upper-back position along the torso from the hip. Default: 0.7.
@@ -36,7 +36,7 @@ impl Default for RigOptions {
             weights: Weights::default(),
             ambiguity_margin: 0.05,
             max_joint_gap: 0.75,
-            parallel_degrees: 20.0,
+            joint_prior: 0.3,
             waist_fraction: 0.3,
             upper_back_fraction: 0.7,
             ball_fraction: 0.65,
@@ -147,19 +147,18 @@ pub enum RigError {
     },
 }
 
-/// Where two links meet: their axes' intersection, unless the axes are near parallel or the
-/// intersection is far from the ends that meet; then the midpoint of those ends.
-fn meet_point(a: &OrientedBox, pa: DVec2, b: &OrientedBox, pb: DVec2, parallel_degrees: f64) -> DVec2 {
+/// Where two links meet: the point nearest both axes, held towards the midpoint of the ends
+/// that meet by `prior`. Axes at a wide angle fix the point; near parallel ones say little
+/// along themselves, and there the ends decide. An intersection far from the ends (a fit
+/// gone astray) gives way to their midpoint.
+fn meet_point(a: &OrientedBox, pa: DVec2, b: &OrientedBox, pb: DVec2, prior: f64) -> DVec2 {
     let mid = (pa + pb) / 2.0;
-    let cos = a.major.dot(b.major).abs().min(1.0);
-    if cos.acos().to_degrees() < parallel_degrees {
-        return mid;
-    }
-    // a.centre + s a.major = b.centre + u b.major
-    let d = b.centre - a.centre;
-    let den = a.major.perp_dot(b.major);
-    let s = d.perp_dot(b.major) / den;
-    let x = a.centre + a.major * s;
+    // Minimise the squared distances to both axes plus prior times that to the midpoint.
+    let (na, nb) = (a.major.perp(), b.major.perp());
+    let m = DMat2::from_cols(na * na.x + nb * nb.x, na * na.y + nb * nb.y)
+        + DMat2::from_diagonal(DVec2::splat(prior));
+    let r = na * na.dot(a.centre) + nb * nb.dot(b.centre) + mid * prior;
+    let x = if m.determinant().abs() > 1e-12 { m.inverse() * r } else { mid };
     let reach = 0.35 * a.length().min(b.length()) + pa.distance(pb);
     if x.is_finite() && x.distance(mid) <= reach {
         x
@@ -229,23 +228,23 @@ pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> 
         })
         .collect();
     let l = |r: LinkRole| &links[r as usize];
-    let deg = opts.parallel_degrees;
+    let prior = opts.joint_prior;
     let mut j = Joints::default();
     let torso = l(LinkRole::Torso);
     let torso_bottom = torso.proximal;
-    j[Joint::Neck] = neck(&l(LinkRole::Head).fit, torso, deg);
+    j[Joint::Neck] = neck(&l(LinkRole::Head).fit, torso, prior);
     let ua = l(LinkRole::UpperArm);
     j[Joint::Shoulder] =
-        meet_point(&ua.fit, ua.proximal, &torso.fit, nearest_on_axis(&torso.fit, ua.proximal), deg);
+        meet_point(&ua.fit, ua.proximal, &torso.fit, nearest_on_axis(&torso.fit, ua.proximal), prior);
     let la = l(LinkRole::LowerArm);
-    j[Joint::Elbow] = meet_point(&ua.fit, ua.distal, &la.fit, la.proximal, deg);
+    j[Joint::Elbow] = meet_point(&ua.fit, ua.distal, &la.fit, la.proximal, prior);
     j[Joint::Wrist] = la.distal;
     let ul = l(LinkRole::UpperLeg);
-    j[Joint::Hip] = meet_point(&ul.fit, ul.proximal, &torso.fit, torso_bottom, deg);
+    j[Joint::Hip] = meet_point(&ul.fit, ul.proximal, &torso.fit, torso_bottom, prior);
     let ll = l(LinkRole::LowerLeg);
-    j[Joint::Knee] = meet_point(&ul.fit, ul.distal, &ll.fit, ll.proximal, deg);
+    j[Joint::Knee] = meet_point(&ul.fit, ul.distal, &ll.fit, ll.proximal, prior);
     let foot = l(LinkRole::Foot);
-    j[Joint::Ankle] = meet_point(&ll.fit, ll.distal, &foot.fit, foot.proximal, deg);
+    j[Joint::Ankle] = meet_point(&ll.fit, ll.distal, &foot.fit, foot.proximal, prior);
     j[Joint::Toe] = foot.distal;
     // The head top is across the head from the neck, through the middle of what the outline
     // holds (a nose or an ear moves that little, the outline's box much more).
@@ -338,7 +337,7 @@ fn extent_from(b: &OrientedBox, from: DVec2, dir: DVec2) -> f64 {
 
 /// The neck: where head and torso meet. A round head has no reliable axis, so the neck is
 /// between the torso's top and the nearest point of the head.
-fn neck(head: &OrientedBox, torso: &Link, deg: f64) -> DVec2 {
+fn neck(head: &OrientedBox, torso: &Link, prior: f64) -> DVec2 {
     let top = torso.distal;
     let nearest = head
         .samples
@@ -351,5 +350,5 @@ fn neck(head: &OrientedBox, torso: &Link, deg: f64) -> DVec2 {
     }
     let [e0, e1] = head.ends();
     let he = if e0.distance(top) < e1.distance(top) { e0 } else { e1 };
-    meet_point(head, he, &torso.fit, top, deg)
+    meet_point(head, he, &torso.fit, top, prior)
 }
