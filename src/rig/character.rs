@@ -314,7 +314,7 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
     // marks by chance, at any angle; one drawn across the limb crosses it square.
     let on_face = rig.links.iter().find(|l| l.role == LinkRole::Head).is_some_and(|head| {
         closed(head)
-            && points.iter().filter(|&&p| winds(&head.fit.samples, p)).count() as f64
+            && points.iter().filter(|&&p| head.fit.holds(p)).count() as f64
                 >= FACE_SHARE * points.len() as f64
     });
     let steep = if on_face { ACROSS_ON_FACE } else { ACROSS };
@@ -380,10 +380,9 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
     }
     let mut inside: Option<(f64, LinkRole)> = None;
     for link in rig.links.iter().filter(|l| closed(l)) {
-        let s = &link.fit.samples;
-        let within = points.iter().filter(|&&p| winds(s, p)).count();
+        let within = points.iter().filter(|&&p| link.fit.holds(p)).count();
         if within * 5 >= points.len() * 4 {
-            let area = polygon_area(s);
+            let area = polygon_area(&link.fit.samples);
             if inside.is_none_or(|(a, _)| area < a) {
                 inside = Some((area, link.role));
             }
@@ -453,20 +452,6 @@ fn crossing(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> Option<f64> {
     let u = (c - a).perp_dot(s) / den;
     let v = (c - a).perp_dot(r) / den;
     ((0.0..=1.0).contains(&u) && (0.0..=1.0).contains(&v)).then_some(u)
-}
-
-/// Whether `p` is inside the closed polygon `poly` (even-odd rule).
-fn winds(poly: &[DVec2], p: DVec2) -> bool {
-    let mut inside = false;
-    let mut j = poly.len() - 1;
-    for i in 0..poly.len() {
-        let (a, b) = (poly[i], poly[j]);
-        if (a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x {
-            inside = !inside;
-        }
-        j = i;
-    }
-    inside
 }
 
 fn polygon_area(poly: &[DVec2]) -> f64 {

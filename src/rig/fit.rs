@@ -77,6 +77,25 @@ impl OrientedBox {
         (along.hypot(across) - 1e-9).max(0.0)
     }
 
+    /// Whether the stroke closes on itself and `p` is inside it (even-odd rule).
+    #[must_use]
+    pub fn holds(&self, p: DVec2) -> bool {
+        if !self.closes() {
+            return false;
+        }
+        let poly = &self.samples;
+        let mut inside = false;
+        let mut j = poly.len() - 1;
+        for i in 0..poly.len() {
+            let (a, b) = (poly[i], poly[j]);
+            if (a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x {
+                inside = !inside;
+            }
+            j = i;
+        }
+        inside
+    }
+
     /// Least distance from `p` to the stroke's resampled points.
     #[must_use]
     pub fn distance_to_stroke(&self, p: DVec2) -> f64 {

@@ -127,7 +127,13 @@ pub fn label(boxes: &[OrientedBox], w: &Weights) -> Labelling {
             for (e, row) in t.iter_mut().enumerate() {
                 let p = boxes[i].ends()[e];
                 for (j, cell) in row.iter_mut().enumerate() {
-                    *cell = if i == j { 0.0 } else { boxes[j].distance_to_stroke(p) / scale };
+                    // An end inside a closed outline touches it (an arm drawn from inside the
+                    // torso's outline).
+                    *cell = if i == j || boxes[j].holds(p) {
+                        0.0
+                    } else {
+                        boxes[j].distance_to_stroke(p) / scale
+                    };
                 }
             }
             t
