@@ -98,6 +98,15 @@ pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, Erro
                     given - drawn
                 ));
             }
+            for &(k, reach) in m.shortened() {
+                let s = &d.segments[k];
+                warnings.push(format!(
+                    "segment {k} ({} at {:.0} ms) lands {reach:.1} leg lengths from the standing foot, farther than legs stride: the step lands {} leg lengths ahead",
+                    s.kind.as_str().replace('_', " "),
+                    s.start_ms,
+                    crate::motion::MAX_STRIDE
+                ));
+            }
             let clip = m.bake(fps);
             (Some(d), Some(clip))
         }

@@ -430,3 +430,33 @@ fn measures_on_varied_doodles() {
 fn measures_on_held_out_varied_doodles() {
     varied(6060, 100);
 }
+
+/// A step drawn farther from the standing foot than legs stride (a real pen doodle dragged
+/// along the ground after a jump, then a step: 2.4 leg lengths) lands a stride ahead, says
+/// so, and keeps the hips up: uncut, the hips came down to 3 cm above the ground to reach.
+#[test]
+fn a_step_drawn_longer_than_a_stride_is_cut_to_one() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/motion/long-step.json");
+    let sketch = doodle_import::from_file(&path, &Default::default()).unwrap();
+    let done = convert(&sketch, &ConvertOptions::default()).unwrap();
+    let cut: Vec<&String> = done.warnings.iter().filter(|w| w.contains("farther than legs stride")).collect();
+    assert_eq!(cut.len(), 1, "{:?}", done.warnings);
+    assert!(cut[0].starts_with("segment 4 (step at 9332 ms) lands 2.4 leg lengths"), "{}", cut[0]);
+    let glb = doodle_export::to_glb(&done.scene);
+    let read = measure::Read::new(&glb);
+    let hips = read.named("hips").unwrap();
+    let rest = read.world_at(0.0)[hips].w_axis.y;
+    let frames = (read.duration * 60.0) as usize;
+    let lowest =
+        (0..=frames).map(|f| read.world_at(f as f32 / 60.0)[hips].w_axis.y).fold(f32::INFINITY, f32::min);
+    assert!(lowest > 0.6 * rest, "the hips come down to {lowest:.3} m of {rest:.3} m");
+    let m = measure::measure_glb(&glb);
+    assert!(
+        m.limb_speed.0 <= LIMB_SPEED,
+        "{} m/s ({} at {:.2} s)",
+        m.limb_speed.0,
+        m.limb_speed.1,
+        m.limb_speed.2
+    );
+    assert!(m.lowest.0 * 1000.0 >= -SINK_MM, "sinks {:.1} mm at {:.2} s", m.lowest.0 * 1000.0, m.lowest.1);
+}

@@ -16,7 +16,7 @@ mod timeline;
 
 pub use flight::{Flight, Spin};
 pub use keyframes::{KeyframeError, Keyframes};
-pub use plan::Phase;
+pub use plan::{Phase, MAX_STRIDE};
 pub use timeline::Motion;
 
 use crate::doodle::{Direction, Kind, Style};

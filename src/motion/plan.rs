@@ -155,6 +155,9 @@ pub(super) struct Plan {
     /// The flips drawn quicker than a body can turn them: segment index, the time drawn and
     /// the time given (ms). Everything after such a flip comes the difference later.
     pub slowed: Vec<(usize, f64, f64)>,
+    /// The steps drawn longer than a stride: segment index and how far from the standing foot
+    /// the drawn landing was (leg lengths). Each is cut to [`MAX_STRIDE`].
+    pub shortened: Vec<(usize, f64)>,
 }
 
 /// Plans `doodle` (whose first point is at canvas x `start_x`) for a body of geometry `geo`.
@@ -180,6 +183,7 @@ pub(super) fn plan(kf: &Keyframes, geo: Geometry, doodle: &Doodle, start_x: f64)
     // How much later than drawn the segments come, after flips given the time they need.
     let mut delay = 0.0;
     let mut slowed = Vec::new();
+    let mut shortened = Vec::new();
     for (index, s) in segs.iter().enumerate() {
         let start = s.start_ms + delay;
         let (t0, mut t1) = (start.max(cursor), (s.end_ms + delay).max(start.max(cursor)));
@@ -194,7 +198,16 @@ pub(super) fn plan(kf: &Keyframes, geo: Geometry, doodle: &Doodle, start_x: f64)
             Kind::Stand => planner.stand(t0, t1),
             Kind::Step => {
                 let backward = s.direction == Direction::Backward;
-                planner.step(t0, t1, to_x(s.landing), ground_h(s.peak), s.style, backward);
+                // No farther from the standing foot than legs can stride: a step drawn
+                // longer (after a gap the doodle drags along the ground) is cut to a stride.
+                let stance_x = planner.feet[1 - planner.trailing];
+                let wanted = to_x(s.landing) - stance_x;
+                let stride = MAX_STRIDE * geo.leg;
+                if wanted.abs() > stride {
+                    shortened.push((index, wanted.abs() / geo.leg.max(1e-9)));
+                }
+                let landing = stance_x + wanted.clamp(-stride, stride);
+                planner.step(t0, t1, landing, ground_h(s.peak), s.style, backward);
             }
             // A stomp in place is one foot's: the trailing foot lifts and stamps down beside
             // the other, from where the feet are (never both feet hopping, or dragged).
@@ -253,7 +266,7 @@ pub(super) fn plan(kf: &Keyframes, geo: Geometry, doodle: &Doodle, start_x: f64)
         keys.extend(later.into_iter().filter(|k| k.t > t1));
     }
 
-    Plan { keys, phases, stages, spans, span: (t_start, t_end), slowed }
+    Plan { keys, phases, stages, spans, span: (t_start, t_end), slowed, shortened }
 }
 
 /// `s` with the times the motion gives it: start `t0`, apex `tp` (airborne segments) and end
@@ -287,6 +300,10 @@ fn given_times(s: &Segment, t0: f64, tp: Option<f64>, t1: f64) -> Segment {
     }
     given
 }
+
+/// The longest stride (leg lengths) from the standing foot to where a step lands: legs
+/// apart at that, the hips come down by a fifth of a leg.
+pub const MAX_STRIDE: f64 = 1.2;
 
 /// A step that starts within this long (ms) of the last one's end starts with the front foot
 /// as it came down.

@@ -60,6 +60,7 @@ pub struct Motion<'c> {
     pub span: (f64, f64),
     /// Flips given more time than drawn: segment index, drawn and given ms.
     slowed: Vec<(usize, f64, f64)>,
+    shortened: Vec<(usize, f64)>,
     /// The clip's start and its second key: the straight legs of the reference pose bend
     /// between them.
     unbend: (f64, f64),
@@ -266,7 +267,8 @@ impl<'c> Motion<'c> {
             reach: sk.nodes.iter().map(|n| n.rest.distance(hip)).fold(0.0, f64::max),
             height: ch.height,
         };
-        let Plan { keys, phases, stages, spans, span, slowed } = plan(&opts.keyframes, geo, doodle, start_x);
+        let Plan { keys, phases, stages, spans, span, slowed, shortened } =
+            plan(&opts.keyframes, geo, doodle, start_x);
         let (t_start, t_end) = span;
         // Channels from the keys: every node's angle (0 for the unkeyed) and the hip height;
         // both heels on their own.
@@ -338,6 +340,7 @@ impl<'c> Motion<'c> {
             stage_times: stages,
             span: (t_start, t_end),
             slowed,
+            shortened,
             unbend: (t_start, keys.get(1).map_or(t_start + MIN_KEY_GAP_MS, |k| k.t)),
             start_x,
             idx,
@@ -1112,6 +1115,14 @@ impl<'c> Motion<'c> {
     #[must_use]
     pub fn slowed(&self) -> &[(usize, f64, f64)] {
         &self.slowed
+    }
+
+    /// The steps drawn longer than legs can stride: each one's segment index and how far its
+    /// drawn landing was from the standing foot, in leg lengths. Each lands a stride ahead
+    /// ([`MAX_STRIDE`](super::MAX_STRIDE) leg lengths).
+    #[must_use]
+    pub fn shortened(&self) -> &[(usize, f64)] {
+        &self.shortened
     }
 
     /// The canvas x the motion's x = 0 stands for.
