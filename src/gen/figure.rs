@@ -475,10 +475,14 @@ pub fn figure(
         let fwd = if fwd.x < 0.0 { -fwd } else { fwd };
         let torso_dir = (j.neck - j.hip).normalize();
         let belt_c = j.hip + torso_dir * p.torso * 0.15;
-        let half = torso_dir.perp() * p.torso * 0.22;
+        // Drawn across, as people draw them: square give or take 25 degrees. (From a generator
+        // of their own, seeded by the figure, so that every other sketch stays as it was.)
+        let mut jitter = Rng::new(j.hip.x.to_bits() ^ j.neck.y.to_bits().rotate_left(29));
+        let mut tilt = |v: DVec2| DVec2::from_angle(jitter.range(-0.44, 0.44)).rotate(v);
+        let half = tilt(torso_dir.perp() * p.torso * 0.22);
         let shin = (j.ankle - j.knee).normalize();
         let cuff = j.wrist + (j.elbow - j.wrist).normalize() * p.lower_arm * 0.2;
-        let cuff_half = (j.wrist - j.elbow).normalize().perp() * p.lower_arm * 0.1;
+        let cuff_half = tilt((j.wrist - j.elbow).normalize().perp() * p.lower_arm * 0.1);
         let annotations: [(LinkRole, &str, Vec<DVec2>); 5] = [
             (LinkRole::Head, "#2255aa", small_circle(head_c + fwd * r * 0.45 + up_axis * r * 0.2, r * 0.12)),
             (

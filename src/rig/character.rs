@@ -428,9 +428,9 @@ fn bone(role: LinkRole) -> (Joint, Joint) {
 const LINK_END: f64 = 0.85;
 
 /// How steeply (the sine of the angle) a mark must cross a link's axis to be drawn across it:
-/// anywhere, and on the face (70°).
-const ACROSS: f64 = 0.5;
-const ACROSS_ON_FACE: f64 = 0.94;
+/// anywhere (49°), and on the face (58°).
+const ACROSS: f64 = 0.75;
+const ACROSS_ON_FACE: f64 = 0.85;
 
 /// The share of a mark inside the head's outline that makes it a face mark.
 const FACE_SHARE: f64 = 0.6;
