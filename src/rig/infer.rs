@@ -262,7 +262,11 @@ pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> 
     // of its angle, the marks' offset), the foot and the face most.
     let up = (j[Joint::Neck] - j[Joint::Hip]).normalize_or(DVec2::NEG_Y);
     let dir = |a: Joint, b: Joint| (j[b] - j[a]).normalize_or(DVec2::ZERO);
-    let foot = up.perp_dot(dir(Joint::Ankle, Joint::Toe));
+    // The toe forward of the torso's line and of the shin's, alike: seated or kneeling, the
+    // shin lies any way and the foot keeps its angle to it; on tiptoe, in line with the shin,
+    // only the torso shows it.
+    let toe = dir(Joint::Ankle, Joint::Toe);
+    let foot = 0.5 * (up.perp_dot(toe) + dir(Joint::Ankle, Joint::Knee).perp_dot(toe));
     let knee = dir(Joint::Hip, Joint::Knee).perp_dot(dir(Joint::Knee, Joint::Ankle));
     let elbow = -dir(Joint::Shoulder, Joint::Elbow).perp_dot(dir(Joint::Elbow, Joint::Wrist));
     // The face: what is drawn inside the head (eyes, a mouth) sits on the side it faces.
