@@ -146,29 +146,31 @@ pub fn sheet(sketch: &Sketch, conv: &Converted, opts: &PreviewOptions) -> (Pictu
             .filter(|s| char_layers.contains(&s.layer))
             .flat_map(|s| s.points().iter().map(|p| p.pos)),
     );
-    let sk_fit = Fit::new(lo, hi, DVec2::ZERO, DVec2::new(w / 2.0, h1), 30.0, false);
     label(&mut marks, [10.0, title_size + 6.0], "inferred rig".into(), title_size, "#333");
     // What the sketch leaves unclear, under the title, in the colour of a warning, wrapped to
-    // the panel's width.
+    // the panel's width; the sketch goes below it.
     let per_line = ((w / 2.0 - 20.0) / f64::from(title_size * 0.85 * 0.55)).max(20.0) as usize;
-    let mut row = 0;
+    let mut lines = Vec::new();
     for d in &conv.rig.doubts {
         let mut line = String::new();
         for word in d.split(' ') {
             if !line.is_empty() && line.len() + 1 + word.len() > per_line {
-                let y = title_size * (2.4 + 1.2 * row as f32) + 6.0;
-                label(&mut marks, [10.0, y], std::mem::take(&mut line), title_size * 0.85, "#c03000");
-                row += 1;
+                lines.push(std::mem::take(&mut line));
             }
             if !line.is_empty() {
                 line.push(' ');
             }
             line.push_str(word);
         }
-        let y = title_size * (2.4 + 1.2 * row as f32) + 6.0;
-        label(&mut marks, [10.0, y], line, title_size * 0.85, "#c03000");
-        row += 1;
+        lines.push(line);
     }
+    for (row, text) in lines.iter().enumerate() {
+        let y = title_size * (2.4 + 1.2 * row as f32) + 6.0;
+        label(&mut marks, [10.0, y], text.clone(), title_size * 0.85, "#c03000");
+    }
+    let top = if lines.is_empty() { 0.0 } else { f64::from(title_size) * (1.6 + 1.2 * lines.len() as f64) };
+    let top = top.min(0.5 * h1);
+    let sk_fit = Fit::new(lo, hi, DVec2::new(0.0, top), DVec2::new(w / 2.0, h1 - top), 30.0, false);
     for s in sketch.strokes().iter().filter(|s| char_layers.contains(&s.layer)) {
         marks.push(line(s.points().iter().map(|p| sk_fit.map(p.pos)).collect(), "#9a9a9a", 1.5));
     }

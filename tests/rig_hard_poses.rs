@@ -23,11 +23,13 @@ use motion_doodles::rig::{build, infer, CharacterOptions, Facing, Joint, LinkRol
 /// The tolerance on joints, in torso lengths.
 const JOINT_TOLERANCE: f64 = 0.12;
 
-/// How many of `n` sketches are fully right, and what was wrong with the rest.
-fn evaluate(seed: u64, n: usize, hard: bool) -> (usize, Vec<String>) {
+/// How many of `n` sketches are fully right, what was wrong with the rest, and how many of
+/// the right ones say something is unclear all the same.
+fn evaluate(seed: u64, n: usize, hard: bool) -> (usize, Vec<String>, usize) {
     let mut rng = Rng::new(seed);
     let mut right = 0;
     let mut misses = Vec::new();
+    let mut doubted = 0;
     for case in 0..n {
         let props = Proportions::random(&mut rng);
         let pose = if hard { Pose::failure(&mut rng) } else { Pose::random(&mut rng) };
@@ -118,11 +120,16 @@ fn evaluate(seed: u64, n: usize, hard: bool) -> (usize, Vec<String>) {
         }
         let character = build(&sketch, &rig, &CharacterOptions::default());
         let report = RigReport::new(&rig, &character);
+        // A mark bound to the wrong link may have had the other reading named.
+        let named = |stroke: usize| rig.doubts.iter().any(|d| d.starts_with(&format!("stroke {stroke} ")));
         let unbound: Vec<String> = report
             .annotations
             .iter()
             .filter(|a| fig.strokes[a.stroke].link.map(|l| l.as_str()) != Some(a.link))
-            .map(|a| format!("stroke {} on the {}", a.stroke, a.link))
+            .map(|a| {
+                let doubt = if named(a.stroke) { " (named as unclear)" } else { "" };
+                format!("stroke {} on the {}{doubt}", a.stroke, a.link)
+            })
             .collect();
         let annotations =
             fig.strokes.iter().filter(|s| s.layer == motion_doodles::import::Layer::Annotation).count();
@@ -135,12 +142,13 @@ fn evaluate(seed: u64, n: usize, hard: bool) -> (usize, Vec<String>) {
             continue;
         }
         right += 1;
+        doubted += usize::from(!rig.doubts.is_empty());
     }
-    (right, misses)
+    (right, misses, doubted)
 }
 
-fn report(name: &str, (right, misses): &(usize, Vec<String>), n: usize) {
-    println!("{name}: {right} of {n} fully right");
+fn report(name: &str, (right, misses, doubted): &(usize, Vec<String>, usize), n: usize) {
+    println!("{name}: {right} of {n} fully right ({doubted} of them with something named as unclear)");
     for m in misses {
         println!("  {m}");
     }

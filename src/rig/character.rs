@@ -285,7 +285,8 @@ fn closest_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
     best.2
 }
 
-/// The link an annotation stroke belongs to:
+/// The link an annotation stroke belongs to, and the other reading when the drawing allows
+/// two (a mark on the face that a limb held over the face crosses):
 /// - one that the open stroke crosses steeply right through its middle, away from the link's
 ///   ends, its centre on the link's axis (a belt across the torso, a cuff across the forearm);
 ///   of several, the one crossed nearest the middle and whose width the stroke spans best;
@@ -295,9 +296,9 @@ fn closest_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
 /// - else the innermost link whose closed outline holds most of the stroke;
 /// - else the link nearest along the stroke, a stroke drawn along a link counting nearer it
 ///   than one it meets at an angle.
-fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
+pub(crate) fn annotation_link(points: &[DVec2], rig: &SketchRig) -> (LinkRole, Option<LinkRole>) {
     if points.len() < 2 {
-        return closest_link(points, rig);
+        return (closest_link(points, rig), None);
     }
     // Arc length at each point, to place crossings along the stroke.
     let mut along = vec![0.0];
@@ -317,9 +318,10 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
             && points.iter().filter(|&&p| head.fit.holds(p)).count() as f64
                 >= FACE_SHARE * points.len() as f64
     });
-    let steep = if on_face { ACROSS_ON_FACE } else { ACROSS };
-    // (how far from the mark's middle, score, link)
+    // The best crossing (score, how steeply, link), and the best of those steep enough for
+    // the face.
     let mut crossed: Option<(f64, f64, LinkRole)> = None;
+    let mut square: Option<(f64, f64, LinkRole)> = None;
     for link in rig.links.iter().filter(|l| l.role != LinkRole::Head && !ring) {
         // The link's axis (a line's own course, an outline's middle) crossed through, not only
         // near an end: the stroke's centre is on it. (A head's axis means little: it is round.)
@@ -346,7 +348,7 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
         for (k, w) in points.windows(2).enumerate() {
             for (i, v) in axis.windows(2).enumerate() {
                 let across = chord.normalize_or_zero().perp_dot((v[1] - v[0]).normalize_or_zero()).abs();
-                if across < steep {
+                if across < ACROSS {
                     continue;
                 }
                 if let Some(u) = crossing(w[0], w[1], v[0], v[1]) {
@@ -362,21 +364,26 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
                     // is crossed off its middle by that much.
                     let off = if closed(link) { off } else { (off - f.half_width / total).max(0.0) };
                     let score = off + SPAN_WEIGHT * misfit;
-                    if off < CENTRED && crossed.is_none_or(|(_, s, _)| score < s) {
-                        crossed = Some((off, score, link.role));
+                    if off >= CENTRED {
+                        continue;
+                    }
+                    if crossed.is_none_or(|(s, _, _)| score < s) {
+                        crossed = Some((score, across, link.role));
+                    }
+                    if across >= ACROSS_ON_FACE && square.is_none_or(|(s, _, _)| score < s) {
+                        square = Some((score, across, link.role));
                     }
                 }
             }
         }
     }
-    // Crossed right through its middle: that link's, whatever outline holds it.
-    if let Some((off, _, role)) = crossed {
-        if off < CENTRED {
-            return role;
-        }
+    // Crossed right through its middle: that link's, whatever outline holds it; on the face,
+    // crossed square (and then the face is the other reading).
+    if let Some((_, _, role)) = if on_face { square } else { crossed } {
+        return (role, on_face.then_some(LinkRole::Head));
     }
     if on_face {
-        return LinkRole::Head;
+        return (LinkRole::Head, crossed.map(|(_, _, role)| role));
     }
     let mut inside: Option<(f64, LinkRole)> = None;
     for link in rig.links.iter().filter(|l| closed(l)) {
@@ -389,7 +396,7 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
         }
     }
     if let Some((_, role)) = inside {
-        return role;
+        return (role, None);
     }
     // Else the nearest, where a line drawn along a link (laces along a foot) is nearer that
     // link than one it meets at an angle (the shin above the laces).
@@ -404,7 +411,7 @@ fn annotation_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
             best = (score, link.role);
         }
     }
-    best.1
+    (best.1, None)
 }
 
 /// How near the middle of an annotation stroke, as a fraction of its length, a link must cross
@@ -627,7 +634,7 @@ pub fn build(sketch: &Sketch, rig: &SketchRig, opts: &CharacterOptions) -> Chara
     // each vertex is closest to, blended over `blend` px of the stroke where that changes.
     for (i, s) in sketch.layer(Layer::Annotation) {
         let pts: Vec<DVec2> = s.points().iter().map(|p| p.pos).collect();
-        let closest = annotation_link(&pts, rig);
+        let closest = annotation_link(&pts, rig).0;
         let roles: Vec<(LinkRole, LinkRole, f64)> = match opts.binding {
             Binding::Rigid => vec![(closest, closest, 0.0); pts.len()],
             Binding::PerVertex => blend_roles(&pts, rig, blend),

@@ -312,7 +312,23 @@ pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> 
             facing.as_str()
         ));
     }
-    Ok(SketchRig { links, joints: j, facing, labelling, doubts })
+    let mut rig = SketchRig { links, joints: j, facing, labelling, doubts };
+    // A mark on the face that a limb held over the face crosses reads two ways.
+    for (i, s) in sketch.layer(Layer::Annotation) {
+        let pts: Vec<DVec2> = s.points().iter().map(|p| p.pos).collect();
+        if let (on, Some(other)) = crate::rig::character::annotation_link(&pts, &rig) {
+            let (limb, redraw) = if other == LinkRole::Head {
+                (on, format!("on the face clear of the {on}"))
+            } else {
+                (other, format!("square across the {other}, through its middle"))
+            };
+            rig.doubts.push(format!(
+                "stroke {i} is on the face and the {limb} crosses it: it rides on the {on}; \
+                 to have it ride on the {other}, draw it {redraw}"
+            ));
+        }
+    }
+    Ok(rig)
 }
 
 /// How much the foot's direction, the knee's bend and the elbow's bend count towards the
