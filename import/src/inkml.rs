@@ -111,7 +111,13 @@ fn milliseconds(node: Node, attr: &str) -> Result<Option<f64>, ImportError> {
 }
 
 fn element_error(node: Node, message: impl Into<String>) -> ImportError {
-    ImportError::InkMl { element: describe(node), message: message.into() }
+    // One line, whatever the file's text quoted in it holds (a newline inside a number).
+    let message: String = message
+        .into()
+        .chars()
+        .flat_map(|c| if c.is_control() { c.escape_default().collect::<Vec<_>>() } else { vec![c] })
+        .collect();
+    ImportError::InkMl { element: describe(node), message }
 }
 
 /// A channel of a trace format, as it turns values into canvas px, ms or pressure.

@@ -225,6 +225,8 @@ fn broken_inkml_is_refused_with_one_line_naming_the_element() {
         (ink("<definitions><brush xml:id=\"b\"/></definitions><trace contextRef=\"#b\">0 0</trace>"), "is not a <context>"),
         (ink("<annotation type=\"ground_y\">low</annotation><trace>0 0</trace>"), "ground_y \"low\" is not a number"),
         (ink("<trace>0 0, 2e6 0</trace>"), "out of range"),
+        (ink("<trace>0 0, -\n.24 1</trace>"), "point 1: \"-\\n.24 1\" is not a number"),
+        (ink("<annotation type=\"ground_y\">4\n8\t0</annotation><trace>0 0</trace>"), "ground_y \"4\\n8\\t0\""),
         ("<ink><trace>0 0</ink>".to_string(), "the InkML document:"),
     ];
     for (doc, needle) in cases {
