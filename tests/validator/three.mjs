@@ -36,15 +36,23 @@ for (const file of process.argv.slice(2)) {
   const root = bones.find((b) => b.name === 'root');
   const hips = bones.find((b) => b.name === 'hips');
   for (const clip of gltf.animations) {
+    // Played once and held at the end, as an engine plays a clip: a frame at the very end (by
+    // rounding, a hair past it) is the last pose, not the first one of a loop.
+    const play = (mixer, c) => {
+      const action = mixer.clipAction(c);
+      action.setLoop(THREE.LoopOnce);
+      action.clampWhenFinished = true;
+      action.play();
+    };
     const mixer = new THREE.AnimationMixer(gltf.scene);
-    mixer.clipAction(clip).play();
+    play(mixer, clip);
     const extras = gltf.parser.json.animations.find((a) => a.name === clip.name).extras ?? {};
     let reference = null;
     if (clip !== whole && whole) {
       const length = extras.end - extras.start;
       if (!(Math.abs(clip.duration - length) < 1e-4)) fail(file, `${clip.name} lasts ${clip.duration} s, not ${length}`);
       reference = new THREE.AnimationMixer(gltf.scene);
-      reference.clipAction(whole).play();
+      play(reference, whole);
     }
     for (let t = 0; t <= clip.duration + 1e-9; t += 1 / 60) {
       let want = null;
