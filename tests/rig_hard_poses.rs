@@ -9,7 +9,7 @@
 //! 18060 and 18061 are only evaluated. Issue 18 asks for 59 of 60 on both kinds of pose at the
 //! evaluation seeds, and the test holds it to that. The tuning runs are ten times as long, for
 //! figures that move by less than a sketch in 60; their floors are a little under what the
-//! inference reaches now (591 and 600 of 600; 59 and 60 of 60 evaluated), so that it cannot
+//! inference reaches now (593 and 599 of 600; 59 and 60 of 60 evaluated), so that it cannot
 //! get worse unseen.
 
 use glam::DVec2;
@@ -158,14 +158,14 @@ fn report(name: &str, (right, misses, doubted): &(usize, Vec<String>, usize), n:
 fn hard_poses_on_the_tuning_seed() {
     let hard = evaluate(1818, 600, true);
     report("hard poses, tuning seed 1818", &hard, 600);
-    assert!(hard.0 >= 586, "{} of 600", hard.0);
+    assert!(hard.0 >= 588, "{} of 600", hard.0);
 }
 
 #[test]
 fn ordinary_poses_on_the_tuning_seed() {
     let ordinary = evaluate(1819, 600, false);
     report("ordinary poses, tuning seed 1819", &ordinary, 600);
-    assert!(ordinary.0 >= 595, "{} of 600", ordinary.0);
+    assert!(ordinary.0 >= 594, "{} of 600", ordinary.0);
 }
 
 #[test]

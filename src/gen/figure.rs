@@ -325,6 +325,9 @@ pub fn local_joints(p: &Proportions, pose: &Pose) -> Joints {
 }
 
 /// A slightly bowed line from `a` to `b`, overshooting or falling short at the ends.
+/// A mark's path as drawn, and as the main generator first drew it.
+type Drawn = (Vec<DVec2>, Option<Vec<DVec2>>);
+
 fn line_path(a: DVec2, b: DVec2, rng: &mut Rng) -> Vec<DVec2> {
     let len = a.distance(b);
     let dir = (b - a) / len;
@@ -467,6 +470,12 @@ pub fn figure(
             }
         }
     }
+    // The marks vary as people draw them: where, how big, how square across their link (give
+    // or take 25 degrees). That comes from a generator of their own, seeded by the figure; the
+    // main one still draws each mark as it was first drawn (its path and its hand, thrown
+    // away), so that every sketch drawn after a figure stays as it was.
+    let mut jitter = Rng::new(j.hip.x.to_bits() ^ j.neck.y.to_bits().rotate_left(29));
+    let mut legacy: Vec<Option<Vec<DVec2>>> = vec![None; strokes.len()];
     if style.annotations {
         let head_c = (j.neck + j.head_top) / 2.0;
         let r = p.head_radius;
@@ -474,39 +483,83 @@ pub fn figure(
         let fwd = -up_axis.perp();
         let fwd = if fwd.x < 0.0 { -fwd } else { fwd };
         let torso_dir = (j.neck - j.hip).normalize();
-        let belt_c = j.hip + torso_dir * p.torso * 0.15;
-        // Drawn across, as people draw them: square give or take 25 degrees. (From a generator
-        // of their own, seeded by the figure, so that every other sketch stays as it was.)
-        let mut jitter = Rng::new(j.hip.x.to_bits() ^ j.neck.y.to_bits().rotate_left(29));
-        let mut tilt = |v: DVec2| DVec2::from_angle(jitter.range(-0.44, 0.44)).rotate(v);
-        let half = tilt(torso_dir.perp() * p.torso * 0.22);
         let shin = (j.ankle - j.knee).normalize();
-        let cuff = j.wrist + (j.elbow - j.wrist).normalize() * p.lower_arm * 0.2;
-        let cuff_half = tilt((j.wrist - j.elbow).normalize().perp() * p.lower_arm * 0.1);
-        let annotations: [(LinkRole, &str, Vec<DVec2>); 5] = [
-            (LinkRole::Head, "#2255aa", small_circle(head_c + fwd * r * 0.45 + up_axis * r * 0.2, r * 0.12)),
+        let jr = &mut jitter;
+        let tilt = |jr: &mut Rng, v: DVec2| DVec2::from_angle(jr.range(-0.44, 0.44)).rotate(v);
+        let belt_c = j.hip + torso_dir * p.torso * jr.range(0.1, 0.3);
+        let belt_half = p.torso * jr.range(0.18, 0.28);
+        let half = tilt(jr, torso_dir.perp() * belt_half);
+        // Laces on the instep: along the top of the foot, the side the shin rises from.
+        let foot_dir = (j.toe - j.ankle).normalize();
+        let instep = foot_dir.perp() * foot_dir.perp().dot(j.knee - j.ankle).signum();
+        let laces = (jr.range(0.0, 0.15), jr.range(0.5, 0.7));
+        let cuff = j.wrist + (j.elbow - j.wrist).normalize() * p.lower_arm * jr.range(0.12, 0.3);
+        let cuff_len = p.lower_arm * jr.range(0.07, 0.13);
+        let cuff_half = tilt(jr, (j.wrist - j.elbow).normalize().perp() * cuff_len);
+        let eye = head_c + fwd * r * jr.range(0.3, 0.55) + up_axis * r * jr.range(0.1, 0.3);
+        let eye_r = r * jr.range(0.08, 0.16);
+        let mouth = (jr.range(-0.1, 0.1), jr.range(-0.08, 0.08));
+        // A line mark as drawn, and as the main generator first drew it (same draws).
+        let mut line = |(a, b): (DVec2, DVec2), (la, lb): (DVec2, DVec2)| {
+            let first = line_path(la, lb, &mut rng.clone());
+            (line_path(a, b, rng), Some(first))
+        };
+        let old_cuff = j.wrist + (j.elbow - j.wrist).normalize() * p.lower_arm * 0.2;
+        let old_cuff_half = (j.wrist - j.elbow).normalize().perp() * p.lower_arm * 0.1;
+        let old_belt = j.hip + torso_dir * p.torso * 0.15;
+        let old_half = torso_dir.perp() * p.torso * 0.22;
+        let annotations: [(LinkRole, &str, Drawn); 5] = [
+            (
+                LinkRole::Head,
+                "#2255aa",
+                (
+                    small_circle(eye, eye_r),
+                    Some(small_circle(head_c + fwd * r * 0.45 + up_axis * r * 0.2, r * 0.12)),
+                ),
+            ),
             (
                 LinkRole::Head,
                 "#aa2222",
-                line_path(
-                    head_c + fwd * r * 0.2 - up_axis * r * 0.45,
-                    head_c + fwd * r * 0.6 - up_axis * r * 0.35,
-                    rng,
+                line(
+                    (
+                        head_c + fwd * r * (0.2 + mouth.0) - up_axis * r * (0.45 + mouth.1),
+                        head_c + fwd * r * (0.6 + mouth.0) - up_axis * r * (0.35 + mouth.1),
+                    ),
+                    (
+                        head_c + fwd * r * 0.2 - up_axis * r * 0.45,
+                        head_c + fwd * r * 0.6 - up_axis * r * 0.35,
+                    ),
                 ),
             ),
-            (LinkRole::Torso, "#2255aa", line_path(belt_c - half, belt_c + half, rng)),
-            (LinkRole::LowerArm, "#2255aa", line_path(cuff - cuff_half, cuff + cuff_half, rng)),
+            (
+                LinkRole::Torso,
+                "#2255aa",
+                line((belt_c - half, belt_c + half), (old_belt - old_half, old_belt + old_half)),
+            ),
+            (
+                LinkRole::LowerArm,
+                "#2255aa",
+                line(
+                    (cuff - cuff_half, cuff + cuff_half),
+                    (old_cuff - old_cuff_half, old_cuff + old_cuff_half),
+                ),
+            ),
             (
                 LinkRole::Foot,
                 "#aa2222",
-                line_path(
-                    j.ankle - shin * p.foot * 0.05,
-                    j.ankle + (j.toe - j.ankle) * 0.6 - shin * p.foot * 0.25,
-                    rng,
+                line(
+                    (
+                        j.ankle + (j.toe - j.ankle) * laces.0 + instep * p.foot * 0.08,
+                        j.ankle + (j.toe - j.ankle) * laces.1 + instep * p.foot * 0.18,
+                    ),
+                    (
+                        j.ankle - shin * p.foot * 0.05,
+                        j.ankle + (j.toe - j.ankle) * 0.6 - shin * p.foot * 0.25,
+                    ),
                 ),
             ),
         ];
-        for (role, color, path) in annotations {
+        for (role, color, (path, first)) in annotations {
             strokes.push(GenStroke {
                 samples: path.into_iter().map(|q| (q, 0.0)).collect(),
                 layer: Layer::Annotation,
@@ -514,14 +567,24 @@ pub fn figure(
                 color,
                 width: 2.0,
             });
+            legacy.push(first);
         }
     }
     // Place on the canvas, then time each stroke as a hand draws it, with pauses between.
     let mut t = 0.0;
-    for s in &mut strokes {
+    for (s, first) in strokes.iter_mut().zip(&legacy) {
         let path: Vec<DVec2> = s.samples.iter().map(|&(q, _)| place(q)).collect();
-        s.samples = hand.draw(&path, t, rng);
-        t = s.samples.last().map_or(t, |x| x.1) + rng.range(250.0, 700.0);
+        let end = if let Some(first) = first {
+            let first: Vec<DVec2> = first.iter().map(|&q| place(q)).collect();
+            let drawn = hand.draw(&first, t, rng);
+            let end = drawn.last().map_or(t, |x| x.1);
+            s.samples = hand.draw_for(&path, t, end - t, 1.0, &mut jitter);
+            end
+        } else {
+            s.samples = hand.draw(&path, t, rng);
+            s.samples.last().map_or(t, |x| x.1)
+        };
+        t = end + rng.range(250.0, 700.0);
     }
     let joints = j.map(place);
     let lowest_y = strokes

@@ -290,8 +290,8 @@ fn closest_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
 /// - one that the open stroke crosses steeply right through its middle, away from the link's
 ///   ends, its centre on the link's axis (a belt across the torso, a cuff across the forearm);
 ///   of several, the one crossed nearest the middle and whose width the stroke spans best;
-///   on the face (inside the head's outline) only one crossed square claims it (a cuff on a
-///   hand held to the face; a limb over the face crosses a mouth at any angle);
+///   on the face (inside the head's outline) only a forearm crossed square claims it (a cuff
+///   on a hand held to the face; a limb over the face crosses a mouth at any angle);
 /// - else the head, for a mark on the face;
 /// - else the innermost link whose closed outline holds most of the stroke;
 /// - else the link nearest along the stroke, a stroke drawn along a link counting nearer it
@@ -370,7 +370,12 @@ pub(crate) fn annotation_link(points: &[DVec2], rig: &SketchRig) -> (LinkRole, O
                     if crossed.is_none_or(|(s, _, _)| score < s) {
                         crossed = Some((score, across, link.role));
                     }
-                    if across >= ACROSS_ON_FACE && square.is_none_or(|(s, _, _)| score < s) {
+                    // On the face only a forearm claims a mark, at the wrist (a cuff, a
+                    // watch); an upper arm over the face crosses the face's marks.
+                    if across >= ACROSS_ON_FACE
+                        && link.role == LinkRole::LowerArm
+                        && square.is_none_or(|(s, _, _)| score < s)
+                    {
                         square = Some((score, across, link.role));
                     }
                 }
@@ -406,7 +411,7 @@ pub(crate) fn annotation_link(points: &[DVec2], rig: &SketchRig) -> (LinkRole, O
     for link in &rig.links {
         let mean = points.iter().map(|&p| link.fit.distance_to_stroke(p)).sum::<f64>() / n;
         let across = if long { chord.normalize().perp_dot(link.fit.major).abs() } else { 0.0 };
-        let score = mean * (1.0 + 2.0 * across);
+        let score = mean * (1.0 + 4.0 * across);
         if score < best.0 {
             best = (score, link.role);
         }

@@ -49,11 +49,21 @@ impl OrientedBox {
         4.0 * self.half_length * self.half_width
     }
 
-    /// Whether the stroke closes on itself (an outline): its ends within 0.3 of its length.
+    /// Whether the stroke closes on itself (an outline): its ends within 0.3 of its length,
+    /// or within half of it when the stroke goes round (its course at least 1.8 times its
+    /// length: an outline drawn quickly, its ends not quite meeting).
     #[must_use]
     pub fn closes(&self) -> bool {
         let s = &self.samples;
-        s.len() > 3 && s[0].distance(s[s.len() - 1]) < 0.3 * self.length()
+        if s.len() <= 3 {
+            return false;
+        }
+        let gap = s[0].distance(s[s.len() - 1]);
+        let length = self.length();
+        if gap < 0.3 * length {
+            return true;
+        }
+        gap < 0.5 * length && s.windows(2).map(|w| w[0].distance(w[1])).sum::<f64>() > 1.8 * length
     }
 
     /// Width over length, 0 for a straight line, 1 for a circle.

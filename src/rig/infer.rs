@@ -319,8 +319,10 @@ pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> 
         if let (on, Some(other)) = crate::rig::character::annotation_link(&pts, &rig) {
             let (limb, redraw) = if other == LinkRole::Head {
                 (on, format!("on the face clear of the {on}"))
-            } else {
+            } else if other == LinkRole::LowerArm {
                 (other, format!("square across the {other}, through its middle"))
+            } else {
+                (other, format!("across the {other} where it is off the face"))
             };
             rig.doubts.push(format!(
                 "stroke {i} is on the face and the {limb} crosses it: it rides on the {on}; \
