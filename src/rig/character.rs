@@ -318,10 +318,9 @@ pub(crate) fn annotation_link(points: &[DVec2], rig: &SketchRig) -> (LinkRole, O
             && points.iter().filter(|&&p| head.fit.holds(p)).count() as f64
                 >= FACE_SHARE * points.len() as f64
     });
-    // The best crossing (score, how steeply, link), and the best of those steep enough for
-    // the face.
-    let mut crossed: Option<(f64, f64, LinkRole)> = None;
-    let mut square: Option<(f64, f64, LinkRole)> = None;
+    // The best crossing (score, link), and the best of those that may claim a face mark.
+    let mut crossed: Option<(f64, LinkRole)> = None;
+    let mut square: Option<(f64, LinkRole)> = None;
     for link in rig.links.iter().filter(|l| l.role != LinkRole::Head && !ring) {
         // The link's axis (a line's own course, an outline's middle) crossed through, not only
         // near an end: the stroke's centre is on it. (A head's axis means little: it is round.)
@@ -367,16 +366,16 @@ pub(crate) fn annotation_link(points: &[DVec2], rig: &SketchRig) -> (LinkRole, O
                     if off >= CENTRED {
                         continue;
                     }
-                    if crossed.is_none_or(|(s, _, _)| score < s) {
-                        crossed = Some((score, across, link.role));
+                    if crossed.is_none_or(|(s, _)| score < s) {
+                        crossed = Some((score, link.role));
                     }
                     // On the face only a forearm claims a mark, at the wrist (a cuff, a
                     // watch); an upper arm over the face crosses the face's marks.
                     if across >= ACROSS_ON_FACE
                         && link.role == LinkRole::LowerArm
-                        && square.is_none_or(|(s, _, _)| score < s)
+                        && square.is_none_or(|(s, _)| score < s)
                     {
-                        square = Some((score, across, link.role));
+                        square = Some((score, link.role));
                     }
                 }
             }
@@ -384,11 +383,11 @@ pub(crate) fn annotation_link(points: &[DVec2], rig: &SketchRig) -> (LinkRole, O
     }
     // Crossed right through its middle: that link's, whatever outline holds it; on the face,
     // crossed square (and then the face is the other reading).
-    if let Some((_, _, role)) = if on_face { square } else { crossed } {
+    if let Some((_, role)) = if on_face { square } else { crossed } {
         return (role, on_face.then_some(LinkRole::Head));
     }
     if on_face {
-        return (LinkRole::Head, crossed.map(|(_, _, role)| role));
+        return (LinkRole::Head, crossed.map(|(_, role)| role));
     }
     let mut inside: Option<(f64, LinkRole)> = None;
     for link in rig.links.iter().filter(|l| closed(l)) {
@@ -411,7 +410,7 @@ pub(crate) fn annotation_link(points: &[DVec2], rig: &SketchRig) -> (LinkRole, O
     for link in &rig.links {
         let mean = points.iter().map(|&p| link.fit.distance_to_stroke(p)).sum::<f64>() / n;
         let across = if long { chord.normalize().perp_dot(link.fit.major).abs() } else { 0.0 };
-        let score = mean * (1.0 + 4.0 * across);
+        let score = mean * (1.0 + ALONG_WEIGHT * across);
         if score < best.0 {
             best = (score, link.role);
         }
@@ -422,6 +421,10 @@ pub(crate) fn annotation_link(points: &[DVec2], rig: &SketchRig) -> (LinkRole, O
 /// How near the middle of an annotation stroke, as a fraction of its length, a link must cross
 /// it to claim it over an outline that holds it.
 const CENTRED: f64 = 0.2;
+
+/// How much nearer a link a mark drawn along it counts than one drawn square to it: the
+/// distance times 1 along, 1 + this square.
+const ALONG_WEIGHT: f64 = 4.0;
 
 /// The joints a link's bone runs between, from the one nearer the hips.
 fn bone(role: LinkRole) -> (Joint, Joint) {
