@@ -642,7 +642,7 @@ pub fn build(sketch: &Sketch, rig: &SketchRig, opts: &CharacterOptions) -> Chara
     // each vertex is closest to, blended over `blend` px of the stroke where that changes.
     for (i, s) in sketch.layer(Layer::Annotation) {
         let pts: Vec<DVec2> = s.points().iter().map(|p| p.pos).collect();
-        let closest = annotation_link(&pts, rig).0;
+        let closest = rig.mark(i).unwrap_or_else(|| annotation_link(&pts, rig).0);
         let roles: Vec<(LinkRole, LinkRole, f64)> = match opts.binding {
             Binding::Rigid => vec![(closest, closest, 0.0); pts.len()],
             Binding::PerVertex => blend_roles(&pts, rig, blend),

@@ -90,12 +90,21 @@ pub struct SketchRig {
     pub facing: Facing,
     /// How the labelling scored.
     pub labelling: Labelling,
-    /// What the sketch leaves unclear (the facing, when the foot, knee and elbow disagree),
-    /// with what to redraw.
+    /// What the sketch leaves unclear (the facing, when the foot, knee and elbow disagree; a
+    /// mark on the face that a limb crosses), with what to redraw.
     pub doubts: Vec<String>,
+    /// Each annotation stroke (input index) and the link it rides on.
+    pub marks: Vec<(usize, LinkRole)>,
 }
 
 impl SketchRig {
+    /// The link annotation stroke `stroke` (input index) rides on, if it was one of the
+    /// sketch's marks.
+    #[must_use]
+    pub fn mark(&self, stroke: usize) -> Option<LinkRole> {
+        self.marks.iter().find(|m| m.0 == stroke).map(|m| m.1)
+    }
+
     /// The link of a role.
     #[must_use]
     pub fn link(&self, role: LinkRole) -> &Link {
@@ -312,11 +321,14 @@ pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> 
             facing.as_str()
         ));
     }
-    let mut rig = SketchRig { links, joints: j, facing, labelling, doubts };
-    // A mark on the face that a limb held over the face crosses reads two ways.
+    let mut rig = SketchRig { links, joints: j, facing, labelling, doubts, marks: Vec::new() };
+    // Each mark's link, once; one on the face that a limb held over the face crosses reads two
+    // ways.
     for (i, s) in sketch.layer(Layer::Annotation) {
         let pts: Vec<DVec2> = s.points().iter().map(|p| p.pos).collect();
-        if let (on, Some(other)) = crate::rig::character::annotation_link(&pts, &rig) {
+        let (on, rival) = crate::rig::character::annotation_link(&pts, &rig);
+        rig.marks.push((i, on));
+        if let Some(other) = rival {
             let (limb, redraw) = if other == LinkRole::Head {
                 (on, format!("on the face clear of the {on}"))
             } else if other == LinkRole::LowerArm {
