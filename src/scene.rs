@@ -168,9 +168,12 @@ pub fn build(
         let base = prim.positions.len() as u32;
         for (p, w) in mesh.positions.iter().zip(&mesh.weights) {
             prim.positions.push(Vec3::new(depth, p.y, p.x));
-            // Exactly one: the second weight is what the first leaves.
-            let w0 = w[0].1.clamp(0.0, 1.0);
-            let (j1, w1) = if w[1].0 == w[0].0 || w[1].1 <= 0.0 { (0, 0.0) } else { (w[1].0, 1.0 - w0) };
+            // Exactly one: the second weight is what the first leaves. On the grid of
+            // normalized 8-bit integers, as they are written: a 255th of a blend is finer than
+            // the ink shows (it moves a vertex a 255th of the way between two bones' places).
+            let w0 = (w[0].1.clamp(0.0, 1.0) * 255.0).round() / 255.0;
+            let (j1, w1) =
+                if w[1].0 == w[0].0 || w[1].1 <= 0.0 || w0 >= 1.0 { (0, 0.0) } else { (w[1].0, 1.0 - w0) };
             let w0 = if w1 == 0.0 { 1.0 } else { w0 };
             prim.joints.push([w[0].0, j1, 0, 0]);
             prim.weights.push([w0, w1, 0.0, 0.0]);

@@ -277,20 +277,25 @@ impl Doc {
                 let ja =
                     self.accessor(&bytes, used.len(), component, Type::Vec4, Some(Target::ArrayBuffer), None);
                 attributes.insert(Valid(json::mesh::Semantic::Joints(0)), ja);
-                // Weights as normalized 16-bit integers that sum to exactly 65535.
-                let w: Vec<u8> = used
+                // Weights as normalized 8-bit integers where they are on that grid (and sum to
+                // 255), else 16-bit ones that sum to exactly 65535.
+                let bytes: Option<Vec<u8>> = used
                     .iter()
-                    .flat_map(|&v| unit_weights(p.weights[v]))
-                    .flat_map(u16::to_le_bytes)
-                    .collect();
-                let wa = self.accessor(
-                    &w,
-                    used.len(),
-                    ComponentType::U16,
-                    Type::Vec4,
-                    Some(Target::ArrayBuffer),
-                    None,
-                );
+                    .map(|&v| byte_weights(p.weights[v]))
+                    .collect::<Option<Vec<_>>>()
+                    .map(|w| w.concat());
+                let (w, component) = match bytes {
+                    Some(b) => (b, ComponentType::U8),
+                    None => (
+                        used.iter()
+                            .flat_map(|&v| unit_weights(p.weights[v]))
+                            .flat_map(u16::to_le_bytes)
+                            .collect(),
+                        ComponentType::U16,
+                    ),
+                };
+                let wa =
+                    self.accessor(&w, used.len(), component, Type::Vec4, Some(Target::ArrayBuffer), None);
                 self.root.accessors[wa.value()].normalized = true;
                 attributes.insert(Valid(json::mesh::Semantic::Weights(0)), wa);
             }
@@ -373,6 +378,14 @@ fn cut_channels(anim: &crate::Animation, channels: &[Channel], cut: &crate::Cut)
         out.push(Channel { joint: c.joint, times, values, quantized: c.quantized });
     }
     out
+}
+
+/// Weights as normalized 8-bit integers, when each is one exactly (within a millionth) and
+/// they sum to 255.
+fn byte_weights(w: [f32; 4]) -> Option<[u8; 4]> {
+    let b = w.map(|x| (x * 255.0).round());
+    let exact = w.iter().zip(&b).all(|(x, b)| (x * 255.0 - b).abs() < 255e-6 && (0.0..=255.0).contains(b));
+    (exact && b.iter().sum::<f32>() == 255.0).then(|| b.map(|x| x as u8))
 }
 
 /// Weights summing to one as normalized 16-bit integers summing to exactly 65535: the
@@ -553,11 +566,62 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
     (root, data)
 }
 
+/// Every number that is an `f32` as the shortest decimal that reads back as it: the document's
+/// values are `f32`s, which a conversion to JSON's doubles would print with nine digits more.
+fn shortest_floats(v: &mut serde_json::Value) {
+    match v {
+        serde_json::Value::Number(n) if n.is_f64() => {
+            let x = n.as_f64().unwrap_or(0.0);
+            let single = x as f32;
+            if f64::from(single) == x {
+                if let Some(short) =
+                    single.to_string().parse::<f64>().ok().and_then(serde_json::Number::from_f64)
+                {
+                    *n = short;
+                }
+            }
+        }
+        serde_json::Value::Array(a) => a.iter_mut().for_each(shortest_floats),
+        serde_json::Value::Object(o) => o.values_mut().for_each(shortest_floats),
+        _ => {}
+    }
+}
+
+/// The document's JSON, without the material properties that only repeat glTF's defaults
+/// (which `gltf-json` writes all the same): opaque, no emission, fully rough.
+fn document_bytes(root: &json::Root, pretty: bool) -> Vec<u8> {
+    let mut value = serde_json::to_value(root).expect("documents serialize");
+    shortest_floats(&mut value);
+    if let Some(materials) = value.get_mut("materials").and_then(serde_json::Value::as_array_mut) {
+        for m in materials.iter_mut().filter_map(serde_json::Value::as_object_mut) {
+            let default =
+                |m: &serde_json::Map<String, serde_json::Value>, key: &str, v: serde_json::Value| {
+                    m.get(key).is_some_and(|x| *x == v)
+                };
+            for (key, v) in [
+                ("alphaMode", serde_json::json!("OPAQUE")),
+                ("emissiveFactor", serde_json::json!([0.0, 0.0, 0.0])),
+            ] {
+                if default(m, key, v) {
+                    m.remove(key);
+                }
+            }
+            if let Some(pbr) = m.get_mut("pbrMetallicRoughness").and_then(serde_json::Value::as_object_mut) {
+                if default(pbr, "roughnessFactor", serde_json::json!(1.0)) {
+                    pbr.remove("roughnessFactor");
+                }
+            }
+        }
+    }
+    if pretty { serde_json::to_vec_pretty(&value) } else { serde_json::to_vec(&value) }
+        .expect("documents serialize")
+}
+
 /// A `.glb` file: header, JSON chunk padded with spaces, BIN chunk padded with zeros.
 #[must_use]
 pub fn to_glb(scene: &Scene) -> Vec<u8> {
     let (root, bin) = to_document(scene, None);
-    let mut json = root.to_vec().expect("documents serialize");
+    let mut json = document_bytes(&root, false);
     while json.len() % 4 != 0 {
         json.push(b' ');
     }
@@ -583,7 +647,7 @@ pub fn to_gltf(scene: &Scene) -> (impl FnOnce(&str) -> Vec<u8>, Vec<u8>) {
         if let Some(b) = root.buffers.first_mut() {
             b.uri = Some(bin_name.to_string());
         }
-        root.to_vec_pretty().expect("documents serialize")
+        document_bytes(&root, true)
     };
     (document, bin)
 }
