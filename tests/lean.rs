@@ -93,7 +93,7 @@ fn reduced_keys_keep_every_joint_and_vertex_within_half_a_millimetre() {
 
 /// What a file holds: core glTF only, per-channel key times (shared where equal), rotations
 /// as normalized 16-bit integers, 16-bit indices, every vertex used. The walker is at most
-/// the size this reduction reached when it was written.
+/// 90 KB, as the export's issue asks.
 #[test]
 fn files_are_lean_and_core_gltf_only() {
     for name in EXAMPLES {
@@ -102,7 +102,7 @@ fn files_are_lean_and_core_gltf_only() {
         let doc = &g.document;
         if name == "walker.json" {
             println!("walker.json: {} bytes", bytes.len());
-            assert!(bytes.len() <= 105_000, "walker.json: {} bytes", bytes.len());
+            assert!(bytes.len() <= 90_000, "walker.json: {} bytes", bytes.len());
         }
         assert!(doc.extensions_required().next().is_none(), "{name}: an extension is required");
         for anim in doc.animations().take(1) {

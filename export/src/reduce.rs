@@ -3,11 +3,14 @@
 //! a bound on where things end up: no joint and no skinned vertex moves more than
 //! [`Tolerance::distance`] (0.5 mm) from where the unreduced motion puts it, at any sample.
 //!
-//! A channel's own angle bound is the distance bound over its lever: the longest reach, along
-//! the bones, from the joint to anything it moves. Errors of several joints along a limb add
-//! up, so the bounds are shared out, and the whole reduced motion is then measured against the
-//! unreduced one, joint by joint and sample by sample, and reduced again more tightly if it
-//! went over.
+//! First the channels are reduced from the root down, each within what the keys chosen above
+//! it left of the bound, measured sample by sample, with key values free
+//! within that. Where that cannot be done (a rotation not about one axis) or the rounding
+//! took it over, each channel's angle bound is the distance bound over its lever (the longest
+//! reach, along the bones, from the joint to anything it moves), shared out between the
+//! channels that add up along a limb, with keys on the samples. Either way the whole reduced
+//! motion is then measured against the unreduced one, joint by joint and sample by sample,
+//! and reduced again more tightly if it went over.
 
 use crate::scene::{Animation, Scene};
 use glam::{Mat4, Quat, Vec3, Vec4};
@@ -313,13 +316,15 @@ fn probes(scene: &Scene, far: &[Option<(f32, Vec3)>]) -> Vec<Vec<Vec3>> {
 struct Still {
     rotation: Vec<Vec<bool>>,
     translation: Vec<Vec<bool>>,
+    /// Per joint, at each sample, whether it stands still itself.
+    joint: Vec<Vec<bool>>,
 }
 
 impl Still {
     /// Samples `s..=e` of it.
     fn slice(&self, s: usize, e: usize) -> Self {
         let cut = |v: &Vec<Vec<bool>>| v.iter().map(|x| x[s..=e].to_vec()).collect();
-        Self { rotation: cut(&self.rotation), translation: cut(&self.translation) }
+        Self { rotation: cut(&self.rotation), translation: cut(&self.translation), joint: cut(&self.joint) }
     }
 
     /// A joint stands still at a sample where it moves less than [`STILL`] from the samples
@@ -332,7 +337,11 @@ impl Still {
             origin[i] = origin[i - 1] + probes[i - 1].len();
         }
         let at = |k: usize, i: usize| truth[offsets[k] + origin[i]];
-        let mut out = Self { rotation: vec![vec![false; n]; nj], translation: vec![vec![false; n]; nj] };
+        let mut out = Self {
+            rotation: vec![vec![false; n]; nj],
+            translation: vec![vec![false; n]; nj],
+            joint: vec![vec![false; n]; nj],
+        };
         for k in 0..n {
             for d in 0..nj {
                 let before = k == 0 || at(k, d).distance(at(k - 1, d)) < STILL;
@@ -341,6 +350,7 @@ impl Still {
                     continue;
                 }
                 out.translation[d][k] = true;
+                out.joint[d][k] = true;
                 let mut a = scene.joints[d].parent;
                 while let Some(p) = a {
                     out.rotation[p][k] = true;
@@ -351,6 +361,168 @@ impl Still {
         }
         out
     }
+}
+
+/// How many values across the slopes' range [`band_fit`] tries for each key, besides the
+/// nearest the sample's.
+const LOOKAHEAD: usize = 5;
+
+/// Keys for a channel of `D` components in which sample `k` may stray `band(k)` (per
+/// component), their values free within the bands: the interpolation between two keys needs
+/// only to pass within every band between them, not through the samples at its ends.
+///
+/// Greedy and linear in the samples: from the last key's value, the slopes that keep every
+/// band so far form an interval per component that narrows sample by sample; the key goes at
+/// the last sample before it closes (nor past a sample that must stay, nor [`MAX_SPAN`]
+/// samples, nor `max_delta` from the last key). Its value is the one of [`LOOKAHEAD`] across
+/// the slopes' range from which the next key reaches furthest; at a sample that must stay, the
+/// one nearest the sample's. A key at a pinned sample (where something stands still: keys off
+/// the samples would wobble it from key to key) is the sample's own value, or goes sooner. `exact(a, b, va, vb)` says whether keys `va` at sample
+/// `a` and `vb` at `b` hold as readers interpolate them; where they do not (a wide turn,
+/// which some readers do not interpolate linearly), the key comes a sample sooner. A last pass
+/// drops each key that its neighbours' line holds after all.
+fn band_fit<const D: usize>(
+    times: &[f32],
+    y: &[[f64; D]],
+    band: impl Fn(usize) -> [f64; D],
+    keep: &[bool],
+    pin: &[bool],
+    max_delta: f64,
+    exact: impl Fn(usize, usize, &[f64; D], &[f64; D]) -> bool,
+) -> (Vec<usize>, Vec<[f64; D]>) {
+    let n = y.len();
+    if n <= 2 {
+        return ((0..n).collect(), y.to_vec());
+    }
+    let mut next_keep = vec![n - 1; n];
+    for k in (0..n - 1).rev() {
+        next_keep[k] = if k + 1 < n - 1 && keep[k + 1] { k + 1 } else { next_keep[k + 1] };
+    }
+    let t = |k: usize| f64::from(times[k]);
+    // Whether the line from `va` at `a` to `vb` at `b` passes within every band between.
+    let holds = |a: usize, b: usize, va: &[f64; D], vb: &[f64; D]| {
+        let span = t(b) - t(a);
+        (0..D).all(|c| (vb[c] - va[c]).abs() <= max_delta)
+            && (a + 1..b).all(|k| {
+                let u = (t(k) - t(a)) / span;
+                let e = band(k);
+                (0..D).all(|c| (va[c] + (vb[c] - va[c]) * u - y[k][c]).abs() <= e[c])
+            })
+            && exact(a, b, va, vb)
+    };
+    let mut at = vec![0];
+    let mut values = vec![y[0]];
+    // The slopes from `va` at `a` that keep every band from `a + 1` to each sample in turn, up
+    // to the last sample they can (one per sample reached).
+    let cones_from = |a: usize, va: &[f64; D], out: &mut Vec<([f64; D], [f64; D])>| {
+        out.clear();
+        let limit = next_keep[a].min(a + MAX_SPAN).min(n - 1);
+        let (mut lo, mut hi) = ([f64::NEG_INFINITY; D], [f64::INFINITY; D]);
+        for (b, yb) in y.iter().enumerate().take(limit + 1).skip(a + 1) {
+            let dt = t(b) - t(a);
+            let e = band(b);
+            let reach = max_delta / dt;
+            let (mut nlo, mut nhi) = (lo, hi);
+            for c in 0..D {
+                nlo[c] = nlo[c].max((yb[c] - e[c] - va[c]) / dt).max(-reach);
+                nhi[c] = nhi[c].min((yb[c] + e[c] - va[c]) / dt).min(reach);
+            }
+            // Closed, or not a number (which no band holds).
+            if (0..D).any(|c| nlo[c].partial_cmp(&nhi[c]).is_none_or(|o| o == std::cmp::Ordering::Greater)) {
+                break;
+            }
+            (lo, hi) = (nlo, nhi);
+            out.push((lo, hi));
+        }
+    };
+    let mut cones: Vec<([f64; D], [f64; D])> = Vec::new();
+    let mut ahead: Vec<([f64; D], [f64; D])> = Vec::new();
+    let mut a = 0;
+    while a < n - 1 {
+        let va = *values.last().expect("not empty");
+        cones_from(a, &va, &mut cones);
+        // The furthest end whose key holds; the next sample as it is when none does. Of the
+        // values the slopes allow there, the one from which the next key reaches furthest
+        // (the nearest the sample's of those that reach as far).
+        let mut end = (a + 1, y[a + 1]);
+        for (i, (lo, hi)) in cones.iter().enumerate().rev() {
+            let b = a + 1 + i;
+            let dt = t(b) - t(a);
+            let mut best: Option<(usize, f64, [f64; D])> = None;
+            for pick in 0..=LOOKAHEAD {
+                let mut vb = [0.0; D];
+                for c in 0..D {
+                    let s = if pick == LOOKAHEAD {
+                        ((y[b][c] - va[c]) / dt).clamp(lo[c], hi[c])
+                    } else {
+                        lo[c] + (hi[c] - lo[c]) * pick as f64 / (LOOKAHEAD - 1) as f64
+                    };
+                    vb[c] = va[c] + s * dt;
+                }
+                if b == n - 1 || keep[b] || pin[b] {
+                    if pick < LOOKAHEAD {
+                        continue;
+                    }
+                    // A pinned key on its sample or not here at all; the last on its sample
+                    // too, where the next block of a long clip starts from the sample.
+                    if (pin[b] || b == n - 1)
+                        && (0..D).any(|c| (vb[c] - y[b][c]).abs() > 1e-12 * (1.0 + y[b][c].abs()))
+                    {
+                        break;
+                    }
+                    best = Some((0, 0.0, vb));
+                    break;
+                }
+                cones_from(b, &vb, &mut ahead);
+                let off = (0..D).map(|c| (vb[c] - y[b][c]).abs()).fold(0.0, f64::max);
+                if best.is_none_or(|(r, o, _)| ahead.len() > r || (ahead.len() == r && off < o)) {
+                    best = Some((ahead.len(), off, vb));
+                }
+            }
+            let Some((_, _, vb)) = best else { continue };
+            if exact(a, b, &va, &vb) {
+                end = (b, vb);
+                break;
+            }
+        }
+        at.push(end.0);
+        values.push(end.1);
+        a = end.0;
+    }
+    let (mut lean_at, mut lean_values) = (vec![at[0]], vec![values[0]]);
+    for k in 1..at.len() - 1 {
+        let (a, va) = (*lean_at.last().expect("not empty"), *lean_values.last().expect("not empty"));
+        if keep[at[k]] || at[k + 1] - a > 2 * MAX_SPAN || !holds(a, at[k + 1], &va, &values[k + 1]) {
+            lean_at.push(at[k]);
+            lean_values.push(values[k]);
+        }
+    }
+    lean_at.push(at[at.len() - 1]);
+    lean_values.push(values[values.len() - 1]);
+    (lean_at, lean_values)
+}
+
+/// The axis every rotation of a channel turns about, when they share one (a character drawn
+/// in a plane turns every joint about the same axis), and each rotation's angle about it,
+/// continuous from sample to sample.
+fn one_axis(qs: &[Quat]) -> Option<(Vec3, Vec<f64>)> {
+    let widest =
+        qs.iter().map(|q| q.xyz()).max_by(|a, b| a.length_squared().total_cmp(&b.length_squared()))?;
+    let axis = if widest.length() > 1e-6 { widest.normalize() } else { Vec3::X };
+    if qs.iter().any(|q| q.xyz().cross(axis).length() > 1e-6 || !q.is_finite()) {
+        return None;
+    }
+    let mut angles = Vec::with_capacity(qs.len());
+    let mut last = 0.0f64;
+    for (k, q) in qs.iter().enumerate() {
+        let raw = 2.0 * f64::from(q.xyz().dot(axis)).atan2(f64::from(q.w));
+        // A turn and the same turn plus a whole one are the quaternion and its negative.
+        let period = 4.0 * std::f64::consts::PI;
+        let a = if k == 0 { raw } else { raw + ((last - raw) / period).round() * period };
+        angles.push(a);
+        last = a;
+    }
+    Some((axis, angles))
 }
 
 /// The animation's channels, each reduced on its own with `angle(joint)` and `distance` as
@@ -380,33 +552,41 @@ fn reduce_with(
     for (joint, qs) in &anim.rotations {
         let tight = &still.rotation[*joint];
         let (loose, strict) = chords(angle(*joint));
+        let bound = |k: usize| if tight[k] { strict } else { loose };
         // Reproduced both by a slerp and by interpolating the components one by one (then
         // normalizing), as Blender's importer does: over a wide span the two part.
-        let fits = |a: usize, b: usize| {
-            let (qa, qb) = (qs[a], if qs[a].dot(qs[b]) < 0.0 { -qs[b] } else { qs[b] });
+        let reproduces = |a: usize, b: usize, qa: Quat, qb: Quat| {
+            let qb = if qa.dot(qb) < 0.0 { -qb } else { qb };
             between(qa, qb) <= chord_of(MAX_KEY_TURN)
                 && (a + 1..b).all(|k| {
-                    let bound = if tight[k] { strict } else { loose };
                     let t = u(a, b, k);
-                    between(qa.slerp(qb, t), qs[k]) <= bound && between(nlerp(qa, qb, t), qs[k]) <= bound
+                    between(qa.slerp(qb, t), qs[k]) <= bound(k)
+                        && between(nlerp(qa, qb, t), qs[k]) <= bound(k)
                 })
         };
-        let mut kept = spans(n, &keep, fits);
+        let kept = spans(n, &keep, |a, b| reproduces(a, b, qs[a], qs[b]));
+        let mut values: Vec<Quat> = kept.iter().map(|&k| qs[k].normalize()).collect();
+        let mut kept = kept;
         if resample {
             // Never where the bound is tight, nor so that two keys end up more than the
             // neighbour bound apart.
-            resample_like(&mut kept, times, |a, x, b, u| {
-                let (qa, qb) = (qs[a], if qs[a].dot(qs[b]) < 0.0 { -qs[b] } else { qs[b] });
-                !keep[x]
-                    && !protect.spans(a, b)
+            let key_times: Vec<f32> = kept.iter().map(|&k| times[k]).collect();
+            let mut at: Vec<usize> = (0..kept.len()).collect();
+            resample_like(&mut at, &key_times, |a, x, b, u| {
+                let (qa, qb) =
+                    (values[a], if values[a].dot(values[b]) < 0.0 { -values[b] } else { values[b] });
+                !keep[kept[x]]
+                    && !protect.spans(kept[a], kept[b])
                     && between(qa, qb) <= chord_of(MAX_KEY_TURN)
-                    && (Vec4::from(qa.slerp(qb, u)) - Vec4::from(qs[x])).abs().max_element() <= RESAMPLE
+                    && (Vec4::from(qa.slerp(qb, u)) - Vec4::from(values[x])).abs().max_element() <= RESAMPLE
             });
+            values = at.iter().map(|&i| values[i]).collect();
+            kept = at.iter().map(|&i| kept[i]).collect();
         }
         let channel = Channel {
             joint: *joint,
             times: kept.iter().map(|&k| times[k]).collect(),
-            values: Values::Rotation(kept.iter().map(|&k| qs[k].normalize()).collect()),
+            values: Values::Rotation(values),
             quantized: false,
         };
         out.push((channel, kept));
@@ -437,6 +617,330 @@ fn reduce_with(
         out.push((channel, kept));
     }
     out
+}
+
+/// How much of the distance bound [`reduce_budgeted`] spends: the rest is for the rounding of
+/// rotations to 16-bit integers and for readers that interpolate them component by component.
+const BUDGET: f32 = 0.88;
+
+/// How much more than an even share of what is left a channel with channels below it takes:
+/// what it leaves unspent (where its keys are exact) they take all the same, so the bound
+/// holds whatever the shares, and a channel high up the body, whose keys are the most costly to
+/// keep exact, takes more.
+const GREED: f32 = 2.0;
+
+/// The animation's channels, reduced one after the other from the root down, each with bands
+/// that spend what its ancestors' keys left of the bound: at each sample and for everything a
+/// channel moves (the probes of the joints below it), the bound less how far the keys already
+/// chosen above put it from the unreduced motion, shared out between this channel and the
+/// channels below it on the way there, over how far the channel's turn moves it. What is
+/// measured, not what could add up at worst, is what the channels below share: where a
+/// parent's keys are exact, its children may stray the more. The errors cannot then add up past
+/// the bound (but for rounding, which [`BUDGET`] leaves room for). [`TIGHT`] times the bound
+/// holds for a joint that stands still, as in [`reduce_with`].
+///
+/// `None` where a rotation channel does not turn about one axis, or a joint comes before its
+/// parent: [`reduce_with`]'s shares then apply.
+#[allow(clippy::too_many_arguments)]
+fn reduce_budgeted(
+    scene: &Scene,
+    anim: &Animation,
+    probes: &[Vec<Vec3>],
+    (truth, offsets): &(Vec<Vec3>, Vec<usize>),
+    still: &Still,
+    budget: f32,
+    quantize: bool,
+    resample: bool,
+    protect: &Missed,
+) -> Option<Vec<(Channel, Vec<usize>)>> {
+    let joints = &scene.joints;
+    let nj = joints.len();
+    let times = &anim.times;
+    let n = times.len();
+    if n < 3 || joints.iter().enumerate().any(|(i, j)| j.parent.is_some_and(|p| p >= i)) {
+        return None;
+    }
+    let mut rot_of = vec![None; nj];
+    let mut tr_of = vec![None; nj];
+    for (c, (j, _)) in anim.rotations.iter().enumerate() {
+        *rot_of.get_mut(*j)? = Some(c);
+    }
+    for (c, (j, _)) in anim.translations.iter().enumerate() {
+        *tr_of.get_mut(*j)? = Some(c);
+    }
+    let turns: Vec<(Vec3, Vec<f64>)> =
+        anim.rotations.iter().map(|(_, qs)| one_axis(qs)).collect::<Option<_>>()?;
+    let keep: Vec<bool> = (0..n).map(|k| anim.keep.get(k).copied().unwrap_or(false)).collect();
+    let mut origin = vec![0; nj];
+    for i in 1..nj {
+        origin[i] = origin[i - 1] + probes[i - 1].len();
+    }
+    // Each joint's chain, root first; `below[i]` the joints it carries (itself among them).
+    let chain = |mut i: usize| {
+        let mut c = vec![i];
+        while let Some(p) = joints[i].parent {
+            c.push(p);
+            i = p;
+        }
+        c.reverse();
+        c
+    };
+    let chains: Vec<Vec<usize>> = (0..nj).map(chain).collect();
+    let below: Vec<Vec<usize>> =
+        (0..nj).map(|i| (0..nj).filter(|&d| chains[d].contains(&i)).collect()).collect();
+    // The channels from joint `i` (its rotation if `rotation`, else its translation first) down
+    // to the probe `p` of joint `q`: what still moves that probe once `i`'s channel is chosen.
+    let sharing = |i: usize, rotation: bool, q: usize, p: usize| {
+        let path = &chains[q][chains[q].iter().position(|&x| x == i).unwrap_or(0)..];
+        let mut count = 0usize;
+        for (step, &x) in path.iter().enumerate() {
+            if tr_of[x].is_some() && (step > 0 || !rotation) {
+                count += 1;
+            }
+            // A joint's turn moves its own probes but its own place.
+            if rot_of[x].is_some() && (x != q || p > 0) {
+                count += 1;
+            }
+        }
+        count.max(1) as f32
+    };
+    let unreduced = |i: usize, k: usize| {
+        let r = rot_of[i].map_or(joints[i].rotation, |c| anim.rotations[c].1[k]);
+        let t = tr_of[i].map_or(joints[i].translation, |c| anim.translations[c].1[k]);
+        (t, r)
+    };
+    let mut truth_world = vec![Mat4::IDENTITY; nj * n];
+    for k in 0..n {
+        for i in 0..nj {
+            let (t, r) = unreduced(i, k);
+            let m = Mat4::from_rotation_translation(r, t);
+            truth_world[k * nj + i] = joints[i].parent.map_or(m, |p| truth_world[k * nj + p] * m);
+        }
+    }
+    let probe = |k: usize, q: usize, p: usize| truth[offsets[k] + origin[q] + p];
+    // Where the keys chosen so far put each joint's frame, for readers that slerp and for those
+    // that interpolate rotations component by component.
+    let mut fit_world = vec![Mat4::IDENTITY; nj * n];
+    let mut fit_world_nlerp = vec![Mat4::IDENTITY; nj * n];
+    let mut out = Vec::new();
+    let u = |a: usize, b: usize, k: usize| {
+        let span = times[b] - times[a];
+        if span > 0.0 {
+            (times[k] - times[a]) / span
+        } else {
+            0.0
+        }
+    };
+    for i in 0..nj {
+        let parent = |w: &[Mat4], k: usize| joints[i].parent.map_or(Mat4::IDENTITY, |p| w[k * nj + p]);
+        // The band a channel of joint `i` gets at sample `k`: `frame` is where the keys chosen
+        // so far put the joint's frame against where it should be (its parent's for a
+        // translation); `lever(x)` how far an error of one moves a point at `x`.
+        let band_at = |k: usize, fitted: [Mat4; 2], unreduced: Mat4, rotation: bool, loose_floor: f32| {
+            let inverse = unreduced.inverse();
+            let fix = fitted.map(|f| f * inverse);
+            let at = unreduced.w_axis.truncate();
+            let (mut loose, mut tight) = (f32::INFINITY, f32::INFINITY);
+            for &q in &below[i] {
+                for p in 0..probes[q].len() {
+                    if rotation && q == i && p == 0 {
+                        continue;
+                    }
+                    let x = probe(k, q, p);
+                    let lever = if rotation { x.distance(at) } else { 1.0 };
+                    if lever < 1e-6 {
+                        continue;
+                    }
+                    let spent =
+                        fix[0].transform_point3(x).distance(x).max(fix[1].transform_point3(x).distance(x));
+                    let shared = sharing(i, rotation, q, p);
+                    let share = (shared / GREED).max(1.0) * lever;
+                    let here = ((budget - spent) / share).max(0.0);
+                    loose = loose.min(here);
+                    // What stands still shares its bound evenly (a channel that took more would
+                    // leave the ones below it less to hold it still with), and its floor.
+                    let strict = if p == 0 && still.joint[q][k] {
+                        let even = ((budget - spent) / (shared * lever)).max(0.0);
+                        ((TIGHT * budget - spent) / (shared * lever)).max(loose_floor.min(even))
+                    } else {
+                        here
+                    };
+                    tight = tight.min(strict);
+                }
+            }
+            if loose.is_infinite() {
+                return (f32::INFINITY, false);
+            }
+            // Never under what glTF-Transform's resample would drop anyway.
+            (tight, tight < loose)
+        };
+        let mut local_t: Vec<Vec3> = (0..n).map(|k| unreduced(i, k).0).collect();
+        if let Some(c) = tr_of[i] {
+            let vs = &anim.translations[c].1;
+            let (bands, pinned): (Vec<f32>, Vec<bool>) = (0..n)
+                .map(|k| {
+                    let fitted = [parent(&fit_world, k), parent(&fit_world_nlerp, k)];
+                    let unreduced = parent(&truth_world, k);
+                    band_at(k, fitted, unreduced, false, 1.8 * RESAMPLE)
+                })
+                .unzip();
+            // The components that move share the band; one that does not stays as it is (the
+            // hips' travel over a root that carries it is nothing, exactly).
+            let moves: [bool; 3] = std::array::from_fn(|c| vs.iter().any(|v| v[c] != vs[0][c]));
+            let per = 1.0 / (moves.iter().filter(|&&m| m).count().max(1) as f64).sqrt();
+            let per = moves.map(|m| if m { per } else { 0.0 });
+            let y: Vec<[f64; 3]> = vs.iter().map(|v| v.to_array().map(f64::from)).collect();
+            let (kept, values) = band_fit(
+                times,
+                &y,
+                |k| per.map(|p| 0.999 * p * f64::from(bands[k].min(1.0))),
+                &keep,
+                &pinned,
+                f64::INFINITY,
+                |_, _, _, _| true,
+            );
+            let mut values: Vec<Vec3> =
+                values.iter().map(|v| Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32)).collect();
+            let mut kept = kept;
+            if resample {
+                let key_times: Vec<f32> = kept.iter().map(|&k| times[k]).collect();
+                let mut at: Vec<usize> = (0..kept.len()).collect();
+                resample_like(&mut at, &key_times, |a, x, b, u| {
+                    !keep[kept[x]]
+                        && !protect.spans(kept[a], kept[b])
+                        && (values[a].lerp(values[b], u) - values[x]).abs().max_element() <= RESAMPLE
+                });
+                values = at.iter().map(|&j| values[j]).collect();
+                kept = at.iter().map(|&j| kept[j]).collect();
+            }
+            let mut key = 0;
+            for (k, t) in local_t.iter_mut().enumerate() {
+                while key + 2 < kept.len() && kept[key + 1] <= k {
+                    key += 1;
+                }
+                let (a, b) = (key, (key + 1).min(kept.len() - 1));
+                *t = values[a].lerp(values[b], u(kept[a], kept[b], k).clamp(0.0, 1.0));
+            }
+            let channel = Channel {
+                joint: i,
+                times: kept.iter().map(|&k| times[k]).collect(),
+                values: Values::Translation(values),
+                quantized: false,
+            };
+            out.push((channel, kept));
+        }
+        let mut local_r: Vec<Quat> = (0..n).map(|k| unreduced(i, k).1).collect();
+        let mut local_r_nlerp = local_r.clone();
+        if let Some(c) = rot_of[i] {
+            let qs = &anim.rotations[c].1;
+            let (axis, turn) = &turns[c];
+            let (bands, pinned): (Vec<f32>, Vec<bool>) = (0..n)
+                .map(|k| {
+                    let moved = Mat4::from_translation(local_t[k]);
+                    let fitted = [parent(&fit_world, k) * moved, parent(&fit_world_nlerp, k) * moved];
+                    let (t, _) = unreduced(i, k);
+                    let unreduced = parent(&truth_world, k) * Mat4::from_translation(t);
+                    band_at(k, fitted, unreduced, true, 2.0 * RESAMPLE)
+                })
+                .unzip();
+            let chord = |k: usize| chord_of(bands[k].min(1.0));
+            let rot = |a: f64| Quat::from_axis_angle(*axis, a as f32);
+            let reproduces = |a: usize, b: usize, qa: Quat, qb: Quat| {
+                let qb = if qa.dot(qb) < 0.0 { -qb } else { qb };
+                between(qa, qb) <= chord_of(MAX_KEY_TURN)
+                    && (a + 1..b).all(|k| {
+                        let t = u(a, b, k);
+                        between(qa.slerp(qb, t), qs[k]) <= chord(k)
+                            && between(nlerp(qa, qb, t), qs[k]) <= chord(k)
+                    })
+            };
+            let y: Vec<[f64; 1]> = turn.iter().map(|&a| [a]).collect();
+            let (kept, angles) = band_fit(
+                times,
+                &y,
+                |k| [0.98 * f64::from(bands[k].min(1.0))],
+                &keep,
+                &pinned,
+                0.999 * f64::from(MAX_KEY_TURN),
+                |a, b, va, vb| reproduces(a, b, rot(va[0]), rot(vb[0])),
+            );
+            let mut values: Vec<Quat> = angles.iter().map(|a| rot(a[0])).collect();
+            for k in 1..values.len() {
+                if values[k].dot(values[k - 1]) < 0.0 {
+                    values[k] = -values[k];
+                }
+            }
+            if quantize {
+                // On the integer grid, each key the grid point that puts what the joint moves
+                // nearest to where it should be, given the keys chosen above it: the channels
+                // below then see the rounding as what it is and make up for it.
+                for (j, &k) in kept.iter().enumerate() {
+                    let mut targets = [(Vec3::ZERO, Vec3::ZERO); 8];
+                    let mut count = 0;
+                    let children = (i + 1..nj).filter(|&q| joints[q].parent == Some(i));
+                    let locals = children.map(|q| (joints[q].translation, probe(k, q, 0))).chain(
+                        probes[i].iter().enumerate().skip(1).map(|(p, local)| (*local, probe(k, i, p))),
+                    );
+                    for target in locals.take(targets.len()) {
+                        targets[count] = target;
+                        count += 1;
+                    }
+                    values[j] = snap_toward(values[j], &parent(&fit_world, k), local_t[k], &targets[..count]);
+                }
+            }
+            let mut kept = kept;
+            if resample {
+                // What glTF-Transform's resample would drop (a key another tool would drop as
+                // redundant anyway): the channels below see what that costs, and a try that
+                // missed the bound keeps those keys where it missed.
+                let key_times: Vec<f32> = kept.iter().map(|&k| times[k]).collect();
+                let mut at: Vec<usize> = (0..kept.len()).collect();
+                resample_like(&mut at, &key_times, |a, x, b, u| {
+                    let (qa, qb) =
+                        (values[a], if values[a].dot(values[b]) < 0.0 { -values[b] } else { values[b] });
+                    !keep[kept[x]]
+                        && !protect.spans(kept[a], kept[b])
+                        && between(qa, qb) <= chord_of(MAX_KEY_TURN)
+                        && (Vec4::from(qa.slerp(qb, u)) - Vec4::from(values[x])).abs().max_element()
+                            <= RESAMPLE
+                });
+                values = at.iter().map(|&j| values[j]).collect();
+                kept = at.iter().map(|&j| kept[j]).collect();
+            }
+            let mut key = 0;
+            for (k, r) in local_r.iter_mut().enumerate() {
+                while key + 2 < kept.len() && kept[key + 1] <= k {
+                    key += 1;
+                }
+                let (a, b) = (key, (key + 1).min(kept.len() - 1));
+                let (qa, qb) = (values[a].normalize(), values[b].normalize());
+                let t = u(kept[a], kept[b], k).clamp(0.0, 1.0);
+                *r = qa.slerp(qb, t);
+                local_r_nlerp[k] = nlerp(qa, if qa.dot(qb) < 0.0 { -qb } else { qb }, t);
+            }
+            let channel = Channel {
+                joint: i,
+                times: kept.iter().map(|&k| times[k]).collect(),
+                values: Values::Rotation(values),
+                quantized: quantize,
+            };
+            out.push((channel, kept));
+        }
+        for k in 0..n {
+            let m = Mat4::from_rotation_translation(local_r[k], local_t[k]);
+            fit_world[k * nj + i] = parent(&fit_world, k) * m;
+            let m = Mat4::from_rotation_translation(local_r_nlerp[k], local_t[k]);
+            fit_world_nlerp[k * nj + i] = parent(&fit_world_nlerp, k) * m;
+        }
+    }
+    // In [`reduce_with`]'s order (the rotations', then the translations', each as the
+    // animation has them), which the blocks' channels are merged in.
+    let rank = |c: &Channel| match c.values {
+        Values::Rotation(_) => rot_of[c.joint].unwrap_or(0),
+        Values::Translation(_) => anim.rotations.len() + tr_of[c.joint].unwrap_or(0),
+    };
+    out.sort_by_key(|(c, _)| rank(c));
+    Some(out)
 }
 
 /// Of the grid points of normalized 16-bit integers around `q` (each component rounded, and
@@ -901,6 +1405,37 @@ impl Fit<'_> {
             let err = largest_error(scene, anim, &channels, self.probes, truth, bound, over);
             (channels, err)
         };
+        // The budgeted reduction first; if the rounding or glTF-Transform's drops took it
+        // over, once more with the budget cut by more than it missed by and those drops kept
+        // where it missed.
+        let mut budget = BUDGET * bound;
+        let mut missed = vec![false; n];
+        for _ in 0..2 {
+            let Some(channels) = reduce_budgeted(
+                scene,
+                anim,
+                self.probes,
+                truth,
+                still,
+                budget,
+                tol.quantize,
+                bound > 0.0,
+                &Missed::new(&missed),
+            ) else {
+                break;
+            };
+            let channels: Vec<Channel> = channels.into_iter().map(|(c, _)| c).collect();
+            let mut over = vec![false; n];
+            let err = largest_error(scene, anim, &channels, self.probes, truth, bound, &mut over);
+            if err <= bound {
+                return Some((channels, err));
+            }
+            // What rounding adds hardly shrinks with the budget: cut by more than the miss.
+            budget -= 2.0 * (err - bound) + 0.01 * bound;
+            for (m, o) in missed.iter_mut().zip(&over) {
+                *m |= *o;
+            }
+        }
         let most = self.most();
         let mut share = 2.5f32.min(most);
         let mut missed = vec![false; n];
@@ -994,6 +1529,44 @@ mod tests {
         for w in kept.windows(2) {
             assert!(fits(w[0], w[1]));
         }
+    }
+
+    /// Free key values hold every sample within its band, with fewer keys than keys on the
+    /// samples need at the same bound; pinned keys take their samples' values, and a key that
+    /// must stay, stays.
+    #[test]
+    fn band_fit_holds_every_band_with_fewer_keys() {
+        let n = 600;
+        let times: Vec<f32> = (0..n).map(|k| k as f32 / 60.0).collect();
+        let v: Vec<f64> = (0..n).map(|k| (k as f64 * 0.05).sin() + 0.3 * (k as f64 * 0.013).cos()).collect();
+        let y: Vec<[f64; 1]> = v.iter().map(|&x| [x]).collect();
+        let e = 1e-3;
+        let keep: Vec<bool> = (0..n).map(|k| k == 250).collect();
+        let pin: Vec<bool> = (0..n).map(|k| (400..450).contains(&k)).collect();
+        let (at, values) = band_fit(&times, &y, |_| [e], &keep, &pin, 1.0, |_, _, _, _| true);
+        assert_eq!((at[0], *at.last().unwrap()), (0, n - 1));
+        assert!(at.contains(&250));
+        for w in at.windows(2).zip(values.windows(2)) {
+            let ((a, b), (va, vb)) = ((w.0[0], w.0[1]), (w.1[0][0], w.1[1][0]));
+            for (k, &x) in v.iter().enumerate().take(b + 1).skip(a) {
+                let u =
+                    (f64::from(times[k]) - f64::from(times[a])) / (f64::from(times[b]) - f64::from(times[a]));
+                assert!((va + (vb - va) * u - x).abs() <= e * (1.0 + 1e-9), "sample {k} strays");
+            }
+        }
+        // Pinned keys on their samples where the slopes allow it (most of them: each comes
+        // from the one before on its own sample).
+        let pinned: Vec<f64> =
+            at.iter().zip(&values).filter(|(k, _)| pin[**k]).map(|(&k, x)| (x[0] - v[k]).abs()).collect();
+        let on = pinned.iter().filter(|&&d| d < 1e-12).count();
+        assert!(on * 4 >= pinned.len() * 3, "{on} of {} pinned keys on their samples", pinned.len());
+        let on_samples = spans(n, &keep, |a, b| {
+            (a + 1..b).all(|k| {
+                let u = (k - a) as f64 / (b - a) as f64;
+                (v[a] + (v[b] - v[a]) * u - v[k]).abs() <= e
+            })
+        });
+        assert!(at.len() < on_samples.len(), "{} keys against {} on the samples", at.len(), on_samples.len());
     }
 
     #[test]
