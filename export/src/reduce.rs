@@ -13,7 +13,7 @@
 //! and reduced again more tightly if it went over.
 
 use crate::scene::{Animation, Scene};
-use glam::{Mat4, Quat, Vec3, Vec4};
+use glam::{Affine3A, Mat4, Quat, Vec3, Vec4};
 
 /// How far the reduced motion may stray.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -619,9 +619,13 @@ fn reduce_with(
     out
 }
 
+/// A point a channel moves, for [`reduce_budgeted`]: its place among a sample's probes, how
+/// many channels share its bound, and the joint it is the place of (if it is one's).
+type Moved = (usize, f32, Option<usize>);
+
 /// How much of the distance bound [`reduce_budgeted`] spends: the rest is for the rounding of
 /// rotations to 16-bit integers and for readers that interpolate them component by component.
-const BUDGET: f32 = 0.88;
+const BUDGET: f32 = 0.86;
 
 /// How much more than an even share of what is left a channel with channels below it takes:
 /// what it leaves unspent (where its keys are exact) they take all the same, so the bound
@@ -633,11 +637,13 @@ const GREED: f32 = 2.0;
 /// that spend what its ancestors' keys left of the bound: at each sample and for everything a
 /// channel moves (the probes of the joints below it), the bound less how far the keys already
 /// chosen above put it from the unreduced motion, shared out between this channel and the
-/// channels below it on the way there, over how far the channel's turn moves it. What is
-/// measured, not what could add up at worst, is what the channels below share: where a
-/// parent's keys are exact, its children may stray the more. The errors cannot then add up past
-/// the bound (but for rounding, which [`BUDGET`] leaves room for). [`TIGHT`] times the bound
-/// holds for a joint that stands still, as in [`reduce_with`].
+/// channels below it on the way there, over how far the channel's turn moves it. How far they
+/// put it is taken from where they put the frame the channel moves and how far they turn it
+/// (turns about one axis adding as signed angles): what they did, not what could add up at
+/// worst, is what the channels below share, so where a parent's keys are exact its children
+/// may stray the more. The errors cannot then add up past the bound (but for rounding, which
+/// [`BUDGET`] leaves room for). [`TIGHT`] times the bound holds for a joint that stands still,
+/// as in [`reduce_with`].
 ///
 /// `None` where a rotation channel does not turn about one axis, or a joint comes before its
 /// parent: [`reduce_with`]'s shares then apply.
@@ -670,6 +676,12 @@ fn reduce_budgeted(
     }
     let turns: Vec<(Vec3, Vec<f64>)> =
         anim.rotations.iter().map(|(_, qs)| one_axis(qs)).collect::<Option<_>>()?;
+    // The axis every joint turns about, rest and motion, if they share one: then the frames'
+    // turns from where they should be are about it too, and add as signed angles.
+    let common = turns.first().map(|(axis, _)| *axis).filter(|axis| {
+        turns.iter().all(|(a, _)| a.cross(*axis).length() < 1e-6)
+            && joints.iter().all(|j| j.rotation.xyz().cross(*axis).length() < 1e-6)
+    });
     let keep: Vec<bool> = (0..n).map(|k| anim.keep.get(k).copied().unwrap_or(false)).collect();
     let mut origin = vec![0; nj];
     for i in 1..nj {
@@ -704,24 +716,42 @@ fn reduce_budgeted(
         }
         count.max(1) as f32
     };
+    // Per joint and channel kind (translation, rotation), what its channel moves: each probe's
+    // place among a sample's probes, how many channels share it, and the joint it is the place
+    // of (whose standing still tightens it).
+    let moved: Vec<[Vec<Moved>; 2]> = (0..nj)
+        .map(|i| {
+            [false, true].map(|rotation| {
+                below[i]
+                    .iter()
+                    .flat_map(|&q| (0..probes[q].len()).map(move |p| (q, p)))
+                    .filter(|&(q, p)| !(rotation && q == i && p == 0))
+                    .map(|(q, p)| (origin[q] + p, sharing(i, rotation, q, p), (p == 0).then_some(q)))
+                    .collect()
+            })
+        })
+        .collect();
     let unreduced = |i: usize, k: usize| {
         let r = rot_of[i].map_or(joints[i].rotation, |c| anim.rotations[c].1[k]);
         let t = tr_of[i].map_or(joints[i].translation, |c| anim.translations[c].1[k]);
         (t, r)
     };
-    let mut truth_world = vec![Mat4::IDENTITY; nj * n];
+    let mut truth_world = vec![Affine3A::IDENTITY; nj * n];
     for k in 0..n {
         for i in 0..nj {
             let (t, r) = unreduced(i, k);
-            let m = Mat4::from_rotation_translation(r, t);
+            let m = Affine3A::from_rotation_translation(r, t);
             truth_world[k * nj + i] = joints[i].parent.map_or(m, |p| truth_world[k * nj + p] * m);
         }
     }
     let probe = |k: usize, q: usize, p: usize| truth[offsets[k] + origin[q] + p];
     // Where the keys chosen so far put each joint's frame, for readers that slerp and for those
     // that interpolate rotations component by component.
-    let mut fit_world = vec![Mat4::IDENTITY; nj * n];
-    let mut fit_world_nlerp = vec![Mat4::IDENTITY; nj * n];
+    let mut fit_world = vec![Affine3A::IDENTITY; nj * n];
+    let mut fit_world_nlerp = vec![Affine3A::IDENTITY; nj * n];
+    // How far, at most, the keys chosen so far turn each joint's frame from where it should
+    // be (the sum of its chain's turns from theirs), for the two kinds of reader.
+    let mut turned = vec![[0.0f32; 2]; nj * n];
     let mut out = Vec::new();
     let u = |a: usize, b: usize, k: usize| {
         let span = times[b] - times[a];
@@ -732,34 +762,33 @@ fn reduce_budgeted(
         }
     };
     for i in 0..nj {
-        let parent = |w: &[Mat4], k: usize| joints[i].parent.map_or(Mat4::IDENTITY, |p| w[k * nj + p]);
+        let parent =
+            |w: &[Affine3A], k: usize| joints[i].parent.map_or(Affine3A::IDENTITY, |p| w[k * nj + p]);
         // The band a channel of joint `i` gets at sample `k`: `frame` is where the keys chosen
         // so far put the joint's frame against where it should be (its parent's for a
         // translation); `lever(x)` how far an error of one moves a point at `x`.
-        let band_at = |k: usize, fitted: [Mat4; 2], unreduced: Mat4, rotation: bool, loose_floor: f32| {
-            let inverse = unreduced.inverse();
-            let fix = fitted.map(|f| f * inverse);
-            let at = unreduced.w_axis.truncate();
-            let (mut loose, mut tight) = (f32::INFINITY, f32::INFINITY);
-            for &q in &below[i] {
-                for p in 0..probes[q].len() {
-                    if rotation && q == i && p == 0 {
-                        continue;
-                    }
-                    let x = probe(k, q, p);
-                    let lever = if rotation { x.distance(at) } else { 1.0 };
+        // The band a channel of joint `i` gets at sample `k`. What the keys above it already
+        // cost at a point `x` is at most `off + turn * |x - at|`: `at` is where the frame it
+        // moves (its parent's for a translation) puts a point it should put at `at`, `off`
+        // how far off that is, and `turn` how far the frame is turned (for the two kinds of
+        // reader). A rotation's error moves `x` by its angle times `|x - at|`.
+        let band_at =
+            |k: usize, at: Vec3, off: [f32; 2], turn: [f32; 2], rotation: bool, loose_floor: f32| {
+                let (mut loose, mut tight) = (f32::INFINITY, f32::INFINITY);
+                for &(place, shared, joint) in &moved[i][usize::from(rotation)] {
+                    let x = truth[offsets[k] + place];
+                    let reach = x.distance(at);
+                    let lever = if rotation { reach } else { 1.0 };
                     if lever < 1e-6 {
                         continue;
                     }
-                    let spent =
-                        fix[0].transform_point3(x).distance(x).max(fix[1].transform_point3(x).distance(x));
-                    let shared = sharing(i, rotation, q, p);
+                    let spent = (off[0] + turn[0].abs() * reach).max(off[1] + turn[1].abs() * reach);
                     let share = (shared / GREED).max(1.0) * lever;
                     let here = ((budget - spent) / share).max(0.0);
                     loose = loose.min(here);
                     // What stands still shares its bound evenly (a channel that took more would
                     // leave the ones below it less to hold it still with), and its floor.
-                    let strict = if p == 0 && still.joint[q][k] {
+                    let strict = if joint.is_some_and(|q| still.joint[q][k]) {
                         let even = ((budget - spent) / (shared * lever)).max(0.0);
                         ((TIGHT * budget - spent) / (shared * lever)).max(loose_floor.min(even))
                     } else {
@@ -767,21 +796,22 @@ fn reduce_budgeted(
                     };
                     tight = tight.min(strict);
                 }
-            }
-            if loose.is_infinite() {
-                return (f32::INFINITY, false);
-            }
-            // Never under what glTF-Transform's resample would drop anyway.
-            (tight, tight < loose)
-        };
+                if loose.is_infinite() {
+                    return (f32::INFINITY, false);
+                }
+                (tight, tight < loose)
+            };
+        let parent_turn = |k: usize| joints[i].parent.map_or([0.0; 2], |p| turned[k * nj + p]);
         let mut local_t: Vec<Vec3> = (0..n).map(|k| unreduced(i, k).0).collect();
         if let Some(c) = tr_of[i] {
             let vs = &anim.translations[c].1;
             let (bands, pinned): (Vec<f32>, Vec<bool>) = (0..n)
                 .map(|k| {
-                    let fitted = [parent(&fit_world, k), parent(&fit_world_nlerp, k)];
-                    let unreduced = parent(&truth_world, k);
-                    band_at(k, fitted, unreduced, false, 1.8 * RESAMPLE)
+                    // Measured from the parent's place.
+                    let at = Vec3::from(parent(&truth_world, k).translation);
+                    let off = [&fit_world, &fit_world_nlerp]
+                        .map(|w| Vec3::from(parent(w, k).translation).distance(at));
+                    band_at(k, at, off, parent_turn(k), false, 1.8 * RESAMPLE)
                 })
                 .unzip();
             // The components that move share the band; one that does not stays as it is (the
@@ -836,11 +866,10 @@ fn reduce_budgeted(
             let (axis, turn) = &turns[c];
             let (bands, pinned): (Vec<f32>, Vec<bool>) = (0..n)
                 .map(|k| {
-                    let moved = Mat4::from_translation(local_t[k]);
-                    let fitted = [parent(&fit_world, k) * moved, parent(&fit_world_nlerp, k) * moved];
-                    let (t, _) = unreduced(i, k);
-                    let unreduced = parent(&truth_world, k) * Mat4::from_translation(t);
-                    band_at(k, fitted, unreduced, true, 2.0 * RESAMPLE)
+                    let at = parent(&truth_world, k).transform_point3(unreduced(i, k).0);
+                    let off = [&fit_world, &fit_world_nlerp]
+                        .map(|w| parent(w, k).transform_point3(local_t[k]).distance(at));
+                    band_at(k, at, off, parent_turn(k), true, 2.0 * RESAMPLE)
                 })
                 .unzip();
             let chord = |k: usize| chord_of(bands[k].min(1.0));
@@ -862,7 +891,15 @@ fn reduce_budgeted(
                 &keep,
                 &pinned,
                 0.999 * f64::from(MAX_KEY_TURN),
-                |a, b, va, vb| reproduces(a, b, rot(va[0]), rot(vb[0])),
+                |a, b, va, vb| {
+                    // Over a small turn a slerp is the line in angle the bands hold, and
+                    // component-wise interpolation strays from it by `Δ³/250` at most: within
+                    // the bands' margin, it needs no check.
+                    let turn = (vb[0] - va[0]).abs();
+                    let narrowest = (a + 1..b).map(|k| bands[k]).fold(f32::INFINITY, f32::min);
+                    (turn <= f64::from(MAX_KEY_TURN) && turn.powi(3) / 250.0 <= 0.01 * f64::from(narrowest))
+                        || reproduces(a, b, rot(va[0]), rot(vb[0]))
+                },
             );
             let mut values: Vec<Quat> = angles.iter().map(|a| rot(a[0])).collect();
             for k in 1..values.len() {
@@ -877,7 +914,7 @@ fn reduce_budgeted(
                 for (j, &k) in kept.iter().enumerate() {
                     let mut targets = [(Vec3::ZERO, Vec3::ZERO); 8];
                     let mut count = 0;
-                    let children = (i + 1..nj).filter(|&q| joints[q].parent == Some(i));
+                    let children = below[i].iter().copied().filter(|&q| joints[q].parent == Some(i));
                     let locals = children.map(|q| (joints[q].translation, probe(k, q, 0))).chain(
                         probes[i].iter().enumerate().skip(1).map(|(p, local)| (*local, probe(k, i, p))),
                     );
@@ -885,7 +922,12 @@ fn reduce_budgeted(
                         targets[count] = target;
                         count += 1;
                     }
-                    values[j] = snap_toward(values[j], &parent(&fit_world, k), local_t[k], &targets[..count]);
+                    values[j] = snap_toward(
+                        values[j],
+                        &Mat4::from(parent(&fit_world, k)),
+                        local_t[k],
+                        &targets[..count],
+                    );
                 }
             }
             let mut kept = kept;
@@ -927,10 +969,22 @@ fn reduce_budgeted(
             out.push((channel, kept));
         }
         for k in 0..n {
-            let m = Mat4::from_rotation_translation(local_r[k], local_t[k]);
+            let m = Affine3A::from_rotation_translation(local_r[k], local_t[k]);
             fit_world[k * nj + i] = parent(&fit_world, k) * m;
-            let m = Mat4::from_rotation_translation(local_r_nlerp[k], local_t[k]);
+            let m = Affine3A::from_rotation_translation(local_r_nlerp[k], local_t[k]);
             fit_world_nlerp[k * nj + i] = parent(&fit_world_nlerp, k) * m;
+            let should = unreduced(i, k).1;
+            let up = joints[i].parent.map_or([0.0; 2], |p| turned[k * nj + p]);
+            let turn = |q: Quat, up: f32| {
+                let d = q * should.conjugate();
+                let d = if d.w < 0.0 { -d } else { d };
+                match common {
+                    // About one axis the turns add as they are: some make up for others.
+                    Some(axis) => up + 2.0 * d.xyz().dot(axis).atan2(d.w),
+                    None => up + 2.0 * d.xyz().length().min(1.0).asin(),
+                }
+            };
+            turned[k * nj + i] = [turn(local_r[k], up[0]), turn(local_r_nlerp[k], up[1])];
         }
     }
     // In [`reduce_with`]'s order (the rotations', then the translations', each as the
