@@ -1206,8 +1206,24 @@ fn largest_error(
     over: &mut [bool],
 ) -> f32 {
     let slerp = error_against(scene, anim, channels, probes, truth, false, (bound, &mut *over));
+    // Where no two neighbouring keys turn more than `NARROW` apart, interpolating the components
+    // strays from a slerp by under half a micrometre a metre (the turn cubed over 250): the
+    // same motion, and not worth measuring again.
+    let wide = channels.iter().any(|c| match &c.values {
+        Values::Rotation(q) => {
+            q.windows(2).any(|w| between(w[0].normalize(), w[1].normalize()) > chord_of(NARROW))
+        }
+        Values::Translation(_) => false,
+    });
+    if !wide {
+        return slerp;
+    }
     slerp.max(error_against(scene, anim, channels, probes, truth, true, (bound, over)))
 }
+
+/// A turn between neighbouring keys under which interpolating quaternion components one by one
+/// and slerping agree within 5e-7 rad.
+const NARROW: f32 = 0.05;
 
 /// The unreduced motion's probes, sample after sample, and where each sample's start.
 fn truth(scene: &Scene, anim: &Animation, probes: &[Vec<Vec3>]) -> (Vec<Vec3>, Vec<usize>) {
