@@ -525,6 +525,30 @@ fn one_axis(qs: &[Quat]) -> Option<(Vec3, Vec<f64>)> {
     Some((axis, angles))
 }
 
+/// Drops from a rotation channel's keys (`kept`: the samples they are at, `values`) what
+/// glTF-Transform's resample would drop, a key another tool would drop as redundant anyway:
+/// never one that must stay, nor one whose dropping spans a sample `protect` holds (where a
+/// try missed the bound), nor so that two keys end up more than the neighbour bound apart.
+fn resample_rotations(
+    kept: &mut Vec<usize>,
+    values: &mut Vec<Quat>,
+    times: &[f32],
+    keep: &[bool],
+    protect: &Missed,
+) {
+    let key_times: Vec<f32> = kept.iter().map(|&k| times[k]).collect();
+    let mut at: Vec<usize> = (0..kept.len()).collect();
+    resample_like(&mut at, &key_times, |a, x, b, u| {
+        let (qa, qb) = (values[a], if values[a].dot(values[b]) < 0.0 { -values[b] } else { values[b] });
+        !keep[kept[x]]
+            && !protect.spans(kept[a], kept[b])
+            && between(qa, qb) <= chord_of(MAX_KEY_TURN)
+            && (Vec4::from(qa.slerp(qb, u)) - Vec4::from(values[x])).abs().max_element() <= RESAMPLE
+    });
+    *values = at.iter().map(|&i| values[i]).collect();
+    *kept = at.iter().map(|&i| kept[i]).collect();
+}
+
 /// The animation's channels, each reduced on its own with `angle(joint)` and `distance` as
 /// its bounds, [`TIGHT`] times those where a joint they move stands still; beside each, the
 /// samples its keys are at. Rotations are not snapped to the integer grid yet.
@@ -568,20 +592,7 @@ fn reduce_with(
         let mut values: Vec<Quat> = kept.iter().map(|&k| qs[k].normalize()).collect();
         let mut kept = kept;
         if resample {
-            // Never where the bound is tight, nor so that two keys end up more than the
-            // neighbour bound apart.
-            let key_times: Vec<f32> = kept.iter().map(|&k| times[k]).collect();
-            let mut at: Vec<usize> = (0..kept.len()).collect();
-            resample_like(&mut at, &key_times, |a, x, b, u| {
-                let (qa, qb) =
-                    (values[a], if values[a].dot(values[b]) < 0.0 { -values[b] } else { values[b] });
-                !keep[kept[x]]
-                    && !protect.spans(kept[a], kept[b])
-                    && between(qa, qb) <= chord_of(MAX_KEY_TURN)
-                    && (Vec4::from(qa.slerp(qb, u)) - Vec4::from(values[x])).abs().max_element() <= RESAMPLE
-            });
-            values = at.iter().map(|&i| values[i]).collect();
-            kept = at.iter().map(|&i| kept[i]).collect();
+            resample_rotations(&mut kept, &mut values, times, &keep, protect);
         }
         let channel = Channel {
             joint: *joint,
@@ -932,22 +943,8 @@ fn reduce_budgeted(
             }
             let mut kept = kept;
             if resample {
-                // What glTF-Transform's resample would drop (a key another tool would drop as
-                // redundant anyway): the channels below see what that costs, and a try that
-                // missed the bound keeps those keys where it missed.
-                let key_times: Vec<f32> = kept.iter().map(|&k| times[k]).collect();
-                let mut at: Vec<usize> = (0..kept.len()).collect();
-                resample_like(&mut at, &key_times, |a, x, b, u| {
-                    let (qa, qb) =
-                        (values[a], if values[a].dot(values[b]) < 0.0 { -values[b] } else { values[b] });
-                    !keep[kept[x]]
-                        && !protect.spans(kept[a], kept[b])
-                        && between(qa, qb) <= chord_of(MAX_KEY_TURN)
-                        && (Vec4::from(qa.slerp(qb, u)) - Vec4::from(values[x])).abs().max_element()
-                            <= RESAMPLE
-                });
-                values = at.iter().map(|&j| values[j]).collect();
-                kept = at.iter().map(|&j| kept[j]).collect();
+                // The channels below see what those drops cost.
+                resample_rotations(&mut kept, &mut values, times, &keep, protect);
             }
             let mut key = 0;
             for (k, r) in local_r.iter_mut().enumerate() {
