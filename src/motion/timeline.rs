@@ -898,28 +898,34 @@ impl<'c> Motion<'c> {
     #[must_use]
     pub fn bake(&self, fps: f64) -> Clip {
         let raw = self.sample(fps, None);
-        let spins: Vec<f64> = self
-            .phases
-            .iter()
-            .filter_map(|p| match p {
-                Phase::Air { spin: Some(s), .. } => Some(s.t0),
-                _ => None,
-            })
-            .collect();
-        let Some(&first_spin) = spins.first() else { return self.finish(raw, fps) };
+        let spins: Vec<(f64, f64)> = self.spins();
+        if spins.is_empty() {
+            return self.finish(raw, fps);
+        }
         let clip = self.finish(raw.clone(), fps);
         let mut again = self.clone();
         let times: Vec<f64> = clip.times.iter().map(|t| self.span.0 + t * 1000.0).collect();
         again.pace_spins(Some((&times, &clip.poses)));
-        // Nothing before the first flip depends on how it turns: those samples stay.
-        let until = (first_spin - self.span.0) / 1000.0;
-        again.finish(again.sample(fps, Some((&raw, until))), fps)
+        // Nothing outside a flip's turn depends on how it turns: those samples stay.
+        again.finish(again.sample(fps, Some(&raw)), fps)
+    }
+
+    /// Each flip's turn, from its start to its end (ms).
+    fn spins(&self) -> Vec<(f64, f64)> {
+        self.phases
+            .iter()
+            .filter_map(|p| match p {
+                Phase::Air { spin: Some(s), .. } => Some((s.t0, s.t1)),
+                _ => None,
+            })
+            .collect()
     }
 
     /// Every frame of `fps` and every stage boundary (seconds of the clip) with its pose, and
-    /// more samples where the body turns fast; the samples of `reuse` before its time are
-    /// taken as they are.
-    fn sample(&self, fps: f64, reuse: Option<(&[(f64, Pose)], f64)>) -> Vec<(f64, Pose)> {
+    /// more samples where the body turns fast; the poses of `reuse` at the same times are
+    /// taken as they are, outside the flips' turns (the only part of the motion that pacing
+    /// the turns changes).
+    fn sample(&self, fps: f64, reuse: Option<&[(f64, Pose)]>) -> Vec<(f64, Pose)> {
         let (a, b) = self.span;
         let dur = (b - a) / 1000.0;
         let mut times: Vec<f64> = (0..=((dur * fps).floor() as usize)).map(|k| k as f64 / fps).collect();
@@ -934,20 +940,30 @@ impl<'c> Motion<'c> {
         let turn = |p: &Pose, q: &Pose| {
             p.angles.iter().zip(&q.angles).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
         };
+        let spins = self.spins();
+        let pose = |t: f64| {
+            let ms = a + t * 1000.0;
+            if let Some(old) = reuse {
+                if !spins.iter().any(|&(s, e)| ms >= s - 1e-6 && ms <= e + 1e-6) {
+                    let i = old.partition_point(|(x, _)| *x < t);
+                    if let Some((x, p)) = old.get(i) {
+                        if *x == t {
+                            return p.clone();
+                        }
+                    }
+                }
+            }
+            self.pose_at(ms)
+        };
         let mut keys: Vec<(f64, Pose)> = Vec::with_capacity(times.len());
-        let mut from = 0;
-        if let Some((old, until)) = reuse {
-            keys.extend(old.iter().take_while(|(t, _)| *t < until).cloned());
-            from = times.partition_point(|&t| keys.last().is_some_and(|(k, _)| t <= *k));
-        }
         let mut pending: Vec<(f64, Pose)> = Vec::new();
-        for &t in &times[from..] {
-            pending.push((t, self.pose_at(a + t * 1000.0)));
+        for &t in &times {
+            pending.push((t, pose(t)));
             while let Some((t1, p1)) = pending.pop() {
                 match keys.last() {
                     Some((t0, p0)) if turn(p0, &p1) > max_step && t1 - t0 > 1e-3 => {
                         let mid = (t0 + t1) / 2.0;
-                        let p_mid = self.pose_at(a + mid * 1000.0);
+                        let p_mid = pose(mid);
                         pending.push((t1, p1));
                         pending.push((mid, p_mid));
                     }
