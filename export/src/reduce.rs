@@ -588,9 +588,8 @@ fn reduce_with(
                         && between(nlerp(qa, qb, t), qs[k]) <= bound(k)
                 })
         };
-        let kept = spans(n, &keep, |a, b| reproduces(a, b, qs[a], qs[b]));
+        let mut kept = spans(n, &keep, |a, b| reproduces(a, b, qs[a], qs[b]));
         let mut values: Vec<Quat> = kept.iter().map(|&k| qs[k].normalize()).collect();
-        let mut kept = kept;
         if resample {
             resample_rotations(&mut kept, &mut values, times, &keep, protect);
         }
@@ -628,6 +627,18 @@ fn reduce_with(
         out.push((channel, kept));
     }
     out
+}
+
+/// For each of `n` samples, the keys either side of it (indices into `kept`, the samples the
+/// keys are at): the last at or before it and the one after, or the last key twice.
+fn between_keys(kept: &[usize], n: usize) -> impl Iterator<Item = (usize, usize)> + '_ {
+    let mut key = 0;
+    (0..n).map(move |k| {
+        while key + 2 < kept.len() && kept[key + 1] <= k {
+            key += 1;
+        }
+        (key, (key + 1).min(kept.len() - 1))
+    })
 }
 
 /// A point a channel moves, for [`reduce_budgeted`]: its place among a sample's probes, how
@@ -854,13 +865,8 @@ fn reduce_budgeted(
                 values = at.iter().map(|&j| values[j]).collect();
                 kept = at.iter().map(|&j| kept[j]).collect();
             }
-            let mut key = 0;
-            for (k, t) in local_t.iter_mut().enumerate() {
-                while key + 2 < kept.len() && kept[key + 1] <= k {
-                    key += 1;
-                }
-                let (a, b) = (key, (key + 1).min(kept.len() - 1));
-                *t = values[a].lerp(values[b], u(kept[a], kept[b], k).clamp(0.0, 1.0));
+            for (k, (a, b)) in between_keys(&kept, n).enumerate() {
+                local_t[k] = values[a].lerp(values[b], u(kept[a], kept[b], k).clamp(0.0, 1.0));
             }
             let channel = Channel {
                 joint: i,
@@ -946,15 +952,10 @@ fn reduce_budgeted(
                 // The channels below see what those drops cost.
                 resample_rotations(&mut kept, &mut values, times, &keep, protect);
             }
-            let mut key = 0;
-            for (k, r) in local_r.iter_mut().enumerate() {
-                while key + 2 < kept.len() && kept[key + 1] <= k {
-                    key += 1;
-                }
-                let (a, b) = (key, (key + 1).min(kept.len() - 1));
+            for (k, (a, b)) in between_keys(&kept, n).enumerate() {
                 let (qa, qb) = (values[a].normalize(), values[b].normalize());
                 let t = u(kept[a], kept[b], k).clamp(0.0, 1.0);
-                *r = qa.slerp(qb, t);
+                local_r[k] = qa.slerp(qb, t);
                 local_r_nlerp[k] = nlerp(qa, if qa.dot(qb) < 0.0 { -qb } else { qb }, t);
             }
             let channel = Channel {
