@@ -48,10 +48,18 @@ bpy_env() {
   fi
   local python311
   python311=$(find_python311)
-  say "installing PyPI's bpy ~=$series.0 into $dir (about 1 GB, once)"
   rm -rf "$dir"
+  mkdir -p "$(dirname "$dir")"
+  # The wheel is unpacked beside its download: about 1.4 GB at the peak, 1 GB once installed.
+  local free_mb
+  free_mb=$(df -Pm "$(dirname "$dir")" | awk 'NR == 2 { print $4 }')
+  if [ "${free_mb:-0}" -lt 1500 ]; then
+    say "bpy ~=$series.0 needs about 1500 MB free to install into $dir; only ${free_mb:-0} MB are free there: free some space and run again"
+    return 1
+  fi
+  say "installing PyPI's bpy ~=$series.0 into $dir (about 1 GB, once)"
   "$python311" -m venv "$dir"
-  "$dir/bin/pip" install --quiet --disable-pip-version-check "bpy~=$series.0" >&2
+  "$dir/bin/pip" install --quiet --no-cache-dir --disable-pip-version-check "bpy~=$series.0" >&2
   "$dir/bin/python" -c 'import bpy; print(bpy.app.version_string)' > "$dir/installed"
   echo "$PWD/$dir/bin/python"
 }
