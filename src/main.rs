@@ -392,7 +392,8 @@ struct ConvertSettings {
     /// engines that extract root motion.
     #[arg(long)]
     root_motion: bool,
-    /// Inputs converted at once (default: one per core).
+    /// Cores to use at most: inputs converted at once, and a long doodle's work split
+    /// over those the inputs leave free (default: every core).
     #[arg(long, value_name = "N")]
     jobs: Option<usize>,
     /// Write one JSON line per input (input, output, segments, warnings, error).
@@ -508,10 +509,15 @@ fn run_jobs<T: Send>(
         for _ in 0..jobs.clamp(1, n.max(1)) {
             let send = send.clone();
             let (next, work) = (&next, &work);
-            scope.spawn(move || loop {
-                let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                if k >= n || send.send((k, work(k))).is_err() {
-                    break;
+            scope.spawn(move || {
+                // A conversion splits its work over the cores no worker holds: once the
+                // workers outnumber the inputs left, the last ones get the others' cores.
+                let _core = doodle_export::cores::Held::worker();
+                loop {
+                    let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    if k >= n || send.send((k, work(k))).is_err() {
+                        break;
+                    }
                 }
             });
         }
@@ -649,6 +655,9 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
     // Each input's lines as it finishes, above the progress bar; a bad input does not stop the
     // others when there are several.
     let jobs = s.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
+    if let Some(jobs) = s.jobs {
+        doodle_export::cores::limit(jobs);
+    }
     let mut progress = Progress::new(inputs.len());
     progress.draw();
     let results = run_jobs(inputs.len(), jobs, convert_one, |k, r| {

@@ -6,6 +6,7 @@
 //! whole contract between synthesis and files.
 
 pub mod check;
+pub mod cores;
 pub mod files;
 pub mod preview;
 pub mod reduce;

@@ -1340,25 +1340,21 @@ pub fn reduce_animation(scene: &Scene, anim: &Animation, tol: Tolerance) -> (Vec
     let still = Still::find(scene, &probes, &truth);
     let fit = Fit { scene, tol, lever: &lever, probes: &probes };
     let n = anim.times.len();
+    let blocks = blocks(n);
+    // The blocks are independent of one another: each starts and ends on its samples.
+    let fitted = crate::cores::map(blocks.len(), |b| {
+        let (s, e) = blocks[b];
+        if (s, e) == (0, n.saturating_sub(1)) {
+            return fit.block(anim, &truth, &still);
+        }
+        let (t, o) = &truth;
+        let sub_truth = (t[o[s]..o[e + 1]].to_vec(), o[s..=e + 1].iter().map(|x| x - o[s]).collect());
+        fit.block(&slice(anim, s, e), &sub_truth, &still.slice(s, e))
+    });
     let mut merged: Vec<Channel> = Vec::new();
     let mut worst = 0.0f32;
-    for (s, e) in blocks(n) {
-        let (block, block_truth, block_still) = if (s, e) == (0, n.saturating_sub(1)) {
-            (
-                std::borrow::Cow::Borrowed(anim),
-                std::borrow::Cow::Borrowed(&truth),
-                std::borrow::Cow::Borrowed(&still),
-            )
-        } else {
-            let (t, o) = &truth;
-            let sub_truth = (t[o[s]..o[e + 1]].to_vec(), o[s..=e + 1].iter().map(|x| x - o[s]).collect());
-            (
-                std::borrow::Cow::Owned(slice(anim, s, e)),
-                std::borrow::Cow::Owned(sub_truth),
-                std::borrow::Cow::Owned(still.slice(s, e)),
-            )
-        };
-        let Some((channels, err)) = fit.block(&block, &block_truth, &block_still) else {
+    for fitted in fitted {
+        let Some((channels, err)) = fitted else {
             // The bounds that hold by construction, in floats, over the whole clip.
             return fit.floats(anim, &truth, &still);
         };
