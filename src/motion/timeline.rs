@@ -101,6 +101,12 @@ pub const MAX_LIMB_SPEED: f64 = 8.0;
 type Limits = (f64, f64);
 
 /// Whether node `d` hangs below node `n` (`n` carries it, however many joints down).
+/// The times of a run of [`Motion::limit_swings`], its poses as keyed and as limited.
+type Swung<'a> = (&'a [f64], &'a [Pose], &'a [Pose]);
+
+/// How many of the frame times [`Motion::sample`] hands to one thread at most.
+const SAMPLE_RUN: usize = 2048;
+
 fn carries(sk: &crate::rig::Skeleton, n: usize, d: usize) -> bool {
     let mut a = sk.nodes[d].parent;
     while let Some(p) = a {
@@ -900,14 +906,16 @@ impl<'c> Motion<'c> {
         let raw = self.sample(fps, None);
         let spins: Vec<(f64, f64)> = self.spins();
         if spins.is_empty() {
-            return self.finish(raw, fps);
+            return self.finish(raw, fps, None);
         }
-        let clip = self.finish(raw.clone(), fps);
+        let clip = self.finish(raw.clone(), fps, None);
         let mut again = self.clone();
         let times: Vec<f64> = clip.times.iter().map(|t| self.span.0 + t * 1000.0).collect();
         again.pace_spins(Some((&times, &clip.poses)));
-        // Nothing outside a flip's turn depends on how it turns: those samples stay.
-        again.finish(again.sample(fps, Some(&raw)), fps)
+        // Nothing outside a flip's turn depends on how it turns: those samples stay, and so
+        // do their swings wherever they pick up from the same pose.
+        let keyed: Vec<Pose> = raw.iter().map(|(_, p)| p.clone()).collect();
+        again.finish(again.sample(fps, Some(&raw)), fps, Some((&clip.times, &keyed, &clip.poses)))
     }
 
     /// Each flip's turn, from its start to its end (ms).
@@ -955,33 +963,47 @@ impl<'c> Motion<'c> {
             }
             self.pose_at(ms)
         };
-        let mut keys: Vec<(f64, Pose)> = Vec::with_capacity(times.len());
-        let mut pending: Vec<(f64, Pose)> = Vec::new();
-        for &t in &times {
-            pending.push((t, pose(t)));
-            while let Some((t1, p1)) = pending.pop() {
-                match keys.last() {
-                    Some((t0, p0)) if turn(p0, &p1) > max_step && t1 - t0 > 1e-3 => {
-                        let mid = (t0 + t1) / 2.0;
-                        let p_mid = pose(mid);
-                        pending.push((t1, p1));
-                        pending.push((mid, p_mid));
+        // The times in runs of their own, each after the pose of the time before it (as it
+        // would be without the runs): the poses depend on their times only.
+        let runs = times.len().div_ceil(SAMPLE_RUN);
+        let run = |r: usize| {
+            let (lo, hi) = (r * SAMPLE_RUN, ((r + 1) * SAMPLE_RUN).min(times.len()));
+            let mut keys: Vec<(f64, Pose)> = Vec::with_capacity(hi - lo + 1);
+            if lo > 0 {
+                keys.push((times[lo - 1], pose(times[lo - 1])));
+            }
+            let mut pending: Vec<(f64, Pose)> = Vec::new();
+            for &t in &times[lo..hi] {
+                pending.push((t, pose(t)));
+                while let Some((t1, p1)) = pending.pop() {
+                    match keys.last() {
+                        Some((t0, p0)) if turn(p0, &p1) > max_step && t1 - t0 > 1e-3 => {
+                            let mid = (t0 + t1) / 2.0;
+                            let p_mid = pose(mid);
+                            pending.push((t1, p1));
+                            pending.push((mid, p_mid));
+                        }
+                        _ => keys.push((t1, p1)),
                     }
-                    _ => keys.push((t1, p1)),
                 }
             }
-        }
-        keys
+            if lo > 0 {
+                keys.remove(0);
+            }
+            keys
+        };
+        doodle_export::cores::map(runs, run).concat()
     }
 
-    /// The clip of sampled `keys`: the swings limited, the segments' times in the clip's.
-    fn finish(&self, keys: Vec<(f64, Pose)>, fps: f64) -> Clip {
+    /// The clip of sampled `keys`: the swings limited (as in `known`'s, where it was limited
+    /// from the same pose), the segments' times in the clip's.
+    fn finish(&self, keys: Vec<(f64, Pose)>, fps: f64, known: Option<Swung>) -> Clip {
         let a = self.span.0;
         let dur = (self.span.1 - a) / 1000.0;
         let stage_times: Vec<f64> =
             self.stage_times.iter().map(|&t| (t - a) / 1000.0).filter(|&t| t >= 0.0 && t <= dur).collect();
         let (times, mut poses): (Vec<f64>, Vec<Pose>) = keys.into_iter().unzip();
-        self.limit_swings(&times, &mut poses);
+        self.limit_swings(&times, &mut poses, known);
         let segments = self
             .segments
             .iter()
@@ -1002,7 +1024,11 @@ impl<'c> Motion<'c> {
     /// joint it carries at [`SWING_SPEED`] character heights a second, so a swing the keys
     /// ask for in 70 ms takes longer and overlaps what follows. The legs (placed by the feet)
     /// and the hips (the flips' spin) keep the drawn timing.
-    fn limit_swings(&self, times: &[f64], poses: &mut [Pose]) {
+    ///
+    /// A frame's limited pose depends only on its keyed pose, its time and the frame before
+    /// it, limited: where `known` (the times, keyed and limited poses of another run) has
+    /// all three the same, its limited pose is taken as it is.
+    fn limit_swings(&self, times: &[f64], poses: &mut [Pose], known: Option<Swung>) {
         let sk = &self.ch.skeleton;
         let i = self.idx;
         let swinging = [
@@ -1034,8 +1060,26 @@ impl<'c> Motion<'c> {
         let body = |p: &Pose| in_frame_of(&sk.world(p), i.hips, Some(&upper));
         let step =
             |a: &[DVec2], b: &[DVec2]| a.iter().zip(b).map(|(p, q)| p.distance(*q)).fold(0.0, f64::max);
-        let mut before = poses.first().map(body).unwrap_or_default();
+        // `before` is the body of the frame before, limited (computed when it is wanted).
+        let mut before: Option<Vec<DVec2>> = None;
+        let mut j = 0;
         for k in 1..poses.len() {
+            if let Some((known_times, keyed, limited)) = known {
+                while j + 1 < known_times.len() && known_times[j + 1] < times[k] {
+                    j += 1;
+                }
+                let same = j + 1 < known_times.len()
+                    && known_times[j] == times[k - 1]
+                    && known_times[j + 1] == times[k]
+                    && limited[j] == poses[k - 1]
+                    && keyed[j + 1] == poses[k];
+                if same {
+                    poses[k].clone_from(&limited[j + 1]);
+                    before = None;
+                    continue;
+                }
+            }
+            let before = before.get_or_insert_with(|| body(&poses[k - 1]));
             let dt = times[k] - times[k - 1];
             let keyed = poses[k].clone();
             let mut limited = keyed.clone();
@@ -1050,7 +1094,7 @@ impl<'c> Motion<'c> {
             // towards its keys as keeps every such joint under it.
             let max_step = MAX_LIMB_SPEED * self.ch.height * dt;
             let mut now = body(&limited);
-            if step(&now, &before) > max_step {
+            if step(&now, before) > max_step {
                 let toward = |s: f64| {
                     let mut p = limited.clone();
                     for &(n, _) in &rates {
@@ -1061,7 +1105,7 @@ impl<'c> Motion<'c> {
                 };
                 let tried: Vec<(f64, f64)> = (0..=8)
                     .map(|j| f64::from(j) / 8.0)
-                    .map(|s| (s, step(&body(&toward(s)), &before)))
+                    .map(|s| (s, step(&body(&toward(s)), before)))
                     .collect();
                 let best = tried.iter().rev().find(|(_, d)| *d <= max_step).map_or(0.0, |b| b.0);
                 limited = toward(best);
@@ -1069,7 +1113,7 @@ impl<'c> Motion<'c> {
                 lagging = true;
             }
             if !lagging {
-                before = now;
+                *before = now;
                 continue;
             }
             // A lagging arm must not reach under the ground the keyed pose keeps clear: where
@@ -1102,7 +1146,7 @@ impl<'c> Motion<'c> {
                 now = body(&limited);
             }
             poses[k] = limited;
-            before = now;
+            *before = now;
         }
     }
 
