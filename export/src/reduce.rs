@@ -824,6 +824,7 @@ fn reduce_budgeted(
                 (tight, tight < loose)
             };
         let parent_turn = |k: usize| joints[i].parent.map_or([0.0; 2], |p| turned[k * nj + p]);
+        let carries = below[i].len() > 1;
         let mut local_t: Vec<Vec3> = (0..n).map(|k| unreduced(i, k).0).collect();
         if let Some(c) = tr_of[i] {
             let vs = &anim.translations[c].1;
@@ -952,7 +953,7 @@ fn reduce_budgeted(
                 // The channels below see what those drops cost.
                 resample_rotations(&mut kept, &mut values, times, &keep, protect);
             }
-            for (k, (a, b)) in between_keys(&kept, n).enumerate() {
+            for (k, (a, b)) in between_keys(&kept, n).enumerate().filter(|_| carries) {
                 let (qa, qb) = (values[a].normalize(), values[b].normalize());
                 let t = u(kept[a], kept[b], k).clamp(0.0, 1.0);
                 local_r[k] = qa.slerp(qb, t);
@@ -966,7 +967,9 @@ fn reduce_budgeted(
             };
             out.push((channel, kept));
         }
-        for k in 0..n {
+        // Where the keys put a joint's frame and how far they turn it matter only to the
+        // joints it carries.
+        for k in (0..n).filter(|_| carries) {
             let m = Affine3A::from_rotation_translation(local_r[k], local_t[k]);
             fit_world[k * nj + i] = parent(&fit_world, k) * m;
             let m = Affine3A::from_rotation_translation(local_r_nlerp[k], local_t[k]);
@@ -1235,18 +1238,30 @@ fn truth(scene: &Scene, anim: &Animation, probes: &[Vec<Vec3>]) -> (Vec<Vec3>, V
     for (j, vs) in &anim.translations {
         tr_of[*j] = Some(vs);
     }
-    let mut truth: Vec<Vec3> = Vec::new();
-    let mut offsets = vec![0];
-    world_probes(
-        scene,
-        probes,
-        n,
-        |i, k| (tr_of[i].map(|v| v[k]), rot_of[i].map(|q| q[k])),
-        |_, p| {
-            truth.extend_from_slice(p);
-            offsets.push(truth.len());
-        },
-    );
+    // In runs of a block's length, on the cores there are.
+    let runs = crate::cores::map(n.div_ceil(BLOCK), |r| {
+        let s = r * BLOCK;
+        let (mut truth, mut ends) = (Vec::new(), Vec::new());
+        world_probes(
+            scene,
+            probes,
+            BLOCK.min(n - s),
+            |i, k| (tr_of[i].map(|v| v[s + k]), rot_of[i].map(|q| q[s + k])),
+            |_, p| {
+                truth.extend_from_slice(p);
+                ends.push(truth.len());
+            },
+        );
+        (truth, ends)
+    });
+    let mut truth: Vec<Vec3> = Vec::with_capacity(runs.iter().map(|(t, _)| t.len()).sum());
+    let mut offsets = Vec::with_capacity(n + 1);
+    offsets.push(0);
+    for (t, ends) in runs {
+        let base = truth.len();
+        truth.extend_from_slice(&t);
+        offsets.extend(ends.iter().map(|e| base + e));
+    }
     (truth, offsets)
 }
 
