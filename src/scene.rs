@@ -416,11 +416,17 @@ fn camera(scene: &Scene, ch: &Character, clip: Option<&Clip>, frame: &Frame) -> 
     };
     let rest = ch.skeleton.rest_pose();
     let poses: Vec<&Pose> = clip.map_or_else(|| vec![&rest], |c| c.poses.iter().step_by(3).collect());
-    for p in poses {
-        let (a, b) = ch.bounds(p);
-        grow(a);
-        grow(b);
-    }
+    // The extremes, run by run on the cores there are: they are the same in any order.
+    const RUN: usize = 1024;
+    let runs = doodle_export::cores::map(poses.len().div_ceil(RUN), |r| {
+        let mut run = Vec::with_capacity(2 * RUN);
+        for p in poses.iter().skip(r * RUN).take(RUN) {
+            let (a, b) = ch.bounds(p);
+            run.extend([a, b]);
+        }
+        run
+    });
+    runs.into_iter().flatten().for_each(&mut grow);
     for m in &scene.statics {
         for p in m.primitives.iter().flat_map(|p| &p.positions) {
             lo = lo.min(Vec2::new(p.z, p.y));
