@@ -100,13 +100,22 @@ pub const MAX_LIMB_SPEED: f64 = 8.0;
 /// change (the hips' turn aside) moves its fastest joint (px, px/ms).
 type Limits = (f64, f64);
 
-/// Whether node `d` hangs below node `n` (`n` carries it, however many joints down).
-/// The times of a run of [`Motion::limit_swings`], its poses as keyed and as limited.
-type Swung<'a> = (&'a [f64], &'a [Pose], &'a [Pose]);
+/// A run of [`Motion::limit_swings`]: its times, its poses as keyed and as limited, and how
+/// many frames it went in runs of (each run's first frame limited from its frame before as
+/// keyed, not as limited).
+#[derive(Clone, Copy)]
+struct Swung<'a> {
+    times: &'a [f64],
+    keyed: &'a [Pose],
+    limited: &'a [Pose],
+    run: usize,
+}
 
-/// How many of the frame times [`Motion::sample`] hands to one thread at most.
+/// How many of the frame times [`Motion::sample`] hands to one thread at most, and how many
+/// frames [`Motion::limit_swings`] guesses at in one run.
 const SAMPLE_RUN: usize = 2048;
 
+/// Whether node `d` hangs below node `n` (`n` carries it, however many joints down).
 fn carries(sk: &crate::rig::Skeleton, n: usize, d: usize) -> bool {
     let mut a = sk.nodes[d].parent;
     while let Some(p) = a {
@@ -915,7 +924,8 @@ impl<'c> Motion<'c> {
         // Nothing outside a flip's turn depends on how it turns: those samples stay, and so
         // do their swings wherever they pick up from the same pose.
         let keyed: Vec<Pose> = raw.iter().map(|(_, p)| p.clone()).collect();
-        again.finish(again.sample(fps, Some(&raw)), fps, Some((&clip.times, &keyed, &clip.poses)))
+        let known = Swung { times: &clip.times, keyed: &keyed, limited: &clip.poses, run: usize::MAX };
+        again.finish(again.sample(fps, Some(&raw)), fps, Some(known))
     }
 
     /// Each flip's turn, from its start to its end (ms).
@@ -1026,9 +1036,32 @@ impl<'c> Motion<'c> {
     /// and the hips (the flips' spin) keep the drawn timing.
     ///
     /// A frame's limited pose depends only on its keyed pose, its time and the frame before
-    /// it, limited: where `known` (the times, keyed and limited poses of another run) has
-    /// all three the same, its limited pose is taken as it is.
+    /// it, limited: where `known` (another run) has all three the same, its limited pose is
+    /// taken as it is. Without `known`, a long clip is first limited in runs on the cores
+    /// there are, each from its frame before as keyed (where a swing seldom lags), and then
+    /// in one pass that keeps the runs' poses wherever they picked up from the pose that
+    /// frame has: the same poses as one pass alone.
     fn limit_swings(&self, times: &[f64], poses: &mut [Pose], known: Option<Swung>) {
+        if known.is_some() || poses.len() <= SAMPLE_RUN {
+            return self.limit_run(times, poses, known);
+        }
+        let keyed = poses.to_vec();
+        let runs = doodle_export::cores::map(poses.len().div_ceil(SAMPLE_RUN), |r| {
+            let (lo, hi) = ((r * SAMPLE_RUN).saturating_sub(1), ((r + 1) * SAMPLE_RUN).min(keyed.len()));
+            let mut run = keyed[lo..hi].to_vec();
+            self.limit_run(&times[lo..hi], &mut run, None);
+            if r > 0 {
+                run.remove(0);
+            }
+            run
+        });
+        let guessed: Vec<Pose> = runs.concat();
+        let known = Swung { times, keyed: &keyed, limited: &guessed, run: SAMPLE_RUN };
+        self.limit_run(times, poses, Some(known));
+    }
+
+    /// [`Motion::limit_swings`] in one pass.
+    fn limit_run(&self, times: &[f64], poses: &mut [Pose], known: Option<Swung>) {
         let sk = &self.ch.skeleton;
         let i = self.idx;
         let swinging = [
@@ -1064,14 +1097,16 @@ impl<'c> Motion<'c> {
         let mut before: Option<Vec<DVec2>> = None;
         let mut j = 0;
         for k in 1..poses.len() {
-            if let Some((known_times, keyed, limited)) = known {
+            if let Some(Swung { times: known_times, keyed, limited, run }) = known {
                 while j + 1 < known_times.len() && known_times[j + 1] < times[k] {
                     j += 1;
                 }
+                // What the known frame was limited from.
+                let from = || if (j + 1) % run == 0 { &keyed[j] } else { &limited[j] };
                 let same = j + 1 < known_times.len()
                     && known_times[j] == times[k - 1]
                     && known_times[j + 1] == times[k]
-                    && limited[j] == poses[k - 1]
+                    && *from() == poses[k - 1]
                     && keyed[j + 1] == poses[k];
                 if same {
                     poses[k].clone_from(&limited[j + 1]);
