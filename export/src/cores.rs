@@ -42,13 +42,24 @@ impl Drop for Held {
     }
 }
 
-/// Up to `want` cores for helper threads: those of the machine less the ones at work (the
-/// calling thread's among them, whether or not it holds its own).
-fn helpers(want: usize) -> Held {
-    let cores = match LIMIT.load(Ordering::SeqCst) {
+fn cores() -> usize {
+    match LIMIT.load(Ordering::SeqCst) {
         0 => std::thread::available_parallelism().map_or(1, usize::from),
         n => n,
-    };
+    }
+}
+
+/// How many cores a [`map`] called now could lend helpers: those of the machine less the
+/// ones at work (the calling thread's among them, whether or not it holds its own). Work
+/// that only pays when split can do it the plain way when this is 0.
+#[must_use]
+pub fn free() -> usize {
+    cores().saturating_sub(BUSY.load(Ordering::SeqCst).max(1))
+}
+
+/// Up to `want` cores for helper threads, of the [`free`] ones.
+fn helpers(want: usize) -> Held {
+    let cores = cores();
     let mut got = 0;
     // The closure never declines, so the update always succeeds.
     let _ = BUSY.fetch_update(Ordering::SeqCst, Ordering::SeqCst, |busy| {

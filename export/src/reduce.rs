@@ -953,11 +953,14 @@ fn reduce_budgeted(
                 // The channels below see what those drops cost.
                 resample_rotations(&mut kept, &mut values, times, &keep, protect);
             }
-            for (k, (a, b)) in between_keys(&kept, n).enumerate().filter(|_| carries) {
-                let (qa, qb) = (values[a].normalize(), values[b].normalize());
-                let t = u(kept[a], kept[b], k).clamp(0.0, 1.0);
-                local_r[k] = qa.slerp(qb, t);
-                local_r_nlerp[k] = nlerp(qa, if qa.dot(qb) < 0.0 { -qb } else { qb }, t);
+            // What the keys do between them matters only to the joints this one carries.
+            if carries {
+                for (k, (a, b)) in between_keys(&kept, n).enumerate() {
+                    let (qa, qb) = (values[a].normalize(), values[b].normalize());
+                    let t = u(kept[a], kept[b], k).clamp(0.0, 1.0);
+                    local_r[k] = qa.slerp(qb, t);
+                    local_r_nlerp[k] = nlerp(qa, if qa.dot(qb) < 0.0 { -qb } else { qb }, t);
+                }
             }
             let channel = Channel {
                 joint: i,
@@ -969,7 +972,10 @@ fn reduce_budgeted(
         }
         // Where the keys put a joint's frame and how far they turn it matter only to the
         // joints it carries.
-        for k in (0..n).filter(|_| carries) {
+        if !carries {
+            continue;
+        }
+        for k in 0..n {
             let m = Affine3A::from_rotation_translation(local_r[k], local_t[k]);
             fit_world[k * nj + i] = parent(&fit_world, k) * m;
             let m = Affine3A::from_rotation_translation(local_r_nlerp[k], local_t[k]);

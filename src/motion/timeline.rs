@@ -1040,9 +1040,10 @@ impl<'c> Motion<'c> {
     /// taken as it is. Without `known`, a long clip is first limited in runs on the cores
     /// there are, each from its frame before as keyed (where a swing seldom lags), and then
     /// in one pass that keeps the runs' poses wherever they picked up from the pose that
-    /// frame has: the same poses as one pass alone.
+    /// frame has: the same poses as one pass alone (which is what is done when no core is
+    /// free for the runs).
     fn limit_swings(&self, times: &[f64], poses: &mut [Pose], known: Option<Swung>) {
-        if known.is_some() || poses.len() <= SAMPLE_RUN {
+        if known.is_some() || poses.len() <= SAMPLE_RUN || doodle_export::cores::free() == 0 {
             return self.limit_run(times, poses, known);
         }
         let keyed = poses.to_vec();
