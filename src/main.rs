@@ -300,7 +300,7 @@ fn main() -> ExitCode {
                 print_json_error(f.code, &f.message);
             }
             eprintln!("error: {}", f.message);
-            ExitCode::from(EXIT_FAILURE)
+            ExitCode::from(if f.code == "usage" { EXIT_USAGE } else { EXIT_FAILURE })
         }
     }
 }
@@ -394,7 +394,7 @@ struct ConvertSettings {
     root_motion: bool,
     /// Cores to use at most: inputs converted at once, and a long doodle's work split
     /// over those the inputs leave free (default: every core).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = parse_jobs)]
     jobs: Option<usize>,
     /// Write one JSON line per input (input, output, segments, warnings, error).
     #[arg(long, value_name = "FILE.jsonl")]
@@ -416,6 +416,14 @@ fn parse_shard(text: &str) -> Result<(usize, usize), String> {
         return Err(bad());
     }
     Ok((k, n))
+}
+
+/// `--jobs N`.
+fn parse_jobs(text: &str) -> Result<usize, String> {
+    match text.trim().parse() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err(format!("{text}: expected a number of cores, at least 1")),
+    }
 }
 
 /// The sketch files of a folder input, sorted by name (not its subfolders); a file input as

@@ -593,7 +593,11 @@ fn jobs_write_the_same_files_and_shards_cover_every_input_once() {
         assert_eq!(one, std::fs::read(dir.join("four").join(name)).unwrap(), "{name}: --jobs 4 differs");
         assert_eq!(one, std::fs::read(dir.join("shards").join(name)).unwrap(), "{name}: a shard differs");
     }
-    let bad = doodle(&["convert", &inputs[0], "-o", dir.join("x").to_str().unwrap(), "--shard", "4/3"]);
-    assert_eq!(bad.status.code(), Some(2));
+    let x = dir.join("x");
+    for bad in [["--shard", "4/3"], ["--jobs", "0"], ["--fps", "0"]] {
+        let out = doodle(&["convert", &inputs[0], "-o", x.to_str().unwrap(), bad[0], bad[1]]);
+        assert_eq!(out.status.code(), Some(2), "{bad:?} is bad usage");
+        assert!(!x.exists(), "{bad:?} wrote {}", x.display());
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
