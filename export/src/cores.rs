@@ -42,9 +42,12 @@ impl Drop for Held {
     }
 }
 
+/// The cores the process may use: the machine's (asked once: the answer reads cgroup files),
+/// or the [`limit`].
 fn cores() -> usize {
+    static MACHINE: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
     match LIMIT.load(Ordering::SeqCst) {
-        0 => std::thread::available_parallelism().map_or(1, usize::from),
+        0 => *MACHINE.get_or_init(|| std::thread::available_parallelism().map_or(1, usize::from)),
         n => n,
     }
 }
