@@ -1212,7 +1212,6 @@ fn largest_error(
     bound: f32,
     over: &mut [bool],
 ) -> f32 {
-    let slerp = error_against(scene, anim, channels, probes, truth, false, (bound, &mut *over));
     // Where no two neighbouring keys turn more than `NARROW` apart, interpolating the components
     // strays from a slerp by under half a micrometre a metre (the turn cubed over 250): the
     // same motion, and not worth measuring again.
@@ -1223,9 +1222,22 @@ fn largest_error(
         Values::Translation(_) => false,
     });
     if !wide {
-        return slerp;
+        return error_against(scene, anim, channels, probes, truth, false, (bound, over));
     }
-    slerp.max(error_against(scene, anim, channels, probes, truth, true, (bound, over)))
+    // Both kinds of reader, at once where a core is free.
+    let passes = crate::cores::map(2, |pass| {
+        let mut missed = vec![false; over.len()];
+        let err = error_against(scene, anim, channels, probes, truth, pass == 1, (bound, &mut missed));
+        (err, missed)
+    });
+    let mut worst = 0.0f32;
+    for (err, missed) in passes {
+        worst = worst.max(err);
+        for (o, m) in over.iter_mut().zip(missed) {
+            *o |= m;
+        }
+    }
+    worst
 }
 
 /// A turn between neighbouring keys under which interpolating quaternion components one by one
