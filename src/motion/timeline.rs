@@ -111,9 +111,13 @@ struct Swung<'a> {
     run: usize,
 }
 
-/// How many of the frame times [`Motion::sample`] hands to one thread at most, and how many
-/// frames [`Motion::limit_swings`] guesses at in one run.
-const SAMPLE_RUN: usize = 2048;
+/// How many of the frame times [`Motion::sample`] hands to one thread at a time: a few
+/// hundred poses cost far more than starting a thread.
+const SAMPLE_RUN: usize = 256;
+
+/// How many frames [`Motion::limit_swings`] guesses at in one run: long, so that few runs
+/// start in a lagging swing.
+const SWING_RUN: usize = 2048;
 
 /// Whether node `d` hangs below node `n` (`n` carries it, however many joints down).
 fn carries(sk: &crate::rig::Skeleton, n: usize, d: usize) -> bool {
@@ -1043,12 +1047,12 @@ impl<'c> Motion<'c> {
     /// frame has: the same poses as one pass alone (which is what is done when no core is
     /// free for the runs).
     fn limit_swings(&self, times: &[f64], poses: &mut [Pose], known: Option<Swung>) {
-        if known.is_some() || poses.len() <= SAMPLE_RUN || doodle_export::cores::free() == 0 {
+        if known.is_some() || poses.len() <= SWING_RUN || doodle_export::cores::free() == 0 {
             return self.limit_run(times, poses, known);
         }
         let keyed = poses.to_vec();
-        let runs = doodle_export::cores::map(poses.len().div_ceil(SAMPLE_RUN), |r| {
-            let (lo, hi) = ((r * SAMPLE_RUN).saturating_sub(1), ((r + 1) * SAMPLE_RUN).min(keyed.len()));
+        let runs = doodle_export::cores::map(poses.len().div_ceil(SWING_RUN), |r| {
+            let (lo, hi) = ((r * SWING_RUN).saturating_sub(1), ((r + 1) * SWING_RUN).min(keyed.len()));
             let mut run = keyed[lo..hi].to_vec();
             self.limit_run(&times[lo..hi], &mut run, None);
             if r > 0 {
@@ -1057,7 +1061,7 @@ impl<'c> Motion<'c> {
             run
         });
         let guessed: Vec<Pose> = runs.concat();
-        let known = Swung { times, keyed: &keyed, limited: &guessed, run: SAMPLE_RUN };
+        let known = Swung { times, keyed: &keyed, limited: &guessed, run: SWING_RUN };
         self.limit_run(times, poses, Some(known));
     }
 
