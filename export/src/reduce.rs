@@ -203,10 +203,7 @@ fn resample_snapped(c: &mut Channel, samples: &[usize], protect: &Missed) {
     let Values::Rotation(qs) = &c.values else { return };
     let mut kept: Vec<usize> = (0..qs.len()).collect();
     resample_like(&mut kept, &c.times, |a, x, b, u| {
-        let (qa, qb) = (qs[a], if qs[a].dot(qs[b]) < 0.0 { -qs[b] } else { qs[b] });
-        !protect.spans(samples[a], samples[b])
-            && between(qa, qb) <= chord_of(MAX_KEY_TURN)
-            && (Vec4::from(qa.slerp(qb, u)) - Vec4::from(qs[x])).abs().max_element() <= RESAMPLE
+        !protect.spans(samples[a], samples[b]) && slerp_reproduces(qs[a], qs[b], qs[x], u)
     });
     if kept.len() < qs.len() {
         let values = kept.iter().map(|&k| qs[k]).collect();
@@ -525,25 +522,36 @@ fn one_axis(qs: &[Quat]) -> Option<(Vec3, Vec<f64>)> {
     Some((axis, angles))
 }
 
-/// Drops from a rotation channel's keys (`kept`: the samples they are at, `values`) what
-/// glTF-Transform's resample would drop, a key another tool would drop as redundant anyway:
-/// never one that must stay, nor one whose dropping spans a sample `protect` holds (where a
-/// try missed the bound), nor so that two keys end up more than the neighbour bound apart.
-fn resample_rotations(
+/// Whether glTF-Transform's resample takes rotation key `x` for the slerp from `a` to `b` at
+/// `u` (every component within [`RESAMPLE`]), and dropping it keeps the neighbour bound.
+fn slerp_reproduces(a: Quat, b: Quat, x: Quat, u: f32) -> bool {
+    let b = if a.dot(b) < 0.0 { -b } else { b };
+    between(a, b) <= chord_of(MAX_KEY_TURN)
+        && (Vec4::from(a.slerp(b, u)) - Vec4::from(x)).abs().max_element() <= RESAMPLE
+}
+
+/// Whether glTF-Transform's resample takes translation key `x` for the line from `a` to `b`
+/// at `u`.
+fn lerp_reproduces(a: Vec3, b: Vec3, x: Vec3, u: f32) -> bool {
+    (a.lerp(b, u) - x).abs().max_element() <= RESAMPLE
+}
+
+/// Drops from a channel's keys (`kept`: the samples they are at, `values`) what
+/// glTF-Transform's resample would drop (`reproduces`), a key another tool would drop as
+/// redundant anyway: never one that must stay, nor one whose dropping spans a sample
+/// `protect` holds (where a try missed the bound).
+fn resample_keys<T: Copy>(
     kept: &mut Vec<usize>,
-    values: &mut Vec<Quat>,
+    values: &mut Vec<T>,
     times: &[f32],
     keep: &[bool],
     protect: &Missed,
+    reproduces: impl Fn(T, T, T, f32) -> bool,
 ) {
     let key_times: Vec<f32> = kept.iter().map(|&k| times[k]).collect();
     let mut at: Vec<usize> = (0..kept.len()).collect();
     resample_like(&mut at, &key_times, |a, x, b, u| {
-        let (qa, qb) = (values[a], if values[a].dot(values[b]) < 0.0 { -values[b] } else { values[b] });
-        !keep[kept[x]]
-            && !protect.spans(kept[a], kept[b])
-            && between(qa, qb) <= chord_of(MAX_KEY_TURN)
-            && (Vec4::from(qa.slerp(qb, u)) - Vec4::from(values[x])).abs().max_element() <= RESAMPLE
+        !keep[kept[x]] && !protect.spans(kept[a], kept[b]) && reproduces(values[a], values[b], values[x], u)
     });
     *values = at.iter().map(|&i| values[i]).collect();
     *kept = at.iter().map(|&i| kept[i]).collect();
@@ -591,7 +599,7 @@ fn reduce_with(
         let mut kept = spans(n, &keep, |a, b| reproduces(a, b, qs[a], qs[b]));
         let mut values: Vec<Quat> = kept.iter().map(|&k| qs[k].normalize()).collect();
         if resample {
-            resample_rotations(&mut kept, &mut values, times, &keep, protect);
+            resample_keys(&mut kept, &mut values, times, &keep, protect, slerp_reproduces);
         }
         let channel = Channel {
             joint: *joint,
@@ -613,9 +621,7 @@ fn reduce_with(
         let mut kept = spans(n, &keep, fits);
         if resample {
             resample_like(&mut kept, times, |a, x, b, u| {
-                !keep[x]
-                    && !protect.spans(a, b)
-                    && (vs[a].lerp(vs[b], u) - vs[x]).abs().max_element() <= RESAMPLE
+                !keep[x] && !protect.spans(a, b) && lerp_reproduces(vs[a], vs[b], vs[x], u)
             });
         }
         let channel = Channel {
@@ -856,15 +862,7 @@ fn reduce_budgeted(
                 values.iter().map(|v| Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32)).collect();
             let mut kept = kept;
             if resample {
-                let key_times: Vec<f32> = kept.iter().map(|&k| times[k]).collect();
-                let mut at: Vec<usize> = (0..kept.len()).collect();
-                resample_like(&mut at, &key_times, |a, x, b, u| {
-                    !keep[kept[x]]
-                        && !protect.spans(kept[a], kept[b])
-                        && (values[a].lerp(values[b], u) - values[x]).abs().max_element() <= RESAMPLE
-                });
-                values = at.iter().map(|&j| values[j]).collect();
-                kept = at.iter().map(|&j| kept[j]).collect();
+                resample_keys(&mut kept, &mut values, times, &keep, protect, lerp_reproduces);
             }
             for (k, (a, b)) in between_keys(&kept, n).enumerate() {
                 local_t[k] = values[a].lerp(values[b], u(kept[a], kept[b], k).clamp(0.0, 1.0));
@@ -951,7 +949,7 @@ fn reduce_budgeted(
             let mut kept = kept;
             if resample {
                 // The channels below see what those drops cost.
-                resample_rotations(&mut kept, &mut values, times, &keep, protect);
+                resample_keys(&mut kept, &mut values, times, &keep, protect, slerp_reproduces);
             }
             // What the keys do between them matters only to the joints this one carries.
             if carries {
