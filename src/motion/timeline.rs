@@ -916,20 +916,20 @@ impl<'c> Motion<'c> {
     /// longer than the keys would) and the clip baked again.
     #[must_use]
     pub fn bake(&self, fps: f64) -> Clip {
-        let raw = self.sample(fps, None);
+        let (times, raw) = self.sample(fps, None);
         let spins: Vec<(f64, f64)> = self.spins();
         if spins.is_empty() {
-            return self.finish(raw, fps, None);
+            return self.finish(times, raw, fps, None);
         }
-        let clip = self.finish(raw.clone(), fps, None);
+        let clip = self.finish(times.clone(), raw.clone(), fps, None);
         let mut again = self.clone();
-        let times: Vec<f64> = clip.times.iter().map(|t| self.span.0 + t * 1000.0).collect();
-        again.pace_spins(Some((&times, &clip.poses)));
+        let ms: Vec<f64> = clip.times.iter().map(|t| self.span.0 + t * 1000.0).collect();
+        again.pace_spins(Some((&ms, &clip.poses)));
         // Nothing outside a flip's turn depends on how it turns: those samples stay, and so
         // do their swings wherever they pick up from the same pose.
-        let keyed: Vec<Pose> = raw.iter().map(|(_, p)| p.clone()).collect();
-        let known = Swung { times: &clip.times, keyed: &keyed, limited: &clip.poses, run: usize::MAX };
-        again.finish(again.sample(fps, Some(&raw)), fps, Some(known))
+        let known = Swung { times: &times, keyed: &raw, limited: &clip.poses, run: usize::MAX };
+        let (times2, raw2) = again.sample(fps, Some((&times, &raw)));
+        again.finish(times2, raw2, fps, Some(known))
     }
 
     /// Each flip's turn, from its start to its end (ms).
@@ -947,7 +947,7 @@ impl<'c> Motion<'c> {
     /// more samples where the body turns fast; the poses of `reuse` at the same times are
     /// taken as they are, outside the flips' turns (the only part of the motion that pacing
     /// the turns changes).
-    fn sample(&self, fps: f64, reuse: Option<&[(f64, Pose)]>) -> Vec<(f64, Pose)> {
+    fn sample(&self, fps: f64, reuse: Option<(&[f64], &[Pose])>) -> (Vec<f64>, Vec<Pose>) {
         let (a, b) = self.span;
         let dur = (b - a) / 1000.0;
         let mut times: Vec<f64> = (0..=((dur * fps).floor() as usize)).map(|k| k as f64 / fps).collect();
@@ -965,13 +965,11 @@ impl<'c> Motion<'c> {
         let spins = self.spins();
         let pose = |t: f64| {
             let ms = a + t * 1000.0;
-            if let Some(old) = reuse {
+            if let Some((old_times, old)) = reuse {
                 if !spins.iter().any(|&(s, e)| ms >= s - 1e-6 && ms <= e + 1e-6) {
-                    let i = old.partition_point(|(x, _)| *x < t);
-                    if let Some((x, p)) = old.get(i) {
-                        if *x == t {
-                            return p.clone();
-                        }
+                    let i = old_times.partition_point(|x| *x < t);
+                    if old_times.get(i) == Some(&t) {
+                        return old[i].clone();
                     }
                 }
             }
@@ -1006,17 +1004,16 @@ impl<'c> Motion<'c> {
             }
             keys
         };
-        doodle_export::cores::map(runs, run).concat()
+        doodle_export::cores::map(runs, run).into_iter().flatten().unzip()
     }
 
-    /// The clip of sampled `keys`: the swings limited (as in `known`'s, where it was limited
-    /// from the same pose), the segments' times in the clip's.
-    fn finish(&self, keys: Vec<(f64, Pose)>, fps: f64, known: Option<Swung>) -> Clip {
+    /// The clip of sampled `times` and `poses`: the swings limited (as in `known`'s, where it
+    /// was limited from the same pose), the segments' times in the clip's.
+    fn finish(&self, times: Vec<f64>, mut poses: Vec<Pose>, fps: f64, known: Option<Swung>) -> Clip {
         let a = self.span.0;
         let dur = (self.span.1 - a) / 1000.0;
         let stage_times: Vec<f64> =
             self.stage_times.iter().map(|&t| (t - a) / 1000.0).filter(|&t| t >= 0.0 && t <= dur).collect();
-        let (times, mut poses): (Vec<f64>, Vec<Pose>) = keys.into_iter().unzip();
         self.limit_swings(&times, &mut poses, known);
         let segments = self
             .segments
@@ -1060,7 +1057,7 @@ impl<'c> Motion<'c> {
             }
             run
         });
-        let guessed: Vec<Pose> = runs.concat();
+        let guessed: Vec<Pose> = runs.into_iter().flatten().collect();
         let known = Swung { times, keyed: &keyed, limited: &guessed, run: SWING_RUN };
         self.limit_run(times, poses, Some(known));
     }
