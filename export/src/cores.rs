@@ -30,8 +30,7 @@ impl Held {
     }
 
     /// How many cores are held.
-    #[must_use]
-    pub fn count(&self) -> usize {
+    fn count(&self) -> usize {
         self.0
     }
 }
