@@ -6,7 +6,7 @@
 //! the ground at y = 0 and the hips above the origin. Rest frames are all axis-aligned, so a
 //! node's rest transform is a translation.
 
-use glam::{DAffine2, DVec2};
+use glam::{DAffine2, DMat2, DVec2};
 use std::fmt;
 
 /// The side of a limb.
@@ -189,10 +189,12 @@ impl Skeleton {
         for (i, n) in self.nodes.iter().enumerate() {
             // Many nodes are never turned (hands, ends, a hip that does not flip).
             let a = pose.angles[i];
-            let local = if a == 0.0 { DAffine2::IDENTITY } else { DAffine2::from_angle(a) };
+            let turn = if a == 0.0 { DMat2::IDENTITY } else { DMat2::from_angle(a) };
+            // The offset from the parent, then the turn, as one transform: composing the two
+            // with the parent's would cost a product more for the same numbers.
             let m = match n.parent {
-                None => DAffine2::from_translation(pose.root) * local,
-                Some(p) => out[p] * DAffine2::from_translation(n.rest - self.nodes[p].rest) * local,
+                None => DAffine2::from_mat2_translation(turn, pose.root),
+                Some(p) => out[p] * DAffine2::from_mat2_translation(turn, n.rest - self.nodes[p].rest),
             };
             out.push(m);
         }
