@@ -759,6 +759,24 @@ fn reduce_budgeted(
             })
         })
         .collect();
+    // The same, for the bands: the places of the points that share a bound alike, and apart
+    // the joints whose standing still tightens it.
+    type Grouped = Vec<(f32, Vec<usize>)>;
+    let group = |m: &[Moved]| {
+        let mut out: Grouped = Vec::new();
+        for &(place, shared, _) in m {
+            match out.iter_mut().find(|(s, _)| *s == shared) {
+                Some((_, places)) => places.push(place),
+                None => out.push((shared, vec![place])),
+            }
+        }
+        out
+    };
+    let grouped: Vec<[Grouped; 2]> = moved.iter().map(|m| [group(&m[0]), group(&m[1])]).collect();
+    let standing: Vec<[Vec<(usize, f32, usize)>; 2]> = moved
+        .iter()
+        .map(|m| m.clone().map(|m| m.into_iter().filter_map(|(p, s, j)| Some((p, s, j?))).collect()))
+        .collect();
     let unreduced = |i: usize, k: usize| {
         let r = rot_of[i].map_or(joints[i].rotation, |c| anim.rotations[c].1[k]);
         let t = tr_of[i].map_or(joints[i].translation, |c| anim.translations[c].1[k]);
@@ -792,9 +810,6 @@ fn reduce_budgeted(
     for i in 0..nj {
         let parent =
             |w: &[Affine3A], k: usize| joints[i].parent.map_or(Affine3A::IDENTITY, |p| w[k * nj + p]);
-        // The band a channel of joint `i` gets at sample `k`: `frame` is where the keys chosen
-        // so far put the joint's frame against where it should be (its parent's for a
-        // translation); `lever(x)` how far an error of one moves a point at `x`.
         // The band a channel of joint `i` gets at sample `k`. What the keys above it already
         // cost at a point `x` is at most `off + turn * |x - at|`: `at` is where the frame it
         // moves (its parent's for a translation) puts a point it should put at `at`, `off`
@@ -802,27 +817,38 @@ fn reduce_budgeted(
         // reader). A rotation's error moves `x` by its angle times `|x - at|`.
         let band_at =
             |k: usize, at: Vec3, off: [f32; 2], turn: [f32; 2], rotation: bool, loose_floor: f32| {
-                let (mut loose, mut tight) = (f32::INFINITY, f32::INFINITY);
-                for &(place, shared, joint) in &moved[i][usize::from(rotation)] {
-                    let x = truth[offsets[k] + place];
-                    let reach = x.distance(at);
-                    let lever = if rotation { reach } else { 1.0 };
+                let spent = |reach: f32| (off[0] + turn[0].abs() * reach).max(off[1] + turn[1].abs() * reach);
+                let lever = |reach: f32| if rotation { reach } else { 1.0 };
+                let here = |shared: f32, reach: f32| {
+                    ((budget - spent(reach)) / ((shared / GREED).max(1.0) * lever(reach))).max(0.0)
+                };
+                let sample = &truth[offsets[k]..];
+                let mut loose = f32::INFINITY;
+                // Of the points that share a bound alike, the furthest spends the most of it:
+                // its band is the narrowest, exactly (every step of it is monotone).
+                for (shared, places) in &grouped[i][usize::from(rotation)] {
+                    let far = places.iter().map(|&p| sample[p].distance_squared(at)).fold(0.0, f32::max);
+                    let reach = far.sqrt();
+                    if lever(reach) >= 1e-6 {
+                        loose = loose.min(here(*shared, reach));
+                    }
+                }
+                let mut tight = loose;
+                // What stands still shares its bound evenly (a channel that took more would
+                // leave the ones below it less to hold it still with), and its floor: never
+                // wider than its loose band.
+                for &(place, shared, q) in &standing[i][usize::from(rotation)] {
+                    if !still.joint[q][k] {
+                        continue;
+                    }
+                    let reach = sample[place].distance(at);
+                    let (spent, lever) = (spent(reach), lever(reach));
                     if lever < 1e-6 {
                         continue;
                     }
-                    let spent = (off[0] + turn[0].abs() * reach).max(off[1] + turn[1].abs() * reach);
-                    let share = (shared / GREED).max(1.0) * lever;
-                    let here = ((budget - spent) / share).max(0.0);
-                    loose = loose.min(here);
-                    // What stands still shares its bound evenly (a channel that took more would
-                    // leave the ones below it less to hold it still with), and its floor.
-                    let strict = if joint.is_some_and(|q| still.joint[q][k]) {
-                        let even = ((budget - spent) / (shared * lever)).max(0.0);
-                        ((TIGHT * budget - spent) / (shared * lever)).max(loose_floor.min(even))
-                    } else {
-                        here
-                    };
-                    tight = tight.min(strict);
+                    let even = ((budget - spent) / (shared * lever)).max(0.0);
+                    tight =
+                        tight.min(((TIGHT * budget - spent) / (shared * lever)).max(loose_floor.min(even)));
                 }
                 if loose.is_infinite() {
                     return (f32::INFINITY, false);
@@ -1184,13 +1210,13 @@ fn world_probes(
     mut visit: impl FnMut(usize, &[Vec3]),
 ) {
     let joints = &scene.joints;
-    let mut world = vec![Mat4::IDENTITY; joints.len()];
+    let mut world = vec![Affine3A::IDENTITY; joints.len()];
     let mut points = Vec::new();
     for k in 0..n {
         points.clear();
         for (i, j) in joints.iter().enumerate() {
             let (t, r) = local(i, k);
-            let m = Mat4::from_rotation_translation(r.unwrap_or(j.rotation), t.unwrap_or(j.translation));
+            let m = Affine3A::from_rotation_translation(r.unwrap_or(j.rotation), t.unwrap_or(j.translation));
             world[i] = j.parent.map_or(m, |p| world[p] * m);
             points.extend(probes[i].iter().map(|p| world[i].transform_point3(*p)));
         }
