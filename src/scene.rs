@@ -370,8 +370,18 @@ fn animation(ch: &Character, clip: &Clip, frame: &Frame, joints: &[Joint], tol: 
         .iter()
         .map(|p| Vec3::new(root_rest.x, (p.root.y * frame.scale) as f32, (p.root.x * frame.scale) as f32))
         .collect();
-    let keep: Vec<bool> =
-        clip.times.iter().map(|t| clip.stage_times.iter().any(|s| (s - t).abs() < 1e-6)).collect();
+    // Each time looked up among the stage times in order, not against every one of them: a
+    // long clip has thousands of each.
+    let mut stages = clip.stage_times.clone();
+    stages.sort_by(f64::total_cmp);
+    let keep: Vec<bool> = clip
+        .times
+        .iter()
+        .map(|t| {
+            let from = stages.partition_point(|s| *s < t - 2e-6);
+            stages[from..].iter().take_while(|s| **s <= t + 2e-6).any(|s| (s - t).abs() < 1e-6)
+        })
+        .collect();
     // glTF key times are f32: two keys a few microseconds apart late in a long clip become one
     // time, and key times must increase strictly. Of such keys the first stays.
     let distinct: Vec<usize> = (0..times.len()).filter(|&k| k == 0 || times[k] > times[k - 1]).collect();
