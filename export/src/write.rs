@@ -346,9 +346,12 @@ fn cut_channels(anim: &crate::Animation, channels: &[Channel], cut: &crate::Cut)
     let (t0, t1) = (anim.times[a], anim.times[b]);
     let mut out = Vec::new();
     for c in channels {
-        let inside: Vec<usize> = (0..c.times.len()).filter(|&k| c.times[k] > t0 && c.times[k] < t1).collect();
+        // The keys strictly inside the cut, found by bisection: a long doodle has hundreds of
+        // cuts, and each channel thousands of keys.
+        let from = c.times.partition_point(|&x| x <= t0);
+        let inside = from..c.times.partition_point(|&x| x < t1).max(from);
         let mut times = vec![0.0];
-        times.extend(inside.iter().map(|&k| c.times[k] - t0));
+        times.extend(c.times[inside.clone()].iter().map(|t| t - t0));
         times.push(t1 - t0);
         let values = match &c.values {
             Values::Rotation(qs) => {
@@ -356,7 +359,7 @@ fn cut_channels(anim: &crate::Animation, channels: &[Channel], cut: &crate::Cut)
                 let end =
                     |k: usize| if c.quantized { crate::reduce::snap(full[k]) } else { full[k].normalize() };
                 let mut v = vec![end(a)];
-                v.extend(inside.iter().map(|&k| qs[k]));
+                v.extend_from_slice(&qs[inside]);
                 v.push(end(b));
                 // Neighbours in one hemisphere.
                 for k in 1..v.len() {
@@ -370,7 +373,7 @@ fn cut_channels(anim: &crate::Animation, channels: &[Channel], cut: &crate::Cut)
                 let full =
                     &anim.translations.iter().find(|(j, _)| *j == c.joint).expect("a translation channel").1;
                 let mut v = vec![full[a]];
-                v.extend(inside.iter().map(|&k| vs[k]));
+                v.extend_from_slice(&vs[inside]);
                 v.push(full[b]);
                 Values::Translation(v)
             }
