@@ -4,7 +4,7 @@
 
 use super::catmull::{Channel, Channels};
 use super::ease::{ease_out, smooth, soft_lift, soft_min, wrap};
-use super::flight::{Flight, Legs};
+use super::flight::{Flight, Legs, Spin};
 use super::ik::two_bone;
 use super::keyframes::Ch;
 use super::plan::{plan, FootPath, Geometry, Phase, Plan, MIN_KEY_GAP_MS};
@@ -422,12 +422,16 @@ impl<'c> Motion<'c> {
                     .collect();
                 (times, limits)
             });
-        for i in 0..self.phases.len() {
-            let Phase::Air { spin: Some(spin), .. } = &self.phases[i] else { continue };
-            let mut spin = spin.clone();
-            let room: Vec<f64> = spin
-                .sample_times()
-                .into_iter()
+        // Each turn's room depends on its own flight alone (the poses of the others' turns do
+        // not come into it): the turns' rooms are found at once, on the cores there are.
+        let spins: Vec<(usize, &Spin)> = (self.phases.iter().enumerate())
+            .filter_map(|(i, p)| match p {
+                Phase::Air { spin: Some(spin), .. } => Some((i, spin)),
+                _ => None,
+            })
+            .collect();
+        let rooms = doodle_export::cores::map(spins.len(), |s| -> Vec<f64> {
+            (spins[s].1.sample_times().into_iter())
                 .map(|t| match &baked {
                     Some((times, limits)) => {
                         let k = times.partition_point(|&x| x < t).min(limits.len() - 1);
@@ -438,8 +442,16 @@ impl<'c> Motion<'c> {
                     }
                     None => 1.0 / reach(&body(&self.pose_at(t))),
                 })
-                .collect();
-            spin.pace(&room);
+                .collect()
+        });
+        let paced: Vec<(usize, Spin)> = (spins.into_iter().zip(rooms))
+            .map(|((i, spin), room)| {
+                let mut spin = spin.clone();
+                spin.pace(&room);
+                (i, spin)
+            })
+            .collect();
+        for (i, spin) in paced {
             if let Phase::Air { spin: Some(s), .. } = &mut self.phases[i] {
                 *s = spin;
             }
