@@ -7,6 +7,7 @@ use glam::Quat;
 use gltf_json as json;
 use json::validation::{Checked::Valid, USize64};
 use json::Index;
+use serde::Serialize;
 use std::collections::BTreeMap;
 
 /// The name of the node that holds the character: the skeleton and the skinned mesh.
@@ -232,7 +233,12 @@ impl Doc {
         }
         self.root.push(json::Animation {
             extensions: None,
-            extras: serde_json::value::to_raw_value(extras).ok(),
+            // Its numbers as the rest of the document's, for the text is written as it is.
+            extras: {
+                let mut extras = extras.clone();
+                shortest_floats(&mut extras);
+                serde_json::value::to_raw_value(&extras).ok()
+            },
             channels: out_channels,
             name: Some(name.to_string()),
             samplers,
@@ -569,19 +575,23 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
     (root, data)
 }
 
-/// Every number that is an `f32` as the shortest decimal that reads back as it: the document's
+/// A number that is an `f32` as the shortest decimal that reads back as it: the document's
 /// values are `f32`s, which a conversion to JSON's doubles would print with nine digits more.
+fn shortest(x: f64) -> f64 {
+    let single = x as f32;
+    if f64::from(single) == x {
+        single.to_string().parse::<f64>().unwrap_or(x)
+    } else {
+        x
+    }
+}
+
+/// [`shortest`], for every number in `v`.
 fn shortest_floats(v: &mut serde_json::Value) {
     match v {
         serde_json::Value::Number(n) if n.is_f64() => {
-            let x = n.as_f64().unwrap_or(0.0);
-            let single = x as f32;
-            if f64::from(single) == x {
-                if let Some(short) =
-                    single.to_string().parse::<f64>().ok().and_then(serde_json::Number::from_f64)
-                {
-                    *n = short;
-                }
+            if let Some(short) = serde_json::Number::from_f64(shortest(n.as_f64().unwrap_or(0.0))) {
+                *n = short;
             }
         }
         serde_json::Value::Array(a) => a.iter_mut().for_each(shortest_floats),
@@ -590,9 +600,60 @@ fn shortest_floats(v: &mut serde_json::Value) {
     }
 }
 
+/// A compact JSON formatter that writes every number as [`shortest`] has it, as `serde_json`
+/// writes the document's value after [`shortest_floats`].
+struct Shortest;
+
+impl serde_json::ser::Formatter for Shortest {
+    fn write_f32<W: ?Sized + std::io::Write>(&mut self, w: &mut W, v: f32) -> std::io::Result<()> {
+        self.write_f64(w, f64::from(v))
+    }
+
+    fn write_f64<W: ?Sized + std::io::Write>(&mut self, w: &mut W, v: f64) -> std::io::Result<()> {
+        serde_json::ser::CompactFormatter.write_f64(w, shortest(v))
+    }
+}
+
+/// The document's first members, its accessors and animations: most of a long clip's document.
+#[derive(serde::Serialize)]
+struct Head<'a> {
+    #[serde(skip_serializing_if = "<[_]>::is_empty")]
+    accessors: &'a [json::Accessor],
+    #[serde(skip_serializing_if = "<[_]>::is_empty")]
+    animations: &'a [json::Animation],
+}
+
 /// The document's JSON, without the material properties that only repeat glTF's defaults
 /// (which `gltf-json` writes all the same): opaque, no emission, fully rough.
-fn document_bytes(root: &json::Root, pretty: bool) -> Vec<u8> {
+///
+/// Compact, its accessors and animations (tens of thousands of members with a clip per
+/// segment) are written as they are, with [`Shortest`]'s numbers, and joined to the rest,
+/// which goes by way of a `serde_json` value for [`shortest_floats`] and the defaults'
+/// removal. Pretty, all of it goes that way (with the animations' extras laid out too).
+fn document_bytes(mut root: json::Root, pretty: bool) -> Vec<u8> {
+    if pretty {
+        return rest_bytes(&root, true);
+    }
+    let accessors = std::mem::take(&mut root.accessors);
+    let animations = std::mem::take(&mut root.animations);
+    let mut out = Vec::new();
+    Head { accessors: &accessors, animations: &animations }
+        .serialize(&mut serde_json::Serializer::with_formatter(&mut out, Shortest))
+        .expect("documents serialize");
+    let rest = rest_bytes(&root, false);
+    if out.len() <= 2 {
+        return rest;
+    }
+    // `{…head…}` and `{…rest…}` as one object: the head without its closing brace, a comma,
+    // the rest without its opening brace.
+    out.pop();
+    out.push(b',');
+    out.extend_from_slice(&rest[1..]);
+    out
+}
+
+/// [`document_bytes`] by way of a `serde_json` value.
+fn rest_bytes(root: &json::Root, pretty: bool) -> Vec<u8> {
     let mut value = serde_json::to_value(root).expect("documents serialize");
     shortest_floats(&mut value);
     if let Some(materials) = value.get_mut("materials").and_then(serde_json::Value::as_array_mut) {
@@ -624,7 +685,7 @@ fn document_bytes(root: &json::Root, pretty: bool) -> Vec<u8> {
 #[must_use]
 pub fn to_glb(scene: &Scene) -> Vec<u8> {
     let (root, bin) = to_document(scene, None);
-    let mut json = document_bytes(&root, false);
+    let mut json = document_bytes(root, false);
     while json.len() % 4 != 0 {
         json.push(b' ');
     }
@@ -650,7 +711,75 @@ pub fn to_gltf(scene: &Scene) -> (impl FnOnce(&str) -> Vec<u8>, Vec<u8>) {
         if let Some(b) = root.buffers.first_mut() {
             b.uri = Some(bin_name.to_string());
         }
-        document_bytes(&root, true)
+        document_bytes(root, true)
     };
     (document, bin)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reduce::Tolerance;
+    use crate::scene::{Animation, Cut, Joint, Material};
+    use glam::Vec3;
+
+    /// Two joints, a material, and a swinging animation cut in two, with numbers in the
+    /// extras that are `f32`s and ones that are not.
+    fn swinging() -> Scene {
+        let n = 90;
+        let times: Vec<f32> = (0..n).map(|k| k as f32 / 60.0).collect();
+        let turn = |k: usize| Quat::from_rotation_x((k as f32 * 0.09).sin() * 0.8);
+        let cut = |name: &str, start: f32, end: f32| Cut {
+            name: name.to_string(),
+            start,
+            end,
+            extras: serde_json::json!({ "start": start, "end": end, "fps": 60.0, "third": 1.0 / 3.0 }),
+        };
+        Scene {
+            joints: vec![
+                Joint {
+                    name: "hips".into(),
+                    parent: None,
+                    translation: Vec3::new(0.0, 1.0, 0.0),
+                    rotation: Quat::IDENTITY,
+                },
+                Joint {
+                    name: "spine".into(),
+                    parent: Some(0),
+                    translation: Vec3::new(0.0, 0.3, 0.0),
+                    rotation: Quat::IDENTITY,
+                },
+            ],
+            skinned: None,
+            statics: Vec::new(),
+            materials: vec![Material { name: "ink".into(), color: [0.1, 0.2, 0.3, 1.0] }],
+            animation: Some(Animation {
+                name: "doodle".into(),
+                times: times.clone(),
+                keep: vec![false; n],
+                tolerance: Tolerance::default(),
+                rotations: vec![(1, (0..n).map(turn).collect())],
+                translations: vec![(0, times.iter().map(|t| Vec3::new(0.0, 1.0, 0.7 * t)).collect())],
+                extras: serde_json::json!({ "segments": [{ "start": 0.0, "end": 0.7 }], "fps": 60.0 }),
+                clips: vec![cut("01-step", 0.0, times[41]), cut("02-step", times[41], times[n - 1])],
+            }),
+            camera: None,
+        }
+    }
+
+    /// The compact document, its accessors and animations written straight and joined to the
+    /// rest, is byte for byte the document all of it by way of a `serde_json` value.
+    #[test]
+    fn the_joined_document_is_the_document_by_way_of_a_value() {
+        let (root, _) = to_document(&swinging(), None);
+        assert!(!root.accessors.is_empty() && root.animations.len() == 3);
+        let joined = document_bytes(root.clone(), false);
+        let whole = rest_bytes(&root, false);
+        assert_eq!(String::from_utf8_lossy(&joined), String::from_utf8_lossy(&whole));
+        // The cuts' times as the shortest decimals that read back as their `f32`s; a number
+        // that is no `f32` as it is.
+        let text = String::from_utf8(joined).unwrap();
+        assert!(text.contains(&format!("\"start\":{},", 41f32 / 60.0)), "{text}");
+        assert!(text.contains(&format!("\"third\":{}", 1.0f64 / 3.0)), "{text}");
+    }
 }
