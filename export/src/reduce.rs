@@ -728,6 +728,9 @@ fn reduce_budgeted(
     let chains: Vec<Vec<usize>> = (0..nj).map(chain).collect();
     let below: Vec<Vec<usize>> =
         (0..nj).map(|i| (0..nj).filter(|&d| chains[d].contains(&i)).collect()).collect();
+    let children_of: Vec<Vec<usize>> = (0..nj)
+        .map(|i| below[i].iter().copied().filter(|&q| joints[q].parent == Some(i)).collect())
+        .collect();
     // The channels from joint `i` (its rotation if `rotation`, else its translation first) down
     // to the probe `p` of joint `q`: what still moves that probe once `i`'s channel is chosen.
     let sharing = |i: usize, rotation: bool, q: usize, p: usize| {
@@ -956,7 +959,7 @@ fn reduce_budgeted(
                 for (j, &k) in kept.iter().enumerate() {
                     let mut targets = [(Vec3::ZERO, Vec3::ZERO); 8];
                     let mut count = 0;
-                    let children = below[i].iter().copied().filter(|&q| joints[q].parent == Some(i));
+                    let children = children_of[i].iter().copied();
                     let locals = children.map(|q| (joints[q].translation, probe(k, q, 0))).chain(
                         probes[i].iter().enumerate().skip(1).map(|(p, local)| (*local, probe(k, i, p))),
                     );
@@ -979,8 +982,9 @@ fn reduce_budgeted(
             }
             // What the keys do between them matters only to the joints this one carries.
             if carries {
+                let unit: Vec<Quat> = values.iter().map(|q| q.normalize()).collect();
                 for (k, (a, b)) in between_keys(&kept, n).enumerate() {
-                    let (qa, qb) = (values[a].normalize(), values[b].normalize());
+                    let (qa, qb) = (unit[a], unit[b]);
                     let t = u(kept[a], kept[b], k).clamp(0.0, 1.0);
                     local_r[k] = qa.slerp(qb, t);
                     local_r_nlerp[k] = nlerp(qa, if qa.dot(qb) < 0.0 { -qb } else { qb }, t);
