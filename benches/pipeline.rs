@@ -8,6 +8,7 @@ use motion_doodles::import::{from_bytes, Options};
 use motion_doodles::motion::Motion;
 use motion_doodles::pipeline::{convert, ConvertOptions};
 use motion_doodles::rig::{build, infer};
+use motion_doodles::scene::Keys;
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
@@ -61,22 +62,34 @@ fn walker_times(times: usize) -> (Vec<u8>, f64) {
 
 /// Parsing against the whole conversion (as `doodle convert` does it: parse, convert, write
 /// the `.glb`) over doodles from 6 s to 400 s long: the cost should grow with the doodle, no
-/// faster.
+/// faster. For the 200 s and 400 s doodles, also with a clip per segment and root motion (as
+/// game pipelines convert) and with adaptive keys.
 fn lengths(c: &mut Criterion) {
     let opts = Options::default();
-    let conv = ConvertOptions::default();
+    let plain = ConvertOptions::default();
+    let mut engine = ConvertOptions::default();
+    (engine.scene.clips, engine.scene.root_motion) = (true, true);
+    let mut adaptive = ConvertOptions::default();
+    adaptive.scene.keys = Keys::Adaptive;
     for times in [1, 6, 30, 60] {
         let (bytes, seconds) = walker_times(times);
         let name = format!("walker x{times} ({seconds:.0} s doodle)");
         c.bench_function(&format!("{name}: parse"), |b| {
             b.iter(|| from_bytes(black_box(&bytes), &opts).unwrap())
         });
-        c.bench_function(&format!("{name}: parse, convert, glb"), |b| {
-            b.iter(|| {
-                let sketch = from_bytes(black_box(&bytes), &opts).unwrap();
-                doodle_export::to_glb(&convert(&sketch, &conv).unwrap().scene)
-            })
-        });
+        let modes: &[(&str, &ConvertOptions)] = if times >= 30 {
+            &[("", &plain), (", --root-motion --clips", &engine), (", --keys adaptive", &adaptive)]
+        } else {
+            &[("", &plain)]
+        };
+        for (mode, conv) in modes {
+            c.bench_function(&format!("{name}: parse, convert, glb{mode}"), |b| {
+                b.iter(|| {
+                    let sketch = from_bytes(black_box(&bytes), &opts).unwrap();
+                    doodle_export::to_glb(&convert(&sketch, conv).unwrap().scene)
+                })
+            });
+        }
     }
 }
 
