@@ -641,8 +641,8 @@ fn document_bytes(mut root: json::Root, pretty: bool) -> Vec<u8> {
         .serialize(&mut serde_json::Serializer::with_formatter(&mut out, Shortest))
         .expect("documents serialize");
     let rest = rest_bytes(&root, false);
-    if out.len() <= 2 {
-        return rest;
+    if out.len() <= 2 || rest.len() <= 2 {
+        return if out.len() <= 2 { rest } else { out };
     }
     // `{…head…}` and `{…rest…}` as one object: the head without its closing brace, a comma,
     // the rest without its opening brace.
