@@ -445,6 +445,10 @@ fn camera(scene: &Scene, ch: &Character, clip: Option<&Clip>, frame: &Frame) -> 
     }
     let centre = (lo + hi) / 2.0;
     let half = ((hi - lo) / 2.0 * 1.1).max(Vec2::splat(0.1));
+    // At least 16:9 wide: Blender's glTF import fits the larger magnification to the render's
+    // width and keeps its 1920×1080, so a taller view (a flip in place) would lose its top and
+    // bottom there. A wider one shows the same motion with room at the sides.
+    let half = Vec2::new(half.x.max(half.y * 16.0 / 9.0), half.y);
     let distance = 10.0 + half.x.max(half.y);
     OrthoCamera {
         translation: Vec3::new(-distance, centre.y, centre.x),

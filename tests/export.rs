@@ -103,3 +103,44 @@ fn a_sketch_without_a_doodle_is_the_rigged_character_standing() {
     let top = world[head_end].transform_point3(Vec3::ZERO).y;
     assert!(top > 1.5 && top <= 1.7501, "head top at {top} m");
 }
+
+/// The side camera is at least 16:9 wide, and frames every joint at every frame as Blender's
+/// own glTF import shows it: the larger magnification across a 1920×1080 render's width, so a
+/// view any taller would lose its top and bottom there. A flip in place is taller than wide;
+/// a walk is wider than tall.
+#[test]
+fn the_camera_frames_the_motion_in_a_16_by_9_render() {
+    for name in ["flipper.svg", "flipper.quickdraw.ndjson", "leaper.svg", "walker.json"] {
+        let sketch = from_file(&example(name), &Options::default()).unwrap();
+        let done = convert(&sketch, &ConvertOptions::default()).unwrap();
+        let glb = doodle_export::to_glb(&done.scene);
+        let loaded = load_bytes(&glb, None).unwrap();
+        let camera = loaded.doc.cameras().next().expect("a camera");
+        let gltf::camera::Projection::Orthographic(o) = camera.projection() else {
+            panic!("{name}: the camera is not orthographic")
+        };
+        assert!(o.xmag() >= o.ymag() * 16.0 / 9.0 * (1.0 - 1e-6), "{name}: {} by {}", o.xmag(), o.ymag());
+        let node = loaded.doc.nodes().find(|n| n.camera().is_some()).expect("a camera node");
+        let at = Vec3::from(node.transform().decomposed().0);
+        // Blender's fit: the larger magnification across the width, 9/16 of it up and down.
+        let (across, up) = (o.xmag().max(o.ymag()), o.xmag().max(o.ymag()) * 9.0 / 16.0);
+        let clip = done.clip.as_ref().unwrap();
+        let fps = clip.fps;
+        let joints: Vec<usize> = loaded
+            .doc
+            .nodes()
+            .filter(|n| n.camera().is_none() && n.mesh().is_none())
+            .map(|n| n.index())
+            .collect();
+        let mut widest = (0.0f32, 0.0f32);
+        for f in 0..=(clip.duration() * fps).floor() as usize {
+            let world = world_matrices(&loaded.doc, &sample(&loaded, f as f32 / fps as f32));
+            for &j in &joints {
+                let p = world[j].transform_point3(Vec3::ZERO);
+                widest = (widest.0.max((p.z - at.z).abs() / across), widest.1.max((p.y - at.y).abs() / up));
+            }
+        }
+        println!("{name}: joints reach {:.2} of the width and {:.2} of the height", widest.0, widest.1);
+        assert!(widest.0 <= 1.0 && widest.1 <= 1.0, "{name}: a joint leaves the view: {widest:?}");
+    }
+}
