@@ -428,13 +428,8 @@ fn camera(scene: &Scene, ch: &Character, clip: Option<&Clip>, frame: &Frame) -> 
     let poses: Vec<&Pose> = clip.map_or_else(|| vec![&rest], |c| c.poses.iter().step_by(3).collect());
     // The extremes, run by run on the cores there are: they are the same in any order.
     const RUN: usize = 1024;
-    let runs = doodle_export::cores::map(poses.len().div_ceil(RUN), |r| {
-        let mut run = Vec::with_capacity(2 * RUN);
-        for p in poses.iter().skip(r * RUN).take(RUN) {
-            let (a, b) = ch.bounds(p);
-            run.extend([a, b]);
-        }
-        run
+    let runs = doodle_export::cores::runs(poses.len(), RUN, |run| {
+        poses[run].iter().flat_map(|p| <[DVec2; 2]>::from(ch.bounds(p))).collect::<Vec<_>>()
     });
     runs.into_iter().flatten().for_each(&mut grow);
     for m in &scene.statics {

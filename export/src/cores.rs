@@ -102,6 +102,13 @@ pub fn map<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync) -> Vec<T> {
     all.into_iter().map(|(_, t)| t).collect()
 }
 
+/// [`map`] over `0..len` cut into runs of `size` (the last one shorter): `f` of each run's
+/// range, in order.
+pub fn runs<T: Send>(len: usize, size: usize, f: impl Fn(std::ops::Range<usize>) -> T + Sync) -> Vec<T> {
+    let size = size.max(1);
+    map(len.div_ceil(size), |r| f(r * size..((r + 1) * size).min(len)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -114,6 +121,13 @@ mod tests {
         let sums = map(8, |a| map(50, |b| a * b).iter().sum::<usize>());
         assert_eq!(sums, (0..8).map(|a| a * 1225).collect::<Vec<_>>());
         assert!(map(0, |k| k).is_empty());
+    }
+
+    #[test]
+    fn runs_cover_the_length_in_order() {
+        assert_eq!(runs(10, 4, |r| r), vec![0..4, 4..8, 8..10]);
+        assert_eq!(runs(8, 4, |r| r), vec![0..4, 4..8]);
+        assert!(runs(0, 4, |r| r).is_empty());
     }
 
     #[test]

@@ -1285,13 +1285,13 @@ fn truth(scene: &Scene, anim: &Animation, probes: &[Vec<Vec3>]) -> (Vec<Vec3>, V
         tr_of[*j] = Some(vs);
     }
     // In runs of a block's length, on the cores there are.
-    let runs = crate::cores::map(n.div_ceil(BLOCK), |r| {
-        let s = r * BLOCK;
+    let runs = crate::cores::runs(n, BLOCK, |run| {
+        let s = run.start;
         let (mut truth, mut ends) = (Vec::new(), Vec::new());
         world_probes(
             scene,
             probes,
-            BLOCK.min(n - s),
+            run.len(),
             |i, k| (tr_of[i].map(|v| v[s + k]), rot_of[i].map(|q| q[s + k])),
             |_, p| {
                 truth.extend_from_slice(p);

@@ -424,9 +424,9 @@ impl<'c> Motion<'c> {
             });
         // Each turn's room depends on its own flight alone (the poses of the others' turns do
         // not come into it): the turns' rooms are found at once, on the cores there are.
-        let spins: Vec<(usize, &Spin)> = (self.phases.iter().enumerate())
+        let spins: Vec<(usize, Spin)> = (self.phases.iter().enumerate())
             .filter_map(|(i, p)| match p {
-                Phase::Air { spin: Some(spin), .. } => Some((i, spin)),
+                Phase::Air { spin: Some(spin), .. } => Some((i, spin.clone())),
                 _ => None,
             })
             .collect();
@@ -444,14 +444,8 @@ impl<'c> Motion<'c> {
                 })
                 .collect()
         });
-        let paced: Vec<(usize, Spin)> = (spins.into_iter().zip(rooms))
-            .map(|((i, spin), room)| {
-                let mut spin = spin.clone();
-                spin.pace(&room);
-                (i, spin)
-            })
-            .collect();
-        for (i, spin) in paced {
+        for ((i, mut spin), room) in spins.into_iter().zip(rooms) {
+            spin.pace(&room);
             if let Phase::Air { spin: Some(s), .. } = &mut self.phases[i] {
                 *s = spin;
             }
@@ -989,9 +983,8 @@ impl<'c> Motion<'c> {
         };
         // The times in runs of their own, each after the pose of the time before it (as it
         // would be without the runs): the poses depend on their times only.
-        let runs = times.len().div_ceil(SAMPLE_RUN);
-        let run = |r: usize| {
-            let (lo, hi) = (r * SAMPLE_RUN, ((r + 1) * SAMPLE_RUN).min(times.len()));
+        let run = |run: std::ops::Range<usize>| {
+            let (lo, hi) = (run.start, run.end);
             let mut keys: Vec<(f64, Pose)> = Vec::with_capacity(hi - lo + 1);
             if lo > 0 {
                 keys.push((times[lo - 1], pose(times[lo - 1])));
@@ -1016,7 +1009,7 @@ impl<'c> Motion<'c> {
             }
             keys
         };
-        doodle_export::cores::map(runs, run).into_iter().flatten().unzip()
+        doodle_export::cores::runs(times.len(), SAMPLE_RUN, run).into_iter().flatten().unzip()
     }
 
     /// The clip of sampled `times` and `poses`: the swings limited (as in `known`'s, where it
@@ -1060,14 +1053,15 @@ impl<'c> Motion<'c> {
             return self.limit_run(times, poses, known);
         }
         let keyed = poses.to_vec();
-        let runs = doodle_export::cores::map(poses.len().div_ceil(SWING_RUN), |r| {
-            let (lo, hi) = ((r * SWING_RUN).saturating_sub(1), ((r + 1) * SWING_RUN).min(keyed.len()));
-            let mut run = keyed[lo..hi].to_vec();
-            self.limit_run(&times[lo..hi], &mut run, None);
-            if r > 0 {
-                run.remove(0);
+        let runs = doodle_export::cores::runs(keyed.len(), SWING_RUN, |run| {
+            // From the frame before the run, as keyed.
+            let lo = run.start.saturating_sub(1);
+            let mut limited = keyed[lo..run.end].to_vec();
+            self.limit_run(&times[lo..run.end], &mut limited, None);
+            if run.start > 0 {
+                limited.remove(0);
             }
-            run
+            limited
         });
         let guessed: Vec<Pose> = runs.into_iter().flatten().collect();
         let known = Swung { times, keyed: &keyed, limited: &guessed, run: SWING_RUN };
