@@ -11,6 +11,10 @@ use motion_doodles::rig::{build, infer};
 use motion_doodles::scene::Keys;
 use std::hint::black_box;
 
+/// The allocator the `doodle` binary uses, so that these figures are the binary's.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn bench(c: &mut Criterion) {
     for name in ["walker.json", "walker.svg"] {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join(name);

@@ -1,5 +1,11 @@
 //! `doodle`: the command-line glue over the motion-doodles libraries.
 
+/// A conversion makes and drops many small buffers, a parse many small values: mimalloc
+/// serves both faster than the system's allocator (a 400 s doodle's parse takes half the time,
+/// its conversion four fifths), for some 15 MiB more at the peak.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use clap::{Parser, Subcommand};
 use motion_doodles::check::Blender;
 use motion_doodles::doodle::{self, Thresholds};
