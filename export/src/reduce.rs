@@ -1391,8 +1391,50 @@ fn error_against(
 /// key snaps alike in both, from the same samples), so the cost grows with the clip's length
 /// and no faster: each block is tried and measured on its own, and a block that misses the
 /// bound is reduced again without the rest.
+///
+/// Under a tight bound (a few tenths of a millimetre) the rounding to 16-bit integers leaves
+/// too little of it, and keys of their own times cost more than time tracks shared between
+/// channels: where the reduced keys would take more bytes than those of a zero bound (which
+/// hold any bound), those are taken instead. Only keys that take most of what every sample
+/// would are weighed so.
 #[must_use]
 pub fn reduce_animation(scene: &Scene, anim: &Animation, tol: Tolerance) -> (Vec<Channel>, f32) {
+    let (channels, err) = reduce_within(scene, anim, tol);
+    let exact = Tolerance { distance: 0.0, quantize: false };
+    if tol != exact && 4 * key_bytes(&channels) > 3 * every_sample_bytes(anim) {
+        let (exact_channels, exact_err) = reduce_within(scene, anim, exact);
+        if key_bytes(&exact_channels) < key_bytes(&channels) {
+            return (exact_channels, exact_err);
+        }
+    }
+    (channels, err)
+}
+
+/// The bytes of the channels' keys as written: each distinct time track once, and the values.
+fn key_bytes(channels: &[Channel]) -> usize {
+    let mut bytes = 0;
+    for (i, c) in channels.iter().enumerate() {
+        if !channels[..i].iter().any(|d| d.times == c.times) {
+            bytes += 4 * c.times.len();
+        }
+        let value = match c.values {
+            Values::Rotation(_) if c.quantized => 8,
+            Values::Rotation(_) => 16,
+            Values::Translation(_) => 12,
+        };
+        bytes += value * c.times.len();
+    }
+    bytes
+}
+
+/// The bytes of every sample of every channel as floats, on one shared time track.
+fn every_sample_bytes(anim: &Animation) -> usize {
+    let n = anim.times.len();
+    n * (4 + 16 * anim.rotations.len() + 12 * anim.translations.len())
+}
+
+/// [`reduce_animation`] within `tol`, whatever the bytes.
+fn reduce_within(scene: &Scene, anim: &Animation, tol: Tolerance) -> (Vec<Channel>, f32) {
     let rest = scene.rest_world();
     let far = furthest_vertices(scene, &rest);
     let lever = levers(scene, &far, &rest);
