@@ -384,6 +384,10 @@ struct ConvertSettings {
     /// where the body turns fast.
     #[arg(long, value_enum, default_value = "frames")]
     keys: KeysArg,
+    /// How far, at most, the reduced keys put any joint or skinned vertex from the motion as
+    /// synthesized, millimetres: fewer keys the looser. 0 keeps every key, as floats.
+    #[arg(long, value_name = "MM", default_value_t = 0.5)]
+    tolerance: f64,
     /// How annotations follow the skeleton.
     #[arg(long, value_enum, default_value = "per-vertex")]
     binding: BindingArg,
@@ -412,6 +416,10 @@ struct ConvertSettings {
     #[command(flatten)]
     thresholds: ThresholdArgs,
 }
+
+/// The loosest `--tolerance`, millimetres: past a centimetre the keys no longer follow the
+/// motion an animator drew.
+const MAX_TOLERANCE_MM: f64 = 10.0;
 
 /// `--shard K/N`.
 fn parse_shard(text: &str) -> Result<(usize, usize), String> {
@@ -558,6 +566,12 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
     if !(s.height.is_finite() && s.height > 0.0) {
         return Err(fail("usage", format!("--height {}: expected a positive number of metres", s.height)));
     }
+    if !(s.tolerance.is_finite() && (0.0..=MAX_TOLERANCE_MM).contains(&s.tolerance)) {
+        return Err(fail(
+            "usage",
+            format!("--tolerance {}: expected millimetres in [0, {MAX_TOLERANCE_MM}]", s.tolerance),
+        ));
+    }
     let keyframes = match &s.keyframes {
         None => Keyframes::default(),
         Some(p) => {
@@ -575,7 +589,10 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
             keys: s.keys.into(),
             clips: s.clips,
             root_motion: s.root_motion,
-            ..SceneOptions::default()
+            tolerance: doodle_export::reduce::Tolerance {
+                distance: (s.tolerance / 1000.0) as f32,
+                quantize: s.tolerance > 0.0,
+            },
         },
         fps: s.fps,
         ..ConvertOptions::default()

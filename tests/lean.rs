@@ -91,6 +91,65 @@ fn reduced_keys_keep_every_joint_and_vertex_within_half_a_millimetre() {
     }
 }
 
+/// `doodle convert --tolerance MM` on `name`.
+fn converted_with_tolerance(name: &str, mm: &str) -> Vec<u8> {
+    let input = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples").join(name);
+    let dir = std::env::temp_dir().join(format!("doodle-lean-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join(format!("{name}-{mm}.glb"));
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_doodle"))
+        .args(["convert", "--tolerance", mm, "-o"])
+        .arg(&out)
+        .arg(&input)
+        .output()
+        .expect("the binary runs");
+    assert!(run.status.success(), "{name} --tolerance {mm}: {}", String::from_utf8_lossy(&run.stderr));
+    std::fs::read(&out).unwrap()
+}
+
+/// `--tolerance` sets the bound: 0 is the motion as synthesized, the default 0.5 mm, and a
+/// looser one gives fewer keys and bytes with every joint and vertex still within it. A bound
+/// too tight for the rounding never gives a file larger than the zero bound's.
+#[test]
+fn the_tolerance_option_sets_the_bound() {
+    for name in ["walker.json", "flipper.svg"] {
+        let full = glb(name, UNREDUCED);
+        assert!(
+            converted_with_tolerance(name, "0") == full,
+            "{name}: --tolerance 0 is not the unreduced motion"
+        );
+        assert!(
+            converted_with_tolerance(name, "0.5") == glb(name, Tolerance::default()),
+            "{name}: --tolerance 0.5 is not the default"
+        );
+        let truth = Read::new(&full);
+        let tight = converted_with_tolerance(name, "0.1");
+        assert!(tight.len() <= full.len(), "{name}: 0.1 mm takes {} bytes, 0 mm {}", tight.len(), full.len());
+        let mut before = (usize::MAX, usize::MAX);
+        for (mm, bound) in [("0.1", 0.0001f32), ("0.5", 0.0005), ("2", 0.002), ("10", 0.01)] {
+            let bytes = converted_with_tolerance(name, mm);
+            let (joint, vertex) = worst_offsets(&Read::new(&bytes), &truth);
+            let now = (bytes.len(), keys(&bytes));
+            println!(
+                "{name} --tolerance {mm}: {} bytes, {} keys; worst joint {:.3} mm, vertex {:.3} mm",
+                now.0,
+                now.1,
+                joint * 1e3,
+                vertex * 1e3
+            );
+            assert!(joint <= bound + 0.000_01, "{name} at {mm} mm: a joint strays {:.3} mm", joint * 1e3);
+            assert!(vertex <= bound + 0.000_05, "{name} at {mm} mm: a vertex strays {:.3} mm", vertex * 1e3);
+            if mm != "0.1" {
+                assert!(
+                    now.0 < before.0 && now.1 < before.1,
+                    "{name} at {mm} mm: {now:?}, tighter {before:?}"
+                );
+            }
+            before = now;
+        }
+    }
+}
+
 /// What a file holds: core glTF only, per-channel key times (shared where equal), rotations
 /// as normalized 16-bit integers, 16-bit indices, every vertex used. The walker is at most
 /// 90 KB, as the export's issue asks.

@@ -97,7 +97,12 @@ mkdir -p "$out/engine"
 for e in walker.json flipper.svg; do
   "$doodle" convert "examples/$e" --root-motion --clips -o "$out/engine/${e%%.*}.glb" > /dev/null
 done
-files=("$out"/glb/*.glb "$out/gltf/walker.gltf" "$out"/engine/*.glb)
+# The loosest and a tight --tolerance (which falls back to the keys of a zero bound).
+mkdir -p "$out/tolerance"
+for mm in 0 0.2 10; do
+  "$doodle" convert examples/flipper.svg --tolerance "$mm" -o "$out/tolerance/flipper-$mm.glb" > /dev/null
+done
+files=("$out"/glb/*.glb "$out/gltf/walker.gltf" "$out"/engine/*.glb "$out"/tolerance/*.glb)
 
 # A full disk: the conversion fails with one error line and the old output stays whole,
 # also when the new .bin fits and only its .gltf does not.
