@@ -386,7 +386,7 @@ struct ConvertSettings {
     keys: KeysArg,
     /// How far, at most, the reduced keys put any joint or skinned vertex from the motion as
     /// synthesized, millimetres: fewer keys the looser. 0 keeps every key, as floats.
-    #[arg(long, value_name = "MM", default_value_t = 0.5)]
+    #[arg(long, value_name = "MM", default_value_t = 0.5, allow_negative_numbers = true)]
     tolerance: f64,
     /// How annotations follow the skeleton.
     #[arg(long, value_enum, default_value = "per-vertex")]

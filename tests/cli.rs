@@ -151,6 +151,27 @@ fn bad_usage_exits_2() {
     assert_eq!(out.status.code(), Some(2));
     assert_eq!(stdout_json(&out)["error"]["code"], "usage");
     assert!(doodle(&["--help"]).status.success());
+    // A bound out of range is one line naming the option and the range, whatever its sign.
+    let walker = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/walker.json");
+    let out_file = std::env::temp_dir().join(format!("doodle-cli-tolerance-{}.glb", std::process::id()));
+    for bad in ["-1", "11", "nan", "inf"] {
+        let out = doodle(&[
+            "convert",
+            walker.to_str().unwrap(),
+            "--tolerance",
+            bad,
+            "-o",
+            out_file.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(2), "--tolerance {bad}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.lines().count(), 1, "--tolerance {bad}: {err}");
+        assert!(
+            err.starts_with("error: --tolerance ") && err.contains("[0, 10]"),
+            "--tolerance {bad}: {err}"
+        );
+        assert!(!out_file.exists(), "--tolerance {bad} wrote a file");
+    }
 }
 
 #[test]
