@@ -91,6 +91,46 @@ fn reduced_keys_keep_every_joint_and_vertex_within_half_a_millimetre() {
     }
 }
 
+/// Generated sketches: varied characters, doodles of random actions and of flips of up to
+/// four loops drawn by varied hands, a third of them with root motion. Read by a reader that
+/// takes the 16-bit keys as they are (as three.js does) and by one that normalizes them (as
+/// Blender does), every joint keeps within the bound at every frame and halfway between.
+#[test]
+fn generated_sketches_keep_the_bound_for_either_kind_of_reader() {
+    use motion_doodles::gen::examples::{scripted_sketch, Script};
+    use motion_doodles::gen::Rng;
+    use motion_doodles::import::from_bytes;
+    let mut rng = Rng::new(12);
+    let (mut worst_joint, mut worst_vertex) = (0.0f32, 0.0f32);
+    for k in 0..24 {
+        let script = if k % 2 == 0 { Script::Varied } else { Script::Random { extra_actions: 5 } };
+        let slowness = rng.range(0.7, 1.5);
+        let sketch = scripted_sketch(&mut rng, script, slowness);
+        let bytes = motion_doodles::gen::write::to_json(&sketch);
+        let sketch = from_bytes(bytes.as_bytes(), &Options::default()).unwrap();
+        let root_motion = k % 3 == 0;
+        let glb = |tolerance| {
+            let scene = SceneOptions { tolerance, root_motion, ..SceneOptions::default() };
+            let done = convert(&sketch, &ConvertOptions { scene, ..Default::default() }).unwrap();
+            doodle_export::to_glb(&done.scene)
+        };
+        let (lean, full) = (glb(Tolerance::default()), glb(UNREDUCED));
+        for normalizing in [false, true] {
+            let read = |b: &[u8]| if normalizing { Read::new(b).normalizing() } else { Read::new(b) };
+            let (joint, vertex) = worst_offsets(&read(&lean), &read(&full));
+            assert!(
+                joint <= 0.000_5,
+                "sketch {k} (normalizing: {normalizing}): a joint strays {:.4} mm",
+                joint * 1e3
+            );
+            worst_joint = worst_joint.max(joint);
+            worst_vertex = worst_vertex.max(vertex);
+        }
+    }
+    println!("worst joint {:.3} mm, vertex {:.3} mm", worst_joint * 1e3, worst_vertex * 1e3);
+    assert!(worst_vertex <= 0.000_55, "a vertex strays {:.3} mm", worst_vertex * 1e3);
+}
+
 /// `doodle convert --tolerance MM` on `name`.
 fn converted_with_tolerance(name: &str, mm: &str) -> Vec<u8> {
     let input = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples").join(name);

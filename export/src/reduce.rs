@@ -1,7 +1,9 @@
 //! Key reduction, channel by channel. Each joint's rotation and the root's translation keep
 //! only the keys that linear interpolation between their neighbours does not reproduce, within
-//! a bound on where things end up: no joint and no skinned vertex moves more than
-//! [`Tolerance::distance`] (0.5 mm) from where the unreduced motion puts it, at any sample.
+//! a bound on where things end up: no joint, and no joint's furthest skinned vertex, moves
+//! more than [`Tolerance::distance`] (0.5 mm) from where the unreduced motion puts it, at any
+//! sample, for readers that slerp the keys as they are, that normalize them, or that
+//! interpolate their components.
 //!
 //! First the channels are reduced from the root down, each within what the keys chosen above
 //! it left of the bound, measured sample by sample, with key values free
@@ -10,7 +12,7 @@
 //! reach, along the bones, from the joint to anything it moves), shared out between the
 //! channels that add up along a limb, with keys on the samples. Either way the whole reduced
 //! motion is then measured against the unreduced one, joint by joint and sample by sample,
-//! and reduced again more tightly if it went over.
+//! for each kind of reader, and reduced again more tightly if it went over.
 
 use crate::scene::{Animation, Scene};
 use glam::{Affine3A, Mat4, Quat, Vec3, Vec4};
@@ -18,8 +20,8 @@ use glam::{Affine3A, Mat4, Quat, Vec3, Vec4};
 /// How far the reduced motion may stray.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tolerance {
-    /// Largest distance, metres, any joint or skinned vertex may move from the unreduced
-    /// motion. Default: 0.5 mm.
+    /// Largest distance, metres, any joint (or its furthest skinned vertex) may move from the
+    /// unreduced motion. Default: 0.5 mm.
     pub distance: f32,
     /// Write rotations as normalized 16-bit integers where that keeps the bound. Default: yes.
     pub quantize: bool,
@@ -1229,8 +1231,8 @@ fn world_probes(
 }
 
 /// The largest distance, over every sample and every probe, between the reduced channels'
-/// motion and the unreduced animation's (`truth`), for readers that slerp and for those that
-/// interpolate quaternion components one by one.
+/// motion and the unreduced animation's (`truth`), for every kind of [`Reader`] the keys
+/// differ for.
 fn largest_error(
     scene: &Scene,
     anim: &Animation,
@@ -1249,13 +1251,23 @@ fn largest_error(
         }
         Values::Translation(_) => false,
     });
-    if !wide {
-        return error_against(scene, anim, channels, probes, truth, false, (bound, over));
+    // Keys on the 16-bit grid are a little off unit length, which a reader that takes them as
+    // they are (three.js) turns into a little scaling of everything below the joint.
+    let quantized = channels.iter().any(|c| c.quantized && matches!(c.values, Values::Rotation(_)));
+    let mut readers = vec![Reader::Slerp];
+    if quantized {
+        readers.push(Reader::RawSlerp);
     }
-    // Both kinds of reader, at once where a core is free.
-    let passes = crate::cores::map(2, |pass| {
+    if wide {
+        readers.push(Reader::ComponentWise);
+    }
+    if readers.len() == 1 {
+        return error_against(scene, anim, channels, probes, truth, readers[0], (bound, over));
+    }
+    // The kinds of reader at once, where cores are free.
+    let passes = crate::cores::map(readers.len(), |pass| {
         let mut missed = vec![false; over.len()];
-        let err = error_against(scene, anim, channels, probes, truth, pass == 1, (bound, &mut missed));
+        let err = error_against(scene, anim, channels, probes, truth, readers[pass], (bound, &mut missed));
         (err, missed)
     });
     let mut worst = 0.0f32;
@@ -1266,6 +1278,47 @@ fn largest_error(
         }
     }
     worst
+}
+
+/// How a reader interpolates rotation keys.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Reader {
+    /// By slerp, normalized (Godot, Unity, glTF-Transform).
+    Slerp,
+    /// By slerp of the keys as they are, as three.js does: a key exactly, and between keys
+    /// the slerp formula unnormalized (normalized only where it falls back to a lerp).
+    RawSlerp,
+    /// Each component on its own, then normalized, as Blender's importer does.
+    ComponentWise,
+}
+
+/// three.js's `Quaternion.slerpFlat`, in its doubles: `a` at 0 and `b` at 1 as they are, and
+/// between them the slerp formula, which keeps the keys' lengths off one.
+fn raw_slerp(a: Quat, b: Quat, u: f32) -> Quat {
+    if u == 0.0 {
+        return a;
+    }
+    if u == 1.0 {
+        return b;
+    }
+    let (a, b) = (a.to_array().map(f64::from), b.to_array().map(f64::from));
+    let t = f64::from(u);
+    let cos: f64 = (0..4).map(|c| a[c] * b[c]).sum();
+    let dir = if cos >= 0.0 { 1.0 } else { -1.0 };
+    let sqr_sin = 1.0 - cos * cos;
+    let (mut s, mut t2) = (1.0 - t, t);
+    if sqr_sin > f64::EPSILON {
+        let sin = sqr_sin.sqrt();
+        let len = sin.atan2(cos * dir);
+        s = (s * len).sin() / sin;
+        t2 = (t2 * len).sin() / sin;
+    }
+    let mut q: [f64; 4] = std::array::from_fn(|c| a[c] * s + b[c] * t2 * dir);
+    if sqr_sin <= f64::EPSILON {
+        let f = 1.0 / q.iter().map(|x| x * x).sum::<f64>().sqrt();
+        q = q.map(|x| x * f);
+    }
+    Quat::from_array(q.map(|x| x as f32))
 }
 
 /// A turn between neighbouring keys under which interpolating quaternion components one by one
@@ -1312,15 +1365,14 @@ fn truth(scene: &Scene, anim: &Animation, probes: &[Vec<Vec3>]) -> (Vec<Vec3>, V
 }
 
 /// The largest distance from `truth` of the reduced channels' probes, with rotations
-/// interpolated by slerp, or with `component_wise`, as Blender's importer does (each component
-/// on its own, then normalized).
+/// interpolated as `reader` does.
 fn error_against(
     scene: &Scene,
     anim: &Animation,
     channels: &[Channel],
     probes: &[Vec<Vec3>],
     (truth, offsets): &(Vec<Vec3>, Vec<usize>),
-    component_wise: bool,
+    reader: Reader,
     (bound, over): (f32, &mut [bool]),
 ) -> f32 {
     let n = anim.times.len();
@@ -1358,11 +1410,13 @@ fn error_against(
             });
             let rot = rot_ch[i].map(|(ts, q)| {
                 let (a, b, u) = at(ts, &mut rot_cursor[i], t);
-                if component_wise {
-                    let b = if q[a].dot(q[b]) < 0.0 { -q[b] } else { q[b] };
-                    Quat::from_vec4(Vec4::from(q[a]).lerp(Vec4::from(b), u)).normalize()
-                } else {
-                    q[a].slerp(q[b], u).normalize()
+                match reader {
+                    Reader::ComponentWise => {
+                        let b = if q[a].dot(q[b]) < 0.0 { -q[b] } else { q[b] };
+                        Quat::from_vec4(Vec4::from(q[a]).lerp(Vec4::from(b), u)).normalize()
+                    }
+                    Reader::Slerp => q[a].slerp(q[b], u).normalize(),
+                    Reader::RawSlerp => raw_slerp(q[a], q[b], u),
                 }
             });
             (tr, rot)

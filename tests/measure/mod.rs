@@ -198,6 +198,9 @@ pub struct Read {
     skin_joints: Vec<usize>,
     ibm: Vec<Mat4>,
     verts: Vec<(Vec3, [usize; 4], [f32; 4])>,
+    /// Whether rotations are normalized once interpolated, as Blender's and Godot's importers
+    /// do; else taken as they are (16-bit keys are a little off unit length).
+    normalize: bool,
 }
 
 impl Read {
@@ -278,7 +281,15 @@ impl Read {
             skin_joints,
             ibm,
             verts,
+            normalize: false,
         }
+    }
+
+    /// The same, for a reader that normalizes each rotation once interpolated.
+    #[allow(dead_code)]
+    pub fn normalizing(mut self) -> Self {
+        self.normalize = true;
+        self
     }
 
     /// The node named `name`.
@@ -299,7 +310,8 @@ impl Read {
             match c.path {
                 gltf::animation::Property::Translation => trs[c.node].0 = Vec3::new(v[0], v[1], v[2]),
                 gltf::animation::Property::Rotation => {
-                    trs[c.node].1 = Quat::from_xyzw(v[0], v[1], v[2], v[3])
+                    let q = Quat::from_xyzw(v[0], v[1], v[2], v[3]);
+                    trs[c.node].1 = if self.normalize { q.normalize() } else { q };
                 }
                 gltf::animation::Property::Scale => trs[c.node].2 = Vec3::new(v[0], v[1], v[2]),
                 gltf::animation::Property::MorphTargetWeights => {}
