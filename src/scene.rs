@@ -223,6 +223,15 @@ pub fn build(
         let mut a = animation(ch, &on_keys(c, opts.keys), &frame, &joints, opts.tolerance);
         if opts.clips {
             a.clips = cuts(c, &a);
+            // Every channel keys the frames the clips are cut at: each clip then plays the
+            // doodle's own keys, which the reduction measured, and nothing in between.
+            for cut in &a.clips {
+                for t in [cut.start, cut.end] {
+                    if let Some(k) = a.times.iter().position(|&x| x == t) {
+                        a.keep[k] = true;
+                    }
+                }
+            }
         }
         a
     });

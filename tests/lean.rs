@@ -131,6 +131,56 @@ fn generated_sketches_keep_the_bound_for_either_kind_of_reader() {
     assert!(worst_vertex <= 0.000_55, "a vertex strays {:.3} mm", worst_vertex * 1e3);
 }
 
+/// With `--root-motion --clips`: each clip, played from its start, keeps every joint within
+/// the bound of the unreduced motion at the same moment of `doodle`, for either kind of reader.
+#[test]
+fn clips_keep_the_bound_against_the_unreduced_motion() {
+    for name in ["walker.json", "flipper.svg", "leaper.json", "stomper.json"] {
+        let glb = |tolerance| {
+            let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples").join(name);
+            let sketch = from_file(&path, &Options::default()).unwrap();
+            let scene = SceneOptions { tolerance, root_motion: true, clips: true, ..SceneOptions::default() };
+            let done = convert(&sketch, &ConvertOptions { scene, ..Default::default() }).unwrap();
+            doodle_export::to_glb(&done.scene)
+        };
+        let (lean, full) = (glb(Tolerance::default()), glb(UNREDUCED));
+        let doc = document(&lean);
+        let mut clips = 0;
+        for (i, a) in doc.document.animations().enumerate().skip(1) {
+            let extras: serde_json::Value = serde_json::from_str(a.extras().as_ref().unwrap().get()).unwrap();
+            let start = extras["start"].as_f64().unwrap() as f32;
+            for normalizing in [false, true] {
+                let read = |b: &[u8], i| {
+                    let r = Read::animation(b, i);
+                    if normalizing {
+                        r.normalizing()
+                    } else {
+                        r
+                    }
+                };
+                let (clip, truth) = (read(&lean, i), read(&full, 0));
+                let steps = (clip.duration * 120.0).round() as usize;
+                let mut worst = 0.0f32;
+                for s in 0..=steps {
+                    let t = (s as f32 / 120.0).min(clip.duration);
+                    let (wc, wt) = (clip.world_at(t), truth.world_at(start + t));
+                    for (j, _) in truth.joints() {
+                        worst = worst.max(wc[j].w_axis.truncate().distance(wt[j].w_axis.truncate()));
+                    }
+                }
+                assert!(
+                    worst <= 0.000_5,
+                    "{name} {:?} (normalizing: {normalizing}): a joint strays {:.3} mm",
+                    a.name(),
+                    worst * 1e3
+                );
+            }
+            clips += 1;
+        }
+        assert!(clips > 0, "{name}: no clips");
+    }
+}
+
 /// `doodle convert --tolerance MM` on `name`.
 fn converted_with_tolerance(name: &str, mm: &str) -> Vec<u8> {
     let input = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples").join(name);

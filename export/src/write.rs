@@ -343,8 +343,11 @@ impl Doc {
     }
 }
 
-/// A cut's channels: each channel's keys strictly between the cut's ends, and at both ends the
-/// unreduced sample there, times shifted so that the cut starts at 0.
+/// A cut's channels: each channel's keys from the cut's start to its end, times shifted so
+/// that the cut starts at 0. Every channel keys the frames the clips are cut at (the scene
+/// marks them to stay), so a clip plays the doodle's own keys, as measured; at an end that a
+/// channel does not key, its value is the doodle's there, interpolated between its keys (and
+/// put on the 16-bit grid where the channel is).
 fn cut_channels(anim: &crate::Animation, channels: &[Channel], cut: &crate::Cut) -> Vec<Channel> {
     let sample =
         |t: f32| anim.times.partition_point(|&x| x < t - 1e-6).min(anim.times.len().saturating_sub(1));
@@ -352,21 +355,46 @@ fn cut_channels(anim: &crate::Animation, channels: &[Channel], cut: &crate::Cut)
     let (t0, t1) = (anim.times[a], anim.times[b]);
     let mut out = Vec::new();
     for c in channels {
-        // The keys strictly inside the cut, found by bisection: a long doodle has hundreds of
-        // cuts, and each channel thousands of keys.
-        let from = c.times.partition_point(|&x| x <= t0);
-        let inside = from..c.times.partition_point(|&x| x < t1).max(from);
-        let mut times = vec![0.0];
+        // The keys within the cut, found by bisection: a long doodle has hundreds of cuts, and
+        // each channel thousands of keys.
+        let from = c.times.partition_point(|&x| x < t0);
+        let inside = from..c.times.partition_point(|&x| x <= t1).max(from);
+        let keyed_start = c.times.get(from) == Some(&t0);
+        let keyed_end = !inside.is_empty() && c.times[inside.end - 1] == t1;
+        // Where the doodle's keys put the channel at `t`: the span's ends and how far along.
+        let span = |t: f32| {
+            let k = c.times.partition_point(|&x| x <= t).clamp(1, c.times.len().max(2) - 1);
+            let (ta, tb) = (c.times[k - 1], c.times.get(k).copied().unwrap_or(c.times[k - 1]));
+            let u = if tb > ta { ((t - ta) / (tb - ta)).clamp(0.0, 1.0) } else { 0.0 };
+            (k - 1, k.min(c.times.len() - 1), u)
+        };
+        let mut times = Vec::with_capacity(inside.len() + 2);
+        if !keyed_start {
+            times.push(0.0);
+        }
         times.extend(c.times[inside.clone()].iter().map(|t| t - t0));
-        times.push(t1 - t0);
+        if !keyed_end {
+            times.push(t1 - t0);
+        }
         let values = match &c.values {
             Values::Rotation(qs) => {
-                let full = &anim.rotations.iter().find(|(j, _)| *j == c.joint).expect("a rotation channel").1;
-                let end =
-                    |k: usize| if c.quantized { crate::reduce::snap(full[k]) } else { full[k].normalize() };
-                let mut v = vec![end(a)];
+                let end = |t: f32| {
+                    let (i, j, u) = span(t);
+                    let q = qs[i].normalize().slerp(qs[j].normalize(), u);
+                    if c.quantized {
+                        crate::reduce::snap(q)
+                    } else {
+                        q.normalize()
+                    }
+                };
+                let mut v = Vec::with_capacity(times.len());
+                if !keyed_start {
+                    v.push(end(t0));
+                }
                 v.extend_from_slice(&qs[inside]);
-                v.push(end(b));
+                if !keyed_end {
+                    v.push(end(t1));
+                }
                 // Neighbours in one hemisphere.
                 for k in 1..v.len() {
                     if v[k].dot(v[k - 1]) < 0.0 {
@@ -376,11 +404,18 @@ fn cut_channels(anim: &crate::Animation, channels: &[Channel], cut: &crate::Cut)
                 Values::Rotation(v)
             }
             Values::Translation(vs) => {
-                let full =
-                    &anim.translations.iter().find(|(j, _)| *j == c.joint).expect("a translation channel").1;
-                let mut v = vec![full[a]];
+                let end = |t: f32| {
+                    let (i, j, u) = span(t);
+                    vs[i].lerp(vs[j], u)
+                };
+                let mut v = Vec::with_capacity(times.len());
+                if !keyed_start {
+                    v.push(end(t0));
+                }
                 v.extend_from_slice(&vs[inside]);
-                v.push(full[b]);
+                if !keyed_end {
+                    v.push(end(t1));
+                }
                 Values::Translation(v)
             }
         };

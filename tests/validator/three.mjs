@@ -3,7 +3,7 @@
 // 60 fps. Checks, and prints one line per file:
 // - every bone's world transform is finite at every frame of every animation;
 // - each clip after `doodle` lasts as its extras say (end - start), and at every frame poses
-//   the skeleton as `doodle` does at the same moment (start + t), within 1.5 mm;
+//   the skeleton as `doodle` does at the same moment (start + t), within 0.1 mm;
 // - with a `root` bone: it stays on the ground (y = 0) and `hips` stays over it.
 // Exits 1 on the first file that fails.
 import { readFile } from 'node:fs/promises';
@@ -72,7 +72,10 @@ for (const file of process.argv.slice(2)) {
     }
     mixer.stopAllAction();
   }
-  if (worst > 0.0015) fail(file, `a clip strays ${(worst * 1000).toFixed(2)} mm from doodle`);
+  // A clip plays the doodle's own keys. What is left is three.js's own: it takes a 16-bit key
+  // as it is (a little off unit length) at the key, but normalizes between two equal keys, and
+  // the clip and `doodle` meet such a key from either side.
+  if (worst > 0.0001) fail(file, `a clip strays ${(worst * 1000).toFixed(3)} mm from doodle`);
   console.log(
     `${file}: three.js ${THREE.REVISION} played ${gltf.animations.length} animations (${clips.length} clips), ` +
       `${frames} frames, ${bones.length} bones${root ? ', root motion' : ''}; clips within ${(worst * 1000).toFixed(3)} mm of doodle`,
