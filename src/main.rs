@@ -384,8 +384,9 @@ struct ConvertSettings {
     /// where the body turns fast.
     #[arg(long, value_enum, default_value = "frames")]
     keys: KeysArg,
-    /// How far, at most, the reduced keys put any joint or skinned vertex from the motion as
-    /// synthesized, millimetres: fewer keys the looser. 0 keeps every key, as floats.
+    /// How far, at most, the reduced keys put any joint (and its furthest skinned vertex) from
+    /// the motion as synthesized, millimetres: fewer keys the looser. 0 keeps every key, as
+    /// floats.
     #[arg(long, value_name = "MM", default_value_t = 0.5, allow_negative_numbers = true)]
     tolerance: f64,
     /// How annotations follow the skeleton.

@@ -225,9 +225,11 @@ pub fn build(
             a.clips = cuts(c, &a);
             // Every channel keys the frames the clips are cut at: each clip then plays the
             // doodle's own keys, which the reduction measured, and nothing in between.
+            // (By bisection: a long doodle has hundreds of cuts and thousands of samples.)
             for cut in &a.clips {
                 for t in [cut.start, cut.end] {
-                    if let Some(k) = a.times.iter().position(|&x| x == t) {
+                    let k = a.times.partition_point(|&x| x < t);
+                    if a.times.get(k) == Some(&t) {
                         a.keep[k] = true;
                     }
                 }

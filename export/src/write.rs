@@ -354,7 +354,7 @@ fn cut_channels(anim: &crate::Animation, channels: &[Channel], cut: &crate::Cut)
     let (a, b) = (sample(cut.start), sample(cut.end));
     let (t0, t1) = (anim.times[a], anim.times[b]);
     let mut out = Vec::new();
-    for c in channels {
+    for c in channels.iter().filter(|c| !c.times.is_empty()) {
         // The keys within the cut, found by bisection: a long doodle has hundreds of cuts, and
         // each channel thousands of keys.
         let from = c.times.partition_point(|&x| x < t0);
@@ -368,14 +368,11 @@ fn cut_channels(anim: &crate::Animation, channels: &[Channel], cut: &crate::Cut)
             let u = if tb > ta { ((t - ta) / (tb - ta)).clamp(0.0, 1.0) } else { 0.0 };
             (k - 1, k.min(c.times.len() - 1), u)
         };
-        let mut times = Vec::with_capacity(inside.len() + 2);
-        if !keyed_start {
-            times.push(0.0);
-        }
-        times.extend(c.times[inside.clone()].iter().map(|t| t - t0));
-        if !keyed_end {
-            times.push(t1 - t0);
-        }
+        let times = with_ends(
+            (!keyed_start).then_some(0.0),
+            c.times[inside.clone()].iter().map(|t| t - t0),
+            (!keyed_end).then_some(t1 - t0),
+        );
         let values = match &c.values {
             Values::Rotation(qs) => {
                 let end = |t: f32| {
@@ -387,14 +384,11 @@ fn cut_channels(anim: &crate::Animation, channels: &[Channel], cut: &crate::Cut)
                         q.normalize()
                     }
                 };
-                let mut v = Vec::with_capacity(times.len());
-                if !keyed_start {
-                    v.push(end(t0));
-                }
-                v.extend_from_slice(&qs[inside]);
-                if !keyed_end {
-                    v.push(end(t1));
-                }
+                let mut v = with_ends(
+                    (!keyed_start).then(|| end(t0)),
+                    qs[inside].iter().copied(),
+                    (!keyed_end).then(|| end(t1)),
+                );
                 // Neighbours in one hemisphere.
                 for k in 1..v.len() {
                     if v[k].dot(v[k - 1]) < 0.0 {
@@ -408,20 +402,21 @@ fn cut_channels(anim: &crate::Animation, channels: &[Channel], cut: &crate::Cut)
                     let (i, j, u) = span(t);
                     vs[i].lerp(vs[j], u)
                 };
-                let mut v = Vec::with_capacity(times.len());
-                if !keyed_start {
-                    v.push(end(t0));
-                }
-                v.extend_from_slice(&vs[inside]);
-                if !keyed_end {
-                    v.push(end(t1));
-                }
-                Values::Translation(v)
+                Values::Translation(with_ends(
+                    (!keyed_start).then(|| end(t0)),
+                    vs[inside].iter().copied(),
+                    (!keyed_end).then(|| end(t1)),
+                ))
             }
         };
         out.push(Channel { joint: c.joint, times, values, quantized: c.quantized });
     }
     out
+}
+
+/// `inside`, after `start` and before `end` where they are given.
+fn with_ends<T>(start: Option<T>, inside: impl Iterator<Item = T>, end: Option<T>) -> Vec<T> {
+    start.into_iter().chain(inside).chain(end).collect()
 }
 
 /// Weights as normalized 8-bit integers, when each is one exactly (within a millionth) and
