@@ -1849,4 +1849,23 @@ mod tests {
             assert!(miss(chosen) <= exact + 1e-7, "{k}: {} against {exact}", miss(chosen));
         }
     }
+
+    /// three.js's reading of 16-bit keys: the keys themselves at their times, the slerp
+    /// between unit keys, and between two equal keys off unit length their normalized value.
+    #[test]
+    fn the_raw_slerp_reads_keys_as_three_js_does() {
+        let a = Quat::from_rotation_z(0.3);
+        let b = Quat::from_rotation_z(0.9);
+        let mid = raw_slerp(a, b, 0.5);
+        assert!(mid.abs_diff_eq(Quat::from_rotation_z(0.6), 1e-6), "{mid:?}");
+        let long = a * 1.00002;
+        assert_eq!(raw_slerp(long, b, 0.0), long);
+        assert_eq!(raw_slerp(long, b, 1.0), b);
+        // Off unit length between distinct keys off it, not normalized.
+        let between = raw_slerp(long, b * 1.00002, 0.5);
+        assert!(between.length() > 1.000_005, "{}", between.length());
+        // Equal keys: the lerp three.js falls back to, normalized.
+        let same = raw_slerp(long, long, 0.5);
+        assert!((same.length() - 1.0).abs() < 1e-6, "{}", same.length());
+    }
 }
