@@ -174,7 +174,7 @@ echo "== glTF-Transform resample finds next to nothing to drop"
 node "$repo/tests/validator/resample.mjs" 2 0.5 "$out/glb/walker-json.glb"
 node "$repo/tests/validator/resample.mjs" 100 0.5 "$out"/glb/*.glb "$out"/engine/*.glb > "$out/resample.txt" ||
   { cat "$out/resample.txt"; exit 1; }
-echo "$(wc -l < "$out/resample.txt") files: under 0.5% of keys each beyond the 20° spans"
+echo "$(wc -l < "$out/resample.txt") files: under 0.5% of keys each beyond the 20° spans and the clips' cut frames"
 
 # three.js's GLTFLoader, in node, plays every animation of every file frame by frame: the
 # clips pose as the whole doodle does, and the root stays on the ground under the hips.
