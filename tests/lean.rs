@@ -25,11 +25,13 @@ const EXAMPLES: [&str; 8] = [
 ];
 
 fn glb(name: &str, tolerance: Tolerance) -> Vec<u8> {
+    glb_with(name, SceneOptions { tolerance, ..SceneOptions::default() })
+}
+
+fn glb_with(name: &str, scene: SceneOptions) -> Vec<u8> {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples").join(name);
     let sketch = from_file(&path, &Options::default()).unwrap();
-    let opts =
-        ConvertOptions { scene: SceneOptions { tolerance, ..SceneOptions::default() }, ..Default::default() };
-    let done = convert(&sketch, &opts).unwrap();
+    let done = convert(&sketch, &ConvertOptions { scene, ..Default::default() }).unwrap();
     doodle_export::to_glb(&done.scene)
 }
 
@@ -51,11 +53,18 @@ fn keys(glb: &[u8]) -> usize {
 /// The largest distance of any skin joint and of any skinned vertex between two files'
 /// motions, read at 120 Hz over the second's length: every frame of 60 fps and halfway between.
 fn worst_offsets(a: &Read, b: &Read) -> (f32, f32) {
-    let steps = (b.duration * 120.0).ceil() as usize;
+    worst_offsets_from(a, b, 0.0)
+}
+
+/// [`worst_offsets`] of `a` from `b` read `start` seconds later, over as much of `a` as `b`
+/// covers (a clip against the stretch of the whole motion it was cut from).
+fn worst_offsets_from(a: &Read, b: &Read, start: f32) -> (f32, f32) {
+    let length = a.duration.min(b.duration - start);
+    let steps = (length * 120.0).ceil() as usize;
     let (mut joint, mut vertex) = (0.0f32, 0.0f32);
     for k in 0..=steps {
-        let t = (k as f32 / 120.0).min(b.duration);
-        let (wa, wb) = (a.world_at(t), b.world_at(t));
+        let t = (k as f32 / 120.0).min(length);
+        let (wa, wb) = (a.world_at(t), b.world_at(start + t));
         for (j, _) in b.joints() {
             joint = joint.max(wa[j].w_axis.truncate().distance(wb[j].w_axis.truncate()));
         }
@@ -137,11 +146,10 @@ fn generated_sketches_keep_the_bound_for_either_kind_of_reader() {
 fn clips_keep_the_bound_against_the_unreduced_motion() {
     for name in ["walker.json", "flipper.svg", "leaper.json", "stomper.json"] {
         let glb = |tolerance| {
-            let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples").join(name);
-            let sketch = from_file(&path, &Options::default()).unwrap();
-            let scene = SceneOptions { tolerance, root_motion: true, clips: true, ..SceneOptions::default() };
-            let done = convert(&sketch, &ConvertOptions { scene, ..Default::default() }).unwrap();
-            doodle_export::to_glb(&done.scene)
+            glb_with(
+                name,
+                SceneOptions { tolerance, root_motion: true, clips: true, ..SceneOptions::default() },
+            )
         };
         let (lean, full) = (glb(Tolerance::default()), glb(UNREDUCED));
         let doc = document(&lean);
@@ -158,16 +166,7 @@ fn clips_keep_the_bound_against_the_unreduced_motion() {
                         r
                     }
                 };
-                let (clip, truth) = (read(&lean, i), read(&full, 0));
-                let steps = (clip.duration * 120.0).round() as usize;
-                let mut worst = 0.0f32;
-                for s in 0..=steps {
-                    let t = (s as f32 / 120.0).min(clip.duration);
-                    let (wc, wt) = (clip.world_at(t), truth.world_at(start + t));
-                    for (j, _) in truth.joints() {
-                        worst = worst.max(wc[j].w_axis.truncate().distance(wt[j].w_axis.truncate()));
-                    }
-                }
+                let (worst, _) = worst_offsets_from(&read(&lean, i), &read(&full, 0), start);
                 assert!(
                     worst <= 0.000_5,
                     "{name} {:?} (normalizing: {normalizing}): a joint strays {:.3} mm",
