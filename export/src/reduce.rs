@@ -1206,12 +1206,14 @@ fn snap_chains(
     }
 }
 
-/// Local transforms of every joint at each of the animation's sample times, by `sample`,
-/// folded into world positions of the probes and handed to `visit` sample by sample.
+/// Local transforms of every joint at each of the animation's sample times (those of `only`,
+/// if given), by `sample`, folded into world positions of the probes and handed to `visit`
+/// sample by sample.
 fn world_probes(
     scene: &Scene,
     probes: &[Vec<Vec3>],
     n: usize,
+    only: Option<&[bool]>,
     mut local: impl FnMut(usize, usize) -> (Option<Vec3>, Option<Quat>),
     mut visit: impl FnMut(usize, &[Vec3]),
 ) {
@@ -1219,6 +1221,9 @@ fn world_probes(
     let mut world = vec![Affine3A::IDENTITY; joints.len()];
     let mut points = Vec::new();
     for k in 0..n {
+        if only.is_some_and(|only| !only[k]) {
+            continue;
+        }
         points.clear();
         for (i, j) in joints.iter().enumerate() {
             let (t, r) = local(i, k);
@@ -1242,15 +1247,25 @@ fn largest_error(
     bound: f32,
     over: &mut [bool],
 ) -> f32 {
-    // Where no two neighbouring keys turn more than `NARROW` apart, interpolating the components
-    // strays from a slerp by under half a micrometre a metre (the turn cubed over 250): the
-    // same motion, and not worth measuring again.
-    let wide = channels.iter().any(|c| match &c.values {
-        Values::Rotation(q) => {
-            q.windows(2).any(|w| between(w[0].normalize(), w[1].normalize()) > chord_of(NARROW))
+    // Between neighbouring keys that turn no more than `NARROW` apart, interpolating the
+    // components strays from a slerp by under half a micrometre a metre (the turn cubed over
+    // 250): the same motion, and not worth measuring again. Only the samples inside a wider
+    // turn of some channel are measured for such readers.
+    let n = anim.times.len();
+    let mut wide_at = vec![false; n];
+    for c in channels {
+        let Values::Rotation(q) = &c.values else { continue };
+        for (w, t) in q.windows(2).zip(c.times.windows(2)) {
+            if between(w[0].normalize(), w[1].normalize()) > chord_of(NARROW) {
+                let from = anim.times.partition_point(|x| *x <= t[0]);
+                let to = anim.times.partition_point(|x| *x < t[1]);
+                for m in wide_at.iter_mut().take(to).skip(from) {
+                    *m = true;
+                }
+            }
         }
-        Values::Translation(_) => false,
-    });
+    }
+    let wide = wide_at.contains(&true);
     // Keys on the 16-bit grid are a little off unit length, which a reader that takes them as
     // they are (three.js) turns into a little scaling of everything below the joint.
     let quantized = channels.iter().any(|c| c.quantized && matches!(c.values, Values::Rotation(_)));
@@ -1261,13 +1276,16 @@ fn largest_error(
     if wide {
         readers.push(Reader::ComponentWise);
     }
+    let only = |reader: Reader| (reader == Reader::ComponentWise).then_some(&wide_at[..]);
     if readers.len() == 1 {
-        return error_against(scene, anim, channels, probes, truth, readers[0], (bound, over));
+        return error_against(scene, anim, channels, probes, truth, readers[0], None, (bound, over));
     }
     // The kinds of reader at once, where cores are free.
     let passes = crate::cores::map(readers.len(), |pass| {
         let mut missed = vec![false; over.len()];
-        let err = error_against(scene, anim, channels, probes, truth, readers[pass], (bound, &mut missed));
+        let reader = readers[pass];
+        let err =
+            error_against(scene, anim, channels, probes, truth, reader, only(reader), (bound, &mut missed));
         (err, missed)
     });
     let mut worst = 0.0f32;
@@ -1345,6 +1363,7 @@ fn truth(scene: &Scene, anim: &Animation, probes: &[Vec<Vec3>]) -> (Vec<Vec3>, V
             scene,
             probes,
             run.len(),
+            None,
             |i, k| (tr_of[i].map(|v| v[s + k]), rot_of[i].map(|q| q[s + k])),
             |_, p| {
                 truth.extend_from_slice(p);
@@ -1365,7 +1384,8 @@ fn truth(scene: &Scene, anim: &Animation, probes: &[Vec<Vec3>]) -> (Vec<Vec3>, V
 }
 
 /// The largest distance from `truth` of the reduced channels' probes, with rotations
-/// interpolated as `reader` does.
+/// interpolated as `reader` does, at every sample or those of `only`.
+#[allow(clippy::too_many_arguments)]
 fn error_against(
     scene: &Scene,
     anim: &Animation,
@@ -1373,6 +1393,7 @@ fn error_against(
     probes: &[Vec<Vec3>],
     (truth, offsets): &(Vec<Vec3>, Vec<usize>),
     reader: Reader,
+    only: Option<&[bool]>,
     (bound, over): (f32, &mut [bool]),
 ) -> f32 {
     let n = anim.times.len();
@@ -1402,6 +1423,7 @@ fn error_against(
         scene,
         probes,
         n,
+        only,
         |i, k| {
             let t = anim.times[k];
             let tr = tr_ch[i].map(|(ts, v)| {
