@@ -1278,14 +1278,22 @@ fn largest_error(
     }
     let only = |reader: Reader| (reader == Reader::ComponentWise).then_some(&wide_at[..]);
     if readers.len() == 1 {
-        return error_against(scene, anim, channels, probes, truth, readers[0], None, (bound, over));
+        return error_against(scene, anim, channels, probes, truth, readers[0], None, (bound, over, None));
     }
     // The kinds of reader at once, where cores are free.
     let passes = crate::cores::map(readers.len(), |pass| {
         let mut missed = vec![false; over.len()];
         let reader = readers[pass];
-        let err =
-            error_against(scene, anim, channels, probes, truth, reader, only(reader), (bound, &mut missed));
+        let err = error_against(
+            scene,
+            anim,
+            channels,
+            probes,
+            truth,
+            reader,
+            only(reader),
+            (bound, &mut missed, None),
+        );
         (err, missed)
     });
     let mut worst = 0.0f32;
@@ -1383,6 +1391,10 @@ fn truth(scene: &Scene, anim: &Animation, probes: &[Vec<Vec3>]) -> (Vec<Vec3>, V
     (truth, offsets)
 }
 
+/// Where [`error_against`] tells what strayed: the bound, the samples at which anything
+/// strayed past it, and (if wanted) each sample and probe place that did.
+type Strays<'a> = (f32, &'a mut [bool], Option<&'a mut Vec<(usize, usize)>>);
+
 /// The largest distance from `truth` of the reduced channels' probes, with rotations
 /// interpolated as `reader` does, at every sample or those of `only`.
 #[allow(clippy::too_many_arguments)]
@@ -1394,7 +1406,7 @@ fn error_against(
     (truth, offsets): &(Vec<Vec3>, Vec<usize>),
     reader: Reader,
     only: Option<&[bool]>,
-    (bound, over): (f32, &mut [bool]),
+    (bound, over, mut hits): Strays,
 ) -> f32 {
     let n = anim.times.len();
     let nj = scene.joints.len();
@@ -1444,12 +1456,15 @@ fn error_against(
             (tr, rot)
         },
         |k, p| {
-            for (x, y) in p.iter().zip(&truth[offsets[k]..offsets[k + 1]]) {
+            for (place, (x, y)) in p.iter().zip(&truth[offsets[k]..offsets[k + 1]]).enumerate() {
                 let d = x.distance(*y);
                 worst = worst.max(d);
                 if d > bound {
                     if let Some(o) = over.get_mut(k) {
                         *o = true;
+                    }
+                    if let Some(hits) = hits.as_deref_mut() {
+                        hits.push((k, place));
                     }
                 }
             }
@@ -1554,6 +1569,24 @@ fn reduce_within(scene: &Scene, anim: &Animation, tol: Tolerance) -> (Vec<Channe
         }
     }
     (merged, worst)
+}
+
+/// How many times a block's keys are mended ([`Fit::mend`]) before it is reduced again.
+const MENDS: usize = 3;
+
+/// The most samples of a block that are mended at once: a block that misses at more is
+/// reduced again, more tightly.
+const MEND_SAMPLES: usize = 8;
+
+/// `value` as the key at time `t`: the one there replaced, or one more in time order.
+fn key_at<T>(times: &mut Vec<f32>, values: &mut Vec<T>, t: f32, value: T) {
+    let s = times.partition_point(|x| *x < t);
+    if times.get(s) == Some(&t) {
+        values[s] = value;
+    } else {
+        times.insert(s, t);
+        values.insert(s, value);
+    }
 }
 
 /// How many samples a block of [`reduce_animation`] spans at most: at 60 fps, 8.5 s.
@@ -1667,11 +1700,25 @@ impl Fit<'_> {
             ) else {
                 break;
             };
-            let channels: Vec<Channel> = channels.into_iter().map(|(c, _)| c).collect();
+            let mut channels: Vec<Channel> = channels.into_iter().map(|(c, _)| c).collect();
             let mut over = vec![false; n];
             let err = largest_error(scene, anim, &channels, self.probes, truth, bound, &mut over);
             if err <= bound {
                 return Some((channels, err));
+            }
+            // A miss at a few samples (the rounding's, mostly) is mended where it is, which
+            // costs a key per channel there and a measure, not the whole block again. Where
+            // that does not do, the block is reduced again as the first try missed.
+            let mut mended_over = over.clone();
+            for _ in 0..if bound > 0.0 { MENDS } else { 0 } {
+                if !self.mend(anim, truth, &mut channels, &mended_over) {
+                    break;
+                }
+                mended_over.fill(false);
+                let err = largest_error(scene, anim, &channels, self.probes, truth, bound, &mut mended_over);
+                if err <= bound {
+                    return Some((channels, err));
+                }
             }
             // What rounding adds hardly shrinks with the budget: cut by more than the miss.
             budget -= 2.0 * (err - bound) + 0.01 * bound;
@@ -1697,6 +1744,118 @@ impl Fit<'_> {
             }
         }
         None
+    }
+
+    /// Keys at each sample of `over` (a few, not the block's ends) in every channel that
+    /// moves a probe that strayed there, with the unreduced motion's values, snapped root
+    /// down as [`reduce_budgeted`] snaps them: there the keys then put every probe where it
+    /// should be but for the rounding. `false`, and the channels as they were, where that
+    /// cannot be done (too many samples, a key past [`MAX_KEY_TURN`] from its neighbours).
+    fn mend(
+        &self,
+        anim: &Animation,
+        sampled: &(Vec<Vec3>, Vec<usize>),
+        channels: &mut [Channel],
+        over: &[bool],
+    ) -> bool {
+        let (scene, probes) = (self.scene, self.probes);
+        let (truth, offsets) = sampled;
+        let joints = &scene.joints;
+        let (nj, n) = (joints.len(), anim.times.len());
+        let at: Vec<usize> = (0..n).filter(|&k| over[k]).collect();
+        if at.is_empty()
+            || at.len() > MEND_SAMPLES
+            || at.iter().any(|&k| k == 0 || k + 1 >= n)
+            || joints.iter().enumerate().any(|(i, j)| j.parent.is_some_and(|p| p >= i))
+        {
+            return false;
+        }
+        let mut origin = vec![0; nj + 1];
+        for i in 0..nj {
+            origin[i + 1] = origin[i] + probes[i].len();
+        }
+        // Which joints' probes strayed, at which of those samples, for any kind of reader.
+        let mut hits = Vec::new();
+        for reader in [Reader::Slerp, Reader::RawSlerp, Reader::ComponentWise] {
+            let sink = (self.bound(), &mut [][..], Some(&mut hits));
+            error_against(scene, anim, channels, probes, sampled, reader, Some(over), sink);
+        }
+        let mut rot_of = vec![None; nj];
+        let mut tr_of = vec![None; nj];
+        for (c, ch) in channels.iter().enumerate() {
+            match ch.values {
+                Values::Rotation(_) => rot_of[ch.joint] = Some(c),
+                Values::Translation(_) => tr_of[ch.joint] = Some(c),
+            }
+        }
+        let unreduced_rotation = |i: usize, k: usize| {
+            anim.rotations.iter().find(|(j, _)| *j == i).map_or(joints[i].rotation, |(_, q)| q[k])
+        };
+        let unreduced_translation = |i: usize, k: usize| {
+            anim.translations.iter().find(|(j, _)| *j == i).map_or(joints[i].translation, |(_, v)| v[k])
+        };
+        let mut mended = channels.to_vec();
+        let mut changed = false;
+        for &k in &at {
+            // The strayed joints and everything above them.
+            let mut on = vec![false; nj];
+            for &(_, place) in hits.iter().filter(|(h, _)| *h == k) {
+                let mut q = Some(origin.partition_point(|&o| o <= place) - 1);
+                while let Some(x) = q {
+                    on[x] = true;
+                    q = joints[x].parent;
+                }
+            }
+            let t = anim.times[k];
+            let mut world = vec![Mat4::IDENTITY; nj];
+            for i in (0..nj).filter(|&i| on[i]) {
+                let parent = joints[i].parent.map_or(Mat4::IDENTITY, |p| world[p]);
+                let translation = unreduced_translation(i, k);
+                if let Some(c) = tr_of[i] {
+                    let ch = &mut mended[c];
+                    let Values::Translation(v) = &mut ch.values else { unreachable!() };
+                    key_at(&mut ch.times, v, t, translation);
+                }
+                let mut rotation = joints[i].rotation;
+                if let Some(c) = rot_of[i] {
+                    let ch = &mut mended[c];
+                    let mut q = unreduced_rotation(i, k);
+                    if ch.quantized {
+                        let mut targets = [(Vec3::ZERO, Vec3::ZERO); 8];
+                        let mut count = 0;
+                        let children = (0..nj).filter(|&d| joints[d].parent == Some(i));
+                        let locals =
+                            children.map(|d| (joints[d].translation, truth[offsets[k] + origin[d]])).chain(
+                                (1..probes[i].len())
+                                    .map(|p| (probes[i][p], truth[offsets[k] + origin[i] + p])),
+                            );
+                        for target in locals.take(targets.len()) {
+                            targets[count] = target;
+                            count += 1;
+                        }
+                        q = snap_toward(q, &parent, translation, &targets[..count]);
+                    }
+                    let Values::Rotation(qs) = &mut ch.values else { unreachable!() };
+                    let s = ch.times.partition_point(|x| *x < t);
+                    // In the hemisphere of the keys around it, and no wider a turn from them.
+                    let before = qs[s.saturating_sub(1).min(qs.len() - 1)];
+                    if q.dot(before) < 0.0 {
+                        q = -q;
+                    }
+                    let after = qs[if ch.times.get(s) == Some(&t) { s + 1 } else { s }.min(qs.len() - 1)];
+                    let turn = |a: Quat| between(a.normalize(), q.normalize()) > chord_of(MAX_KEY_TURN);
+                    if q.dot(after) < 0.0 || turn(before) || turn(after) {
+                        return false;
+                    }
+                    key_at(&mut ch.times, qs, t, q);
+                    rotation = q.normalize();
+                }
+                world[i] = parent * Mat4::from_rotation_translation(rotation, translation);
+                changed = true;
+            }
+        }
+        channels.clone_from_slice(&mended);
+        changed
     }
 
     /// The bounds that hold by construction, in floats.
@@ -1874,6 +2033,17 @@ mod tests {
 
     /// three.js's reading of 16-bit keys: the keys themselves at their times, the slerp
     /// between unit keys, and between two equal keys off unit length their normalized value.
+    #[test]
+    fn a_key_at_a_time_replaces_the_one_there_or_goes_in_order() {
+        let mut times = vec![0.0, 0.5, 1.0];
+        let mut values = vec![1, 2, 3];
+        key_at(&mut times, &mut values, 0.5, 20);
+        key_at(&mut times, &mut values, 0.75, 25);
+        key_at(&mut times, &mut values, 0.25, 15);
+        assert_eq!(times, [0.0, 0.25, 0.5, 0.75, 1.0]);
+        assert_eq!(values, [1, 15, 20, 25, 3]);
+    }
+
     #[test]
     fn the_raw_slerp_reads_keys_as_three_js_does() {
         let a = Quat::from_rotation_z(0.3);
