@@ -12,7 +12,8 @@
 //! reach, along the bones, from the joint to anything it moves), shared out between the
 //! channels that add up along a limb, with keys on the samples. Either way the whole reduced
 //! motion is then measured against the unreduced one, joint by joint and sample by sample,
-//! for each kind of reader, and reduced again more tightly if it went over.
+//! for each kind of reader; where it went over at a few samples it is mended there (keys at
+//! those samples), and otherwise reduced again more tightly.
 
 use crate::scene::{Animation, Scene};
 use glam::{Affine3A, Mat4, Quat, Vec3, Vec4};
@@ -2033,6 +2034,98 @@ mod tests {
 
     /// three.js's reading of 16-bit keys: the keys themselves at their times, the slerp
     /// between unit keys, and between two equal keys off unit length their normalized value.
+    /// A root that travels, a chain of two joints on it and a sibling, all turning about Z.
+    fn chain_and_sibling(n: usize) -> (Scene, Animation) {
+        let joint = |name: &str, parent: Option<usize>, y: f32| crate::scene::Joint {
+            name: name.into(),
+            parent,
+            translation: Vec3::new(0.0, y, 0.0),
+            rotation: Quat::IDENTITY,
+        };
+        let scene = Scene {
+            joints: vec![
+                joint("hips", None, 1.0),
+                joint("upper", Some(0), 0.3),
+                joint("lower", Some(1), 0.3),
+                joint("other", Some(0), -0.3),
+            ],
+            skinned: None,
+            statics: Vec::new(),
+            materials: Vec::new(),
+            animation: None,
+            camera: None,
+        };
+        let times: Vec<f32> = (0..n).map(|k| k as f32 / 60.0).collect();
+        let turn = |j: usize| {
+            (0..n).map(|k| Quat::from_rotation_z((k as f32 / 3.0 + j as f32).sin() * 0.3)).collect::<Vec<_>>()
+        };
+        let anim = Animation {
+            name: "doodle".into(),
+            times: times.clone(),
+            keep: vec![false; n],
+            tolerance: Tolerance::default(),
+            rotations: vec![(1, turn(1)), (2, turn(2)), (3, turn(3))],
+            translations: vec![(0, times.iter().map(|t| Vec3::new(0.0, 1.0, 0.5 * t)).collect())],
+            extras: serde_json::Value::Null,
+            clips: Vec::new(),
+        };
+        (scene, anim)
+    }
+
+    #[test]
+    fn a_miss_at_a_sample_is_mended_with_keys_there_on_the_chain_that_strayed() {
+        let n = 20;
+        let (scene, anim) = chain_and_sibling(n);
+        // Every sample a key, but for sample 10 of the upper joint's turn and of the
+        // sibling's (whose turn moves nothing measured): only the lower joint strays, and
+        // only there.
+        let keys = |j: usize, skip: Option<usize>| {
+            let (_, qs) = anim.rotations.iter().find(|(i, _)| *i == j).unwrap();
+            let kept: Vec<usize> = (0..n).filter(|&k| Some(k) != skip).collect();
+            Channel {
+                joint: j,
+                times: kept.iter().map(|&k| anim.times[k]).collect(),
+                values: Values::Rotation(kept.iter().map(|&k| qs[k]).collect()),
+                quantized: false,
+            }
+        };
+        let mut channels = vec![keys(1, Some(10)), keys(2, Some(10)), keys(3, Some(10))];
+        channels.push(Channel {
+            joint: 0,
+            times: anim.times.clone(),
+            values: Values::Translation(anim.translations[0].1.clone()),
+            quantized: false,
+        });
+        let tol = Tolerance { distance: 1e-6, quantize: false };
+        let rest = scene.rest_world();
+        let far = furthest_vertices(&scene, &rest);
+        let (lever, probes) = (levers(&scene, &far, &rest), probes(&scene, &far));
+        let truth = truth(&scene, &anim, &probes);
+        let fit = Fit { scene: &scene, tol, lever: &lever, probes: &probes };
+        let mut over = vec![false; n];
+        let before = largest_error(&scene, &anim, &channels, &probes, &truth, tol.distance, &mut over);
+        assert!(before > 1e-4, "{before}");
+        assert_eq!((0..n).filter(|&k| over[k]).collect::<Vec<_>>(), [10]);
+        let sibling = channels[2].clone();
+        assert!(fit.mend(&anim, &truth, &mut channels, &over));
+        // The chain down to what strayed keyed at the sample, with the unreduced values; the
+        // sibling, which did not stray, as it was.
+        for c in &channels[..2] {
+            assert_eq!(c.times.len(), n);
+            let Values::Rotation(qs) = &c.values else { unreachable!() };
+            let (_, want) = anim.rotations.iter().find(|(i, _)| *i == c.joint).unwrap();
+            assert_eq!(qs[10], want[10]);
+        }
+        assert_eq!(channels[2], sibling);
+        let mut over = vec![false; n];
+        let after = largest_error(&scene, &anim, &channels, &probes, &truth, tol.distance, &mut over);
+        assert!(after <= tol.distance, "{after}");
+        // Too many samples at once are not mended.
+        let mut many = vec![true; n];
+        many[0] = false;
+        assert!(!fit.mend(&anim, &truth, &mut channels.clone(), &many));
+    }
+
     #[test]
     fn a_key_at_a_time_replaces_the_one_there_or_goes_in_order() {
         let mut times = vec![0.0, 0.5, 1.0];
