@@ -1711,7 +1711,8 @@ impl Fit<'_> {
             // costs a key per channel there and a measure, not the whole block again. Where
             // that does not do, the block is reduced again as the first try missed.
             let mut mended_over = over.clone();
-            for _ in 0..if bound > 0.0 { MENDS } else { 0 } {
+            let rounds = if bound > 0.0 { MENDS } else { 0 };
+            for _ in 0..rounds {
                 if !self.mend(anim, truth, &mut channels, &mended_over) {
                     break;
                 }
@@ -2032,8 +2033,6 @@ mod tests {
         }
     }
 
-    /// three.js's reading of 16-bit keys: the keys themselves at their times, the slerp
-    /// between unit keys, and between two equal keys off unit length their normalized value.
     /// A root that travels, a chain of two joints on it and a sibling, all turning about Z.
     fn chain_and_sibling(n: usize) -> (Scene, Animation) {
         let joint = |name: &str, parent: Option<usize>, y: f32| crate::scene::Joint {
@@ -2137,6 +2136,8 @@ mod tests {
         assert_eq!(values, [1, 15, 20, 25, 3]);
     }
 
+    /// three.js's reading of 16-bit keys: the keys themselves at their times, the slerp
+    /// between unit keys, and between two equal keys off unit length their normalized value.
     #[test]
     fn the_raw_slerp_reads_keys_as_three_js_does() {
         let a = Quat::from_rotation_z(0.3);
