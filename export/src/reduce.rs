@@ -1573,7 +1573,7 @@ fn reduce_within(scene: &Scene, anim: &Animation, tol: Tolerance) -> (Vec<Channe
 }
 
 /// How many times a block's keys are mended ([`Fit::mend`]) before it is reduced again.
-const MENDS: usize = 3;
+const MENDS: usize = 5;
 
 /// The most samples of a block that are mended at once: a block that misses at more is
 /// reduced again, more tightly.
