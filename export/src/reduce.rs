@@ -332,10 +332,7 @@ impl Still {
     fn find(scene: &Scene, probes: &[Vec<Vec3>], (truth, offsets): &(Vec<Vec3>, Vec<usize>)) -> Self {
         let nj = scene.joints.len();
         let n = offsets.len() - 1;
-        let mut origin = vec![0; nj];
-        for i in 1..nj {
-            origin[i] = origin[i - 1] + probes[i - 1].len();
-        }
+        let origin = probe_origins(probes);
         let at = |k: usize, i: usize| truth[offsets[k] + origin[i]];
         let mut out = Self {
             rotation: vec![vec![false; n]; nj],
@@ -714,10 +711,7 @@ fn reduce_budgeted(
             && joints.iter().all(|j| j.rotation.xyz().cross(*axis).length() < 1e-6)
     });
     let keep: Vec<bool> = (0..n).map(|k| anim.keep.get(k).copied().unwrap_or(false)).collect();
-    let mut origin = vec![0; nj];
-    for i in 1..nj {
-        origin[i] = origin[i - 1] + probes[i - 1].len();
-    }
+    let origin = probe_origins(probes);
     // Each joint's chain, root first; `below[i]` the joints it carries (itself among them).
     let chain = |mut i: usize| {
         let mut c = vec![i];
@@ -796,7 +790,6 @@ fn reduce_budgeted(
             truth_world[k * nj + i] = joints[i].parent.map_or(m, |p| truth_world[k * nj + p] * m);
         }
     }
-    let probe = |k: usize, q: usize, p: usize| truth[offsets[k] + origin[q] + p];
     // Where the keys chosen so far put each joint's frame, for readers that slerp and for those
     // that interpolate rotations component by component.
     let mut fit_world = vec![Affine3A::IDENTITY; nj * n];
@@ -960,16 +953,8 @@ fn reduce_budgeted(
                 // nearest to where it should be, given the keys chosen above it: the channels
                 // below then see the rounding as what it is and make up for it.
                 for (j, &k) in kept.iter().enumerate() {
-                    let mut targets = [(Vec3::ZERO, Vec3::ZERO); 8];
-                    let mut count = 0;
-                    let children = children_of[i].iter().copied();
-                    let locals = children.map(|q| (joints[q].translation, probe(k, q, 0))).chain(
-                        probes[i].iter().enumerate().skip(1).map(|(p, local)| (*local, probe(k, i, p))),
-                    );
-                    for target in locals.take(targets.len()) {
-                        targets[count] = target;
-                        count += 1;
-                    }
+                    let (targets, count) =
+                        snap_targets(scene, probes, &origin, &children_of[i], i, &truth[offsets[k]..]);
                     values[j] = snap_toward(
                         values[j],
                         &Mat4::from(parent(&fit_world, k)),
@@ -1033,6 +1018,39 @@ fn reduce_budgeted(
     };
     out.sort_by_key(|(c, _)| rank(c));
     Some(out)
+}
+
+/// Where each joint's probes start among a sample's (one more entry: where they end).
+fn probe_origins(probes: &[Vec<Vec3>]) -> Vec<usize> {
+    let mut origin = vec![0; probes.len() + 1];
+    for (i, p) in probes.iter().enumerate() {
+        origin[i + 1] = origin[i] + p.len();
+    }
+    origin
+}
+
+/// What [`snap_toward`] puts nearest for joint `i` (up to eight, and how many): each of its
+/// `children` (its offset, and where the sample's probes put it) and its own probes past
+/// its place, given `sample`, the probes of one sample.
+fn snap_targets(
+    scene: &Scene,
+    probes: &[Vec<Vec3>],
+    origin: &[usize],
+    children: &[usize],
+    i: usize,
+    sample: &[Vec3],
+) -> ([(Vec3, Vec3); 8], usize) {
+    let mut targets = [(Vec3::ZERO, Vec3::ZERO); 8];
+    let mut count = 0;
+    let locals = children
+        .iter()
+        .map(|&d| (scene.joints[d].translation, sample[origin[d]]))
+        .chain(probes[i].iter().enumerate().skip(1).map(|(p, local)| (*local, sample[origin[i] + p])));
+    for target in locals.take(targets.len()) {
+        targets[count] = target;
+        count += 1;
+    }
+    (targets, count)
 }
 
 /// Of the grid points of normalized 16-bit integers around `q` (each component rounded, and
@@ -1116,10 +1134,7 @@ fn snap_chains(
     let joints = &scene.joints;
     let nj = joints.len();
     let n = anim.times.len();
-    let mut origin = vec![0; nj];
-    for i in 1..nj {
-        origin[i] = origin[i - 1] + probes[i - 1].len();
-    }
+    let origin = probe_origins(probes);
     let mut children: Vec<Vec<usize>> = vec![Vec::new(); nj];
     for (i, j) in joints.iter().enumerate() {
         if let Some(p) = j.parent {
@@ -1168,20 +1183,8 @@ fn snap_chains(
                     if at_key {
                         // Where the joint's children and its furthest vertex end up, for a
                         // rotation `q`: parent * (translation + q * local).
-                        let mut targets = [(Vec3::ZERO, Vec3::ZERO); 8];
-                        let mut count = 0;
-                        let locals =
-                            children[i].iter().map(|&ch| (joints[ch].translation, origin[ch])).chain(
-                                probes[i]
-                                    .iter()
-                                    .enumerate()
-                                    .skip(1)
-                                    .map(|(p, local)| (*local, origin[i] + p)),
-                            );
-                        for (local, at) in locals.take(targets.len()) {
-                            targets[count] = (local, truth[offsets[k] + at]);
-                            count += 1;
-                        }
+                        let (targets, count) =
+                            snap_targets(scene, probes, &origin, &children[i], i, &truth[offsets[k]..]);
                         let best = snap_toward(qs[b], &parent, translation, &targets[..count]);
                         qs[b] = best;
                         best.normalize()
@@ -1772,10 +1775,7 @@ impl Fit<'_> {
         {
             return false;
         }
-        let mut origin = vec![0; nj + 1];
-        for i in 0..nj {
-            origin[i + 1] = origin[i] + probes[i].len();
-        }
+        let origin = probe_origins(probes);
         // Which joints' probes strayed, at which of those samples, for any kind of reader.
         let mut hits = Vec::new();
         for reader in [Reader::Slerp, Reader::RawSlerp, Reader::ComponentWise] {
@@ -1796,6 +1796,8 @@ impl Fit<'_> {
         let unreduced_translation = |i: usize, k: usize| {
             anim.translations.iter().find(|(j, _)| *j == i).map_or(joints[i].translation, |(_, v)| v[k])
         };
+        let children: Vec<Vec<usize>> =
+            (0..nj).map(|i| (0..nj).filter(|&d| joints[d].parent == Some(i)).collect()).collect();
         let mut mended = channels.to_vec();
         let mut changed = false;
         for &k in &at {
@@ -1823,18 +1825,8 @@ impl Fit<'_> {
                     let ch = &mut mended[c];
                     let mut q = unreduced_rotation(i, k);
                     if ch.quantized {
-                        let mut targets = [(Vec3::ZERO, Vec3::ZERO); 8];
-                        let mut count = 0;
-                        let children = (0..nj).filter(|&d| joints[d].parent == Some(i));
-                        let locals =
-                            children.map(|d| (joints[d].translation, truth[offsets[k] + origin[d]])).chain(
-                                (1..probes[i].len())
-                                    .map(|p| (probes[i][p], truth[offsets[k] + origin[i] + p])),
-                            );
-                        for target in locals.take(targets.len()) {
-                            targets[count] = target;
-                            count += 1;
-                        }
+                        let (targets, count) =
+                            snap_targets(scene, probes, &origin, &children[i], i, &truth[offsets[k]..]);
                         q = snap_toward(q, &parent, translation, &targets[..count]);
                     }
                     let Values::Rotation(qs) = &mut ch.values else { unreachable!() };
