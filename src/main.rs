@@ -590,7 +590,7 @@ fn convert_command(inputs: &[PathBuf], output: &std::path::Path, s: &ConvertSett
             keys: s.keys.into(),
             clips: s.clips,
             root_motion: s.root_motion,
-            tolerance: doodle_export::reduce::Tolerance {
+            tolerance: doodle_export::scene::Tolerance {
                 distance: (s.tolerance / 1000.0) as f32,
                 quantize: s.tolerance > 0.0,
             },

@@ -4,8 +4,8 @@
 
 use crate::motion::Clip;
 use crate::rig::{Character, Pose, Side, StrokeKind};
-use doodle_export::reduce::Tolerance;
 use doodle_export::ribbon::{tessellate, PlaneStroke};
+use doodle_export::scene::Tolerance;
 use doodle_export::{Animation, Cut, Joint, Material, MeshNode, OrthoCamera, Primitive, Scene};
 use doodle_import::{Color, Layer, Sketch};
 use glam::{DVec2, Quat, Vec2, Vec3};

@@ -6,7 +6,7 @@
 mod measure;
 
 use doodle_export::check::{check, load_bytes};
-use doodle_export::reduce::Tolerance;
+use doodle_export::scene::Tolerance;
 use measure::Read;
 use motion_doodles::import::{from_file, Options};
 use motion_doodles::pipeline::{convert, ConvertOptions};

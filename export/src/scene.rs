@@ -1,7 +1,6 @@
 //! The neutral scene `doodle-export` writes: joints, skinned and static meshes, materials, one
 //! animation and a camera, already in glTF conventions (metres, +Y up, right-handed).
 
-use crate::reduce::Tolerance;
 use glam::{Mat4, Quat, Vec3};
 
 /// The name of the root-motion joint (see [`Scene::with_root_motion`]).
@@ -52,6 +51,22 @@ pub struct Material {
     pub name: String,
     /// Linear RGBA base colour.
     pub color: [f32; 4],
+}
+
+/// How far the reduced motion may stray (see [`crate::reduce`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tolerance {
+    /// Largest distance, metres, any joint (or its furthest skinned vertex) may move from the
+    /// unreduced motion. Default: 0.5 mm.
+    pub distance: f32,
+    /// Write rotations as normalized 16-bit integers where that keeps the bound. Default: yes.
+    pub quantize: bool,
+}
+
+impl Default for Tolerance {
+    fn default() -> Self {
+        Self { distance: 0.0005, quantize: true }
+    }
 }
 
 /// The animation, unreduced: one shared time base, rotations for joints (local, against the

@@ -749,7 +749,7 @@ pub fn to_gltf(scene: &Scene) -> (impl FnOnce(&str) -> Vec<u8>, Vec<u8>) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::reduce::Tolerance;
+    use crate::scene::Tolerance;
     use crate::scene::{Animation, Cut, Joint, Material};
     use glam::Vec3;
 

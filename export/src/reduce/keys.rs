@@ -1,0 +1,321 @@
+//! Keys on the samples: the spans between kept keys, the bounds shared out along a limb,
+//! and what glTF-Transform's resample would drop.
+
+use super::channel::{between, chord_of, Channel, Values, MAX_KEY_TURN, MAX_SPAN, RESAMPLE, TIGHT};
+use super::probes::Still;
+use crate::scene::Animation;
+use glam::{Quat, Vec3, Vec4};
+
+/// Indices of the samples to keep, of `n`. Greedy: from the last kept key, the furthest end
+/// for which `fits(a, b)` (every sample between is reproduced), found by doubling the span
+/// and then halving between the last span that fitted and the first that did not. A span
+/// never passes a sample that must stay (`keep`), nor [`MAX_SPAN`] samples. A last pass drops
+/// each kept key that its kept neighbours reproduce after all, so that no tool finds a key it
+/// could drop at the same bound.
+#[must_use]
+pub fn spans(n: usize, keep: &[bool], fits: impl Fn(usize, usize) -> bool) -> Vec<usize> {
+    if n <= 2 {
+        return (0..n).collect();
+    }
+    // The next sample that must stay after each one, found in one pass from the end: looked
+    // for from each kept key, it would make the reduction quadratic in a long clip.
+    let mut next_keep = vec![n - 1; n];
+    for k in (0..n - 1).rev() {
+        next_keep[k] = if k + 1 < n - 1 && keep[k + 1] { k + 1 } else { next_keep[k + 1] };
+    }
+    let mut out = vec![0];
+    let mut a = 0;
+    while a < n - 1 {
+        let limit = next_keep[a].min(a + MAX_SPAN).min(n - 1);
+        let mut good = a + 1;
+        let mut bad = None;
+        let mut step = 1;
+        while good < limit {
+            let probe = (a + 1 + step).min(limit);
+            if fits(a, probe) {
+                good = probe;
+                step *= 2;
+            } else {
+                bad = Some(probe);
+                break;
+            }
+        }
+        if let Some(mut bad) = bad {
+            while bad - good > 1 {
+                let mid = (good + bad) / 2;
+                if fits(a, mid) {
+                    good = mid;
+                } else {
+                    bad = mid;
+                }
+            }
+        }
+        out.push(good);
+        a = good;
+    }
+    let mut lean = vec![0];
+    for w in out.windows(3) {
+        let (a, k, b) = (*lean.last().expect("not empty"), w[1], w[2]);
+        if keep[k] || b - a > 2 * MAX_SPAN || !fits(a, b) {
+            lean.push(k);
+        }
+    }
+    lean.push(n - 1);
+    lean
+}
+
+/// What glTF-Transform's `resample` (after three.js's `KeyframeTrack.optimize`) would still
+/// drop: walking the kept samples in order, one goes when `close(last kept, it, next, u)` says
+/// the interpolation between the last kept and the next reproduces it (for that tool: every
+/// component within [`RESAMPLE`]). Dropping them here leaves that tool next to nothing to do;
+/// the measured error then says whether the bound still holds.
+pub(super) fn resample_like(
+    kept: &mut Vec<usize>,
+    times: &[f32],
+    close: impl Fn(usize, usize, usize, f32) -> bool,
+) {
+    let n = kept.len();
+    if n <= 2 {
+        return;
+    }
+    let mut w = 1;
+    for i in 1..n - 1 {
+        let (a, x, b) = (kept[w - 1], kept[i], kept[i + 1]);
+        let (t0, t, t1) = (times[a], times[x], times[b]);
+        let u = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
+        if !close(a, x, b, u) {
+            kept[w] = x;
+            w += 1;
+        }
+    }
+    kept[w] = kept[n - 1];
+    kept.truncate(w + 1);
+}
+
+/// [`resample_like`] again on a channel's rotations once they are on the integer grid, as
+/// that tool will read them: the rounding moves components by up to a step and a half, which
+/// is not small beside its tolerance. `samples` are where the keys are; a key stays whose
+/// dropping would span a sample that `protect` holds.
+pub(super) fn resample_snapped(c: &mut Channel, samples: &[usize], protect: &Missed) {
+    let Values::Rotation(qs) = &c.values else { return };
+    let mut kept: Vec<usize> = (0..qs.len()).collect();
+    resample_like(&mut kept, &c.times, |a, x, b, u| {
+        !protect.spans(samples[a], samples[b]) && slerp_reproduces(qs[a], qs[b], qs[x], u)
+    });
+    if kept.len() < qs.len() {
+        let values = kept.iter().map(|&k| qs[k]).collect();
+        c.times = kept.iter().map(|&k| c.times[k]).collect();
+        c.values = Values::Rotation(values);
+    }
+}
+
+/// Interpolation of each component on its own, then normalized, as Blender's importer does
+/// between rotation keys; `b` in `a`'s hemisphere.
+pub(super) fn nlerp(a: Quat, b: Quat, u: f32) -> Quat {
+    Quat::from_vec4(Vec4::from(a).lerp(Vec4::from(b), u)).normalize()
+}
+
+/// A rotation channel's chord bounds for an angle bound of `angle`: where what it moves is
+/// free, and where it moves a joint that stands still (tighter by [`TIGHT`], but never under
+/// what glTF-Transform's resample would drop: a key it would drop as redundant is one that
+/// another tool would drop anyway).
+pub(super) fn chords(angle: f32) -> (f32, f32) {
+    let loose = chord_of(angle);
+    (loose, chord_of(angle * TIGHT).max(2.0 * RESAMPLE).min(loose))
+}
+
+/// The samples where a try missed the bound: the keys whose dropping by glTF-Transform's rule
+/// would span one of them stay on the next try.
+pub(super) struct Missed {
+    /// How many samples before each missed.
+    pub(super) before: Vec<u32>,
+}
+
+impl Missed {
+    pub(super) fn new(missed: &[bool]) -> Self {
+        let mut before = Vec::with_capacity(missed.len() + 1);
+        before.push(0);
+        for &m in missed {
+            before.push(before[before.len() - 1] + u32::from(m));
+        }
+        Self { before }
+    }
+
+    /// Whether a sample in `a..=b` missed.
+    pub(super) fn spans(&self, a: usize, b: usize) -> bool {
+        let at = |k: usize| self.before.get(k).or(self.before.last()).copied().unwrap_or(0);
+        at(b + 1) > at(a)
+    }
+}
+
+/// Whether glTF-Transform's resample takes rotation key `x` for the slerp from `a` to `b` at
+/// `u` (every component within [`RESAMPLE`]), and dropping it keeps the neighbour bound.
+pub(super) fn slerp_reproduces(a: Quat, b: Quat, x: Quat, u: f32) -> bool {
+    let b = if a.dot(b) < 0.0 { -b } else { b };
+    between(a, b) <= chord_of(MAX_KEY_TURN)
+        && (Vec4::from(a.slerp(b, u)) - Vec4::from(x)).abs().max_element() <= RESAMPLE
+}
+
+/// Whether glTF-Transform's resample takes translation key `x` for the line from `a` to `b`
+/// at `u`.
+pub(super) fn lerp_reproduces(a: Vec3, b: Vec3, x: Vec3, u: f32) -> bool {
+    (a.lerp(b, u) - x).abs().max_element() <= RESAMPLE
+}
+
+/// Drops from a channel's keys (`kept`: the samples they are at, `values`) what
+/// glTF-Transform's resample would drop (`reproduces`), a key another tool would drop as
+/// redundant anyway: never one that must stay, nor one whose dropping spans a sample
+/// `protect` holds (where a try missed the bound).
+pub(super) fn resample_keys<T: Copy>(
+    kept: &mut Vec<usize>,
+    values: &mut Vec<T>,
+    times: &[f32],
+    keep: &[bool],
+    protect: &Missed,
+    reproduces: impl Fn(T, T, T, f32) -> bool,
+) {
+    let key_times: Vec<f32> = kept.iter().map(|&k| times[k]).collect();
+    let mut at: Vec<usize> = (0..kept.len()).collect();
+    resample_like(&mut at, &key_times, |a, x, b, u| {
+        !keep[kept[x]] && !protect.spans(kept[a], kept[b]) && reproduces(values[a], values[b], values[x], u)
+    });
+    *values = at.iter().map(|&i| values[i]).collect();
+    *kept = at.iter().map(|&i| kept[i]).collect();
+}
+
+/// The animation's channels, each reduced on its own with `angle(joint)` and `distance` as
+/// its bounds, [`TIGHT`] times those where a joint they move stands still; beside each, the
+/// samples its keys are at. Rotations are not snapped to the integer grid yet.
+pub(super) fn reduce_with(
+    anim: &Animation,
+    angle: impl Fn(usize) -> f32,
+    distance: f32,
+    still: &Still,
+    resample: bool,
+    protect: &Missed,
+) -> Vec<(Channel, Vec<usize>)> {
+    let times = &anim.times;
+    let n = times.len();
+    let keep = |k: usize| anim.keep.get(k).copied().unwrap_or(false);
+    let keep: Vec<bool> = (0..n).map(keep).collect();
+    let u = |a: usize, b: usize, k: usize| {
+        let span = times[b] - times[a];
+        if span > 0.0 {
+            (times[k] - times[a]) / span
+        } else {
+            0.0
+        }
+    };
+    let mut out = Vec::new();
+    for (joint, qs) in &anim.rotations {
+        let tight = &still.rotation[*joint];
+        let (loose, strict) = chords(angle(*joint));
+        let bound = |k: usize| if tight[k] { strict } else { loose };
+        // Reproduced both by a slerp and by interpolating the components one by one (then
+        // normalizing), as Blender's importer does: over a wide span the two part.
+        let reproduces = |a: usize, b: usize, qa: Quat, qb: Quat| {
+            let qb = if qa.dot(qb) < 0.0 { -qb } else { qb };
+            between(qa, qb) <= chord_of(MAX_KEY_TURN)
+                && (a + 1..b).all(|k| {
+                    let t = u(a, b, k);
+                    between(qa.slerp(qb, t), qs[k]) <= bound(k)
+                        && between(nlerp(qa, qb, t), qs[k]) <= bound(k)
+                })
+        };
+        let mut kept = spans(n, &keep, |a, b| reproduces(a, b, qs[a], qs[b]));
+        let mut values: Vec<Quat> = kept.iter().map(|&k| qs[k].normalize()).collect();
+        if resample {
+            resample_keys(&mut kept, &mut values, times, &keep, protect, slerp_reproduces);
+        }
+        let channel = Channel {
+            joint: *joint,
+            times: kept.iter().map(|&k| times[k]).collect(),
+            values: Values::Rotation(values),
+            quantized: false,
+        };
+        out.push((channel, kept));
+    }
+    for (joint, vs) in &anim.translations {
+        let tight = &still.translation[*joint];
+        let fits = |a: usize, b: usize| {
+            (a + 1..b).all(|k| {
+                let bound =
+                    if tight[k] { (distance * TIGHT).max(1.8 * RESAMPLE).min(distance) } else { distance };
+                vs[a].lerp(vs[b], u(a, b, k)).distance(vs[k]) <= bound
+            })
+        };
+        let mut kept = spans(n, &keep, fits);
+        if resample {
+            resample_like(&mut kept, times, |a, x, b, u| {
+                !keep[x] && !protect.spans(a, b) && lerp_reproduces(vs[a], vs[b], vs[x], u)
+            });
+        }
+        let channel = Channel {
+            joint: *joint,
+            times: kept.iter().map(|&k| times[k]).collect(),
+            values: Values::Translation(kept.iter().map(|&k| vs[k]).collect()),
+            quantized: false,
+        };
+        out.push((channel, kept));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reduce::MAX_SPAN;
+
+    fn line_fits(v: &[f32]) -> impl Fn(usize, usize) -> bool + '_ {
+        move |a, b| {
+            (a + 1..b).all(|k| {
+                let u = (k - a) as f32 / (b - a) as f32;
+                (v[a] + (v[b] - v[a]) * u - v[k]).abs() < 1e-6
+            })
+        }
+    }
+
+    #[test]
+    fn straight_lines_collapse_and_corners_stay() {
+        let v: Vec<f32> = (0..11).map(|t| if t <= 5 { t as f32 } else { 10.0 - t as f32 }).collect();
+        assert_eq!(spans(11, &[false; 11], line_fits(&v)), vec![0, 5, 10]);
+    }
+
+    #[test]
+    fn a_long_still_span_is_cut_every_max_span_samples_at_most_twice_over() {
+        let n = 5 * MAX_SPAN;
+        let still = vec![0.0; n];
+        let kept = spans(n, &vec![false; n], line_fits(&still));
+        assert!(kept.windows(2).all(|w| w[1] - w[0] <= 2 * MAX_SPAN), "{kept:?}");
+        assert!(kept.len() <= 5, "{kept:?}");
+    }
+
+    /// Every sample marked to stay stays, wherever it falls, and the spans between kept keys
+    /// never pass one.
+    #[test]
+    fn samples_that_must_stay_stay() {
+        let n = 700;
+        let still = vec![0.0; n];
+        let keep: Vec<bool> = (0..n).map(|k| k % 97 == 13 || k == 1 || k == n - 2).collect();
+        let kept = spans(n, &keep, line_fits(&still));
+        for (k, _) in keep.iter().enumerate().filter(|(_, &m)| m) {
+            assert!(kept.contains(&k), "{k} dropped: {kept:?}");
+        }
+        assert_eq!((kept[0], *kept.last().unwrap()), (0, n - 1));
+    }
+
+    /// No kept key lies on the line between its kept neighbours.
+    #[test]
+    fn no_kept_key_is_reproduced_by_its_neighbours() {
+        // A curve with flat stretches, which the greedy pass alone cuts at odd places.
+        let v: Vec<f32> = (0..400).map(|k| ((k / 40) as f32 * 0.7).sin().round() * (k % 40) as f32).collect();
+        let fits = line_fits(&v);
+        let kept = spans(v.len(), &vec![false; v.len()], &fits);
+        for w in kept.windows(3) {
+            assert!(!fits(w[0], w[2]), "{} is reproduced by {} and {}", w[1], w[0], w[2]);
+        }
+        for w in kept.windows(2) {
+            assert!(fits(w[0], w[1]));
+        }
+    }
+}
