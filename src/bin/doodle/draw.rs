@@ -10,6 +10,7 @@
 //! cannot reach it through the browser, and writes only into its output folder, under names it
 //! chooses (`drawing-0001.glb`, …), never over a file that is there.
 
+use crate::out::Failure;
 use doodle_import as import;
 use motion_doodles::pipeline::{convert, ConvertOptions};
 use motion_doodles::preview::{sheet, PreviewOptions};
@@ -336,4 +337,22 @@ fn write_answer(mut stream: TcpStream, a: &Answer) -> std::io::Result<()> {
     stream.write_all(head.as_bytes())?;
     stream.write_all(&a.body)?;
     stream.flush()
+}
+
+/// `doodle draw`: the page saved, or served until Ctrl-C.
+pub(super) fn draw_command(
+    port: u16,
+    out: &std::path::Path,
+    save_page: Option<&std::path::Path>,
+) -> Result<(), Failure> {
+    if let Some(page) = save_page {
+        doodle_export::write_atomic(page, PAGE.as_bytes())
+            .map_err(|e| Failure::new("io", format!("{}: cannot write: {e}", page.display())))?;
+        say!("the drawing page -> {}", page.display());
+        return Ok(());
+    }
+    serve(port, out, |url| {
+        say!("doodle draw: open {url} in a browser (Ctrl-C stops); conversions go to {}", out.display());
+    })
+    .map_err(|e| Failure::new("io", format!("doodle draw: {e}")))
 }
