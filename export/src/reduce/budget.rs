@@ -1,8 +1,10 @@
 //! The root-down reduction: each channel spends what the keys above it left of the bound.
 
 use super::band::{band_fit, one_axis};
-use super::channel::{between, chord_of, Channel, Values, MAX_KEY_TURN, RESAMPLE, TIGHT};
-use super::keys::{lerp_reproduces, nlerp, resample_keys, slerp_reproduces, Missed};
+use super::channel::{chord_of, Channel, Values, MAX_KEY_TURN, RESAMPLE, TIGHT};
+use super::keys::{
+    fraction, lerp_reproduces, nlerp, resample_keys, rotations_hold, slerp_reproduces, Missed,
+};
 use super::probes::{probe_origins, Still};
 use super::snap::{snap_targets, snap_toward};
 use crate::scene::{Animation, Scene};
@@ -171,14 +173,7 @@ pub(super) fn reduce_budgeted(
     // be (the sum of its chain's turns from theirs), for the two kinds of reader.
     let mut turned = vec![[0.0f32; 2]; nj * n];
     let mut out = Vec::new();
-    let u = |a: usize, b: usize, k: usize| {
-        let span = times[b] - times[a];
-        if span > 0.0 {
-            (times[k] - times[a]) / span
-        } else {
-            0.0
-        }
-    };
+    let u = |a: usize, b: usize, k: usize| fraction(times, a, b, k);
     for i in 0..nj {
         let parent =
             |w: &[Affine3A], k: usize| joints[i].parent.map_or(Affine3A::IDENTITY, |p| w[k * nj + p]);
@@ -288,15 +283,8 @@ pub(super) fn reduce_budgeted(
                 .unzip();
             let chord = |k: usize| chord_of(bands[k].min(1.0));
             let rot = |a: f64| Quat::from_axis_angle(*axis, a as f32);
-            let reproduces = |a: usize, b: usize, qa: Quat, qb: Quat| {
-                let qb = if qa.dot(qb) < 0.0 { -qb } else { qb };
-                between(qa, qb) <= chord_of(MAX_KEY_TURN)
-                    && (a + 1..b).all(|k| {
-                        let t = u(a, b, k);
-                        between(qa.slerp(qb, t), qs[k]) <= chord(k)
-                            && between(nlerp(qa, qb, t), qs[k]) <= chord(k)
-                    })
-            };
+            let reproduces =
+                |a: usize, b: usize, qa: Quat, qb: Quat| rotations_hold(qs, times, (a, qa), (b, qb), chord);
             let y: Vec<[f64; 1]> = turn.iter().map(|&a| [a]).collect();
             let (kept, angles) = band_fit(
                 times,

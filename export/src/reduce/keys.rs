@@ -183,6 +183,35 @@ pub(super) fn resample_keys<T: Copy>(
     *kept = at.iter().map(|&i| kept[i]).collect();
 }
 
+/// Where sample `k` falls between samples `a` and `b`, from 0 at `a` to 1 at `b`.
+pub(super) fn fraction(times: &[f32], a: usize, b: usize, k: usize) -> f32 {
+    let span = times[b] - times[a];
+    if span > 0.0 {
+        (times[k] - times[a]) / span
+    } else {
+        0.0
+    }
+}
+
+/// Whether rotation keys `qa` at sample `a` and `qb` at `b` (turning at most
+/// [`MAX_KEY_TURN`] apart) reproduce each sample between, `qs[k]`, within the chord
+/// `bound(k)`, both by a slerp and by interpolating the components one by one (then
+/// normalizing), as Blender's importer does: over a wide span the two part.
+pub(super) fn rotations_hold(
+    qs: &[Quat],
+    times: &[f32],
+    (a, qa): (usize, Quat),
+    (b, qb): (usize, Quat),
+    bound: impl Fn(usize) -> f32,
+) -> bool {
+    let qb = if qa.dot(qb) < 0.0 { -qb } else { qb };
+    between(qa, qb) <= chord_of(MAX_KEY_TURN)
+        && (a + 1..b).all(|k| {
+            let t = fraction(times, a, b, k);
+            between(qa.slerp(qb, t), qs[k]) <= bound(k) && between(nlerp(qa, qb, t), qs[k]) <= bound(k)
+        })
+}
+
 /// The animation's channels, each reduced on its own with `angle(joint)` and `distance` as
 /// its bounds, [`TIGHT`] times those where a joint they move stands still; beside each, the
 /// samples its keys are at. Rotations are not snapped to the integer grid yet.
@@ -198,30 +227,14 @@ pub(super) fn reduce_with(
     let n = times.len();
     let keep = |k: usize| anim.keep.get(k).copied().unwrap_or(false);
     let keep: Vec<bool> = (0..n).map(keep).collect();
-    let u = |a: usize, b: usize, k: usize| {
-        let span = times[b] - times[a];
-        if span > 0.0 {
-            (times[k] - times[a]) / span
-        } else {
-            0.0
-        }
-    };
+    let u = |a: usize, b: usize, k: usize| fraction(times, a, b, k);
     let mut out = Vec::new();
     for (joint, qs) in &anim.rotations {
         let tight = &still.rotation[*joint];
         let (loose, strict) = chords(angle(*joint));
         let bound = |k: usize| if tight[k] { strict } else { loose };
-        // Reproduced both by a slerp and by interpolating the components one by one (then
-        // normalizing), as Blender's importer does: over a wide span the two part.
-        let reproduces = |a: usize, b: usize, qa: Quat, qb: Quat| {
-            let qb = if qa.dot(qb) < 0.0 { -qb } else { qb };
-            between(qa, qb) <= chord_of(MAX_KEY_TURN)
-                && (a + 1..b).all(|k| {
-                    let t = u(a, b, k);
-                    between(qa.slerp(qb, t), qs[k]) <= bound(k)
-                        && between(nlerp(qa, qb, t), qs[k]) <= bound(k)
-                })
-        };
+        let reproduces =
+            |a: usize, b: usize, qa: Quat, qb: Quat| rotations_hold(qs, times, (a, qa), (b, qb), bound);
         let mut kept = spans(n, &keep, |a, b| reproduces(a, b, qs[a], qs[b]));
         let mut values: Vec<Quat> = kept.iter().map(|&k| qs[k].normalize()).collect();
         if resample {
