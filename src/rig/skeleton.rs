@@ -201,6 +201,26 @@ impl Skeleton {
         out
     }
 
+    /// [`Skeleton::world`] of the nodes `wanted` holds only, the others left as the identity:
+    /// for a look at part of the body. Each wanted node's parent must be wanted too; the
+    /// wanted nodes' transforms are those `world` gives.
+    #[must_use]
+    pub fn world_of(&self, pose: &Pose, wanted: &[bool]) -> Vec<DAffine2> {
+        let mut out = vec![DAffine2::IDENTITY; self.nodes.len()];
+        for (i, n) in self.nodes.iter().enumerate() {
+            if !wanted.get(i).copied().unwrap_or(false) {
+                continue;
+            }
+            let a = pose.angles[i];
+            let turn = if a == 0.0 { DMat2::IDENTITY } else { DMat2::from_angle(a) };
+            out[i] = match n.parent {
+                None => DAffine2::from_mat2_translation(turn, pose.root),
+                Some(p) => out[p] * DAffine2::from_mat2_translation(turn, n.rest - self.nodes[p].rest),
+            };
+        }
+        out
+    }
+
     /// Skinning matrices: world transform times the inverse rest transform.
     #[must_use]
     pub fn skinning(&self, pose: &Pose) -> Vec<DAffine2> {
@@ -243,5 +263,26 @@ mod tests {
         assert_eq!(NodeId::limb(Part::UpperArm, Side::Near).to_string(), "upper_arm.R");
         assert_eq!(NodeId::limb(Part::ToesEnd, Side::Far).to_string(), "toes_end.L");
         assert_eq!(NodeId::trunk(Part::HeadEnd).to_string(), "head_end");
+    }
+
+    /// The wanted nodes' transforms are exactly `world`'s; the others are the identity.
+    #[test]
+    fn world_of_some_nodes_is_world_there() {
+        let node =
+            |part, parent, x: f64, y: f64| Node { id: NodeId::trunk(part), parent, rest: DVec2::new(x, y) };
+        let sk = Skeleton {
+            nodes: vec![
+                node(Part::Hips, None, 0.0, 1.0),
+                node(Part::Spine, Some(0), 0.0, 1.2),
+                node(Part::Chest, Some(1), 0.1, 1.4),
+                node(Part::UpperLeg, Some(0), 0.0, 0.6),
+            ],
+        };
+        let pose = Pose { root: DVec2::new(0.3, 0.9), angles: vec![0.2, -0.7, 0.0, 1.1] };
+        let all = sk.world(&pose);
+        let some = sk.world_of(&pose, &[true, true, true, false]);
+        assert_eq!(some[..3], all[..3]);
+        assert_eq!(some[3], DAffine2::IDENTITY);
+        assert_ne!(all[3], DAffine2::IDENTITY);
     }
 }

@@ -100,7 +100,17 @@ impl Motion<'_> {
         // swings move them, whatever the hips do (a flip's turn is paced on its own, by how far
         // and how fast these reach).
         let upper: Vec<usize> = (0..sk.nodes.len()).filter(|&d| carries(sk, i.spine, d)).collect();
-        let body = |p: &Pose| in_frame_of(&sk.world(p), i.hips, Some(&upper));
+        // Only the hips, the upper body and what holds them up are looked at: the legs' turns
+        // are not worked out for it.
+        let mut wanted = vec![false; sk.nodes.len()];
+        for &d in upper.iter().chain([&i.hips]) {
+            let mut a = Some(d);
+            while let Some(x) = a {
+                wanted[x] = true;
+                a = sk.nodes[x].parent;
+            }
+        }
+        let body = |p: &Pose| in_frame_of(&sk.world_of(p, &wanted), i.hips, Some(&upper));
         let step =
             |a: &[DVec2], b: &[DVec2]| a.iter().zip(b).map(|(p, q)| p.distance(*q)).fold(0.0, f64::max);
         // `before` is the body of the frame before, limited (computed when it is wanted).
