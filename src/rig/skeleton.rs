@@ -186,19 +186,27 @@ impl Skeleton {
     #[must_use]
     pub fn world(&self, pose: &Pose) -> Vec<DAffine2> {
         let mut out: Vec<DAffine2> = Vec::with_capacity(self.nodes.len());
-        for (i, n) in self.nodes.iter().enumerate() {
-            // Many nodes are never turned (hands, ends, a hip that does not flip).
-            let a = pose.angles[i];
-            let turn = if a == 0.0 { DMat2::IDENTITY } else { DMat2::from_angle(a) };
-            // The offset from the parent, then the turn, as one transform: composing the two
-            // with the parent's would cost a product more for the same numbers.
-            let m = match n.parent {
-                None => DAffine2::from_mat2_translation(turn, pose.root),
-                Some(p) => out[p] * DAffine2::from_mat2_translation(turn, n.rest - self.nodes[p].rest),
-            };
+        for i in 0..self.nodes.len() {
+            let m = self.node_world(pose, i, &out);
             out.push(m);
         }
         out
+    }
+
+    /// Node `i`'s world transform in `pose`, given its parent's in `world`. Always inlined: the
+    /// baking calls `world` millions of times, and a call here costs it 2% more instructions.
+    #[inline(always)]
+    fn node_world(&self, pose: &Pose, i: usize, world: &[DAffine2]) -> DAffine2 {
+        let n = &self.nodes[i];
+        // Many nodes are never turned (hands, ends, a hip that does not flip).
+        let a = pose.angles[i];
+        let turn = if a == 0.0 { DMat2::IDENTITY } else { DMat2::from_angle(a) };
+        // The offset from the parent, then the turn, as one transform: composing the two with
+        // the parent's would cost a product more for the same numbers.
+        match n.parent {
+            None => DAffine2::from_mat2_translation(turn, pose.root),
+            Some(p) => world[p] * DAffine2::from_mat2_translation(turn, n.rest - self.nodes[p].rest),
+        }
     }
 
     /// [`Skeleton::world`] of the nodes `wanted` holds only, the others left as the identity:
@@ -207,16 +215,10 @@ impl Skeleton {
     #[must_use]
     pub fn world_of(&self, pose: &Pose, wanted: &[bool]) -> Vec<DAffine2> {
         let mut out = vec![DAffine2::IDENTITY; self.nodes.len()];
-        for (i, n) in self.nodes.iter().enumerate() {
-            if !wanted.get(i).copied().unwrap_or(false) {
-                continue;
+        for i in 0..self.nodes.len() {
+            if wanted.get(i).copied().unwrap_or(false) {
+                out[i] = self.node_world(pose, i, &out);
             }
-            let a = pose.angles[i];
-            let turn = if a == 0.0 { DMat2::IDENTITY } else { DMat2::from_angle(a) };
-            out[i] = match n.parent {
-                None => DAffine2::from_mat2_translation(turn, pose.root),
-                Some(p) => out[p] * DAffine2::from_mat2_translation(turn, n.rest - self.nodes[p].rest),
-            };
         }
         out
     }
