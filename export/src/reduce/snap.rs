@@ -76,22 +76,27 @@ pub(super) fn snap_toward(q: Quat, parent: &Mat4, translation: Vec3, targets: &[
     const S: f32 = 32767.0;
     let q = q.normalize();
     let qa = q.to_array();
-    let base = qa.map(|c| (c * S).round());
+    let base = qa.map(|c| grid_round(c * S));
     // Per target: how far it is from where it should be, and where it is from the joint.
     let n = targets.len().min(8);
     let mut off = [Vec3::ZERO; 8];
     let mut arm = [Vec3::ZERO; 8];
+    let at = parent.transform_point3(translation);
     for (t, (local, want)) in targets.iter().take(n).enumerate() {
         arm[t] = parent.transform_vector3(q * *local);
-        off[t] = parent.transform_point3(translation) + arm[t] - *want;
+        off[t] = at + arm[t] - *want;
     }
-    // The turn, in the parent's frame, of a unit offset of each component.
-    let conj = q.conjugate();
-    let turn: [Vec3; 4] = std::array::from_fn(|c| {
-        let mut e = [0.0; 4];
-        e[c] = 2.0 / S;
-        parent.transform_vector3((Quat::from_array(e) * conj).xyz())
-    });
+    // The turn, in the parent's frame, of a unit offset of each component: `vec(e_c q*)`
+    // for the unit quaternion `e_c` of component `c`, twice over a grid step.
+    let h = 2.0 / S;
+    let [x, y, z, w] = qa;
+    let turn = [
+        Vec3::new(h * w, h * z, -(h * y)),
+        Vec3::new(-(h * z), h * w, h * x),
+        Vec3::new(h * y, -(h * x), h * w),
+        Vec3::new(-(h * x), -(h * y), -(h * z)),
+    ]
+    .map(|v| parent.transform_vector3(v));
     // Lengths (squared, in grid steps) a reader takes for one.
     let (lo, hi) = (f64::from(S) * (1.0 - 2e-5), f64::from(S) * (1.0 + 2e-5));
     let (lo, hi) = (lo * lo, hi * hi);
@@ -126,6 +131,23 @@ pub(super) fn snap_toward(q: Quat, parent: &Mat4, translation: Vec3, targets: &[
         }
     }
     best.map_or_else(|| snap(q), |g| Quat::from_array(g.map(|c| c / S)))
+}
+
+/// `x` rounded half away from zero, as [`f32::round`] rounds it, for `|x|` under 2^23 (a
+/// grid coordinate is at most 32,767): the truncation and its remainder are exact there.
+/// `f32::round` is a library call on the x86-64 baseline, which has no rounding instruction.
+#[inline]
+fn grid_round(x: f32) -> f32 {
+    let t = x as i32 as f32;
+    let rest = x - t;
+    let r = if rest >= 0.5 {
+        t + 1.0
+    } else if rest <= -0.5 {
+        t - 1.0
+    } else {
+        t
+    };
+    r.copysign(x)
 }
 
 /// Snaps the rotation keys to the grid of normalized 16-bit integers, down each chain in
@@ -222,6 +244,21 @@ pub(super) fn snap_chains(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn grid_rounding_is_f32_round_over_the_grid() {
+        // Every half step of the grid either side of zero, the floats either side of each,
+        // and a spread of fractions between.
+        for k in -65_536i32..=65_536 {
+            let x = k as f32 * 0.5;
+            for v in [x, x.next_up(), x.next_down(), x + 0.123, x - 0.377] {
+                assert_eq!(grid_round(v).to_bits(), v.round().to_bits(), "{v}");
+            }
+        }
+        for v in [0.0f32, -0.0, 0.49999997, -0.49999997, 1e-30, -1e-30] {
+            assert_eq!(grid_round(v).to_bits(), v.round().to_bits(), "{v}");
+        }
+    }
 
     #[test]
     fn snapped_rotations_are_near_unit_and_near_the_rotation() {
