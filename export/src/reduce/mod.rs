@@ -35,7 +35,7 @@ mod snap;
 pub use crate::scene::Tolerance;
 pub use channel::{Channel, Values, BLOCK, MAX_SPAN};
 pub use keys::spans;
-pub(crate) use snap::snap;
+pub(crate) use snap::{grid_round, snap};
 
 use crate::scene::{Animation, Scene};
 use block::Fit;

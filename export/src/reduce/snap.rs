@@ -11,7 +11,7 @@ use glam::{Mat4, Quat, Vec3};
 pub(crate) fn snap(q: Quat) -> Quat {
     const S: f32 = 32767.0;
     let q = q.normalize();
-    let base = q.to_array().map(|c| (c * S).round());
+    let base = q.to_array().map(|c| grid_round(c * S));
     let mut best = base;
     let mut best_err = f32::INFINITY;
     // The components that are not zero may each move one step either way.
@@ -137,7 +137,7 @@ pub(super) fn snap_toward(q: Quat, parent: &Mat4, translation: Vec3, targets: &[
 /// grid coordinate is at most 32,767): the truncation and its remainder are exact there.
 /// `f32::round` is a library call on the x86-64 baseline, which has no rounding instruction.
 #[inline]
-fn grid_round(x: f32) -> f32 {
+pub(crate) fn grid_round(x: f32) -> f32 {
     let t = x as i32 as f32;
     let rest = x - t;
     let r = if rest >= 0.5 {

@@ -44,7 +44,9 @@ impl Doc {
                 Values::Rotation(qs) => {
                     let v: Vec<f32> = qs.iter().flat_map(|q| q.to_array()).collect();
                     let bytes = if c.quantized {
-                        v.iter().flat_map(|x| ((x * 32767.0).round() as i16).to_le_bytes()).collect()
+                        v.iter()
+                            .flat_map(|x| (crate::reduce::grid_round(x * 32767.0) as i16).to_le_bytes())
+                            .collect()
                     } else {
                         f32_bytes(&v)
                     };
