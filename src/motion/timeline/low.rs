@@ -16,8 +16,20 @@ pub(super) struct LowPoints {
     /// Node, reach (ribbon included), hull points relative to the node's rest position, and
     /// their ribbon's half-width.
     hulls: Vec<(usize, f64, Vec<DVec2>, f64)>,
-    /// Blended points, with their ribbon's half-width.
-    blended: Vec<(BlendedPoint, f64)>,
+    /// Blended points, with their ribbon's half-width, by the pair of nodes they blend
+    /// between: per pair, each node's furthest reach to them and their widest half-width, so
+    /// that a pair whose nodes are all high enough is passed over without a look at each.
+    blended: Vec<BlendGroup>,
+}
+
+/// Blended points between the same two nodes.
+#[derive(Clone, Debug)]
+struct BlendGroup {
+    /// The two nodes, and for each the furthest of the points from its rest position.
+    nodes: [(usize, f64); 2],
+    /// The widest half-width of their ribbons.
+    width: f64,
+    points: Vec<(BlendedPoint, f64)>,
 }
 
 impl LowPoints {
@@ -33,11 +45,27 @@ impl LowPoints {
                 (*n, reach, rel, *r)
             })
             .collect();
-        let blended = extent
-            .blended
-            .iter()
-            .map(|(w, p, r)| (w.map(|(n, x)| (n, x, *p - rest(n), (*p - rest(n)).length())), *r))
-            .collect();
+        let mut blended: Vec<BlendGroup> = Vec::new();
+        for (w, p, r) in &extent.blended {
+            let point: BlendedPoint = w.map(|(n, x)| (n, x, *p - rest(n), (*p - rest(n)).length()));
+            let pair = [w[0].0, w[1].0];
+            let group = match blended.iter().position(|g| g.nodes.map(|(n, _)| n) == pair) {
+                Some(g) => &mut blended[g],
+                None => {
+                    blended.push(BlendGroup {
+                        nodes: pair.map(|n| (n, 0.0)),
+                        width: 0.0,
+                        points: Vec::new(),
+                    });
+                    blended.last_mut().expect("just pushed")
+                }
+            };
+            for (reach, (_, _, _, d)) in group.nodes.iter_mut().zip(&point) {
+                reach.1 = reach.1.max(*d);
+            }
+            group.width = group.width.max(*r);
+            group.points.push((point, *r));
+        }
         Self { joints, hulls, blended }
     }
 
@@ -52,12 +80,23 @@ impl LowPoints {
                 }
             }
         }
-        for (w, r) in &self.blended {
+        for g in &self.blended {
+            // No point of the pair is lower than its nodes less their furthest reach.
             let bound =
-                w.iter().map(|(n, _, _, d)| world[*n].translation.y - d).fold(f64::INFINITY, f64::min) - r;
-            if bound < low {
-                low = low
-                    .min(w.iter().map(|(n, x, p, _)| world[*n].transform_point2(*p).y * x).sum::<f64>() - r);
+                g.nodes.iter().map(|(n, d)| world[*n].translation.y - d).fold(f64::INFINITY, f64::min)
+                    - g.width;
+            if bound >= low {
+                continue;
+            }
+            for (w, r) in &g.points {
+                let bound =
+                    w.iter().map(|(n, _, _, d)| world[*n].translation.y - d).fold(f64::INFINITY, f64::min)
+                        - r;
+                if bound < low {
+                    low = low.min(
+                        w.iter().map(|(n, x, p, _)| world[*n].transform_point2(*p).y * x).sum::<f64>() - r,
+                    );
+                }
             }
         }
         low
