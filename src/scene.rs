@@ -4,9 +4,9 @@
 
 use crate::motion::Clip;
 use crate::rig::{Character, Pose, Side, StrokeKind};
-use doodle_export::ribbon::{tessellate, PlaneStroke};
+use doodle_export::ribbon::PlaneStroke;
 use doodle_export::scene::Tolerance;
-use doodle_export::{Animation, Cut, Joint, Material, MeshNode, OrthoCamera, Primitive, Scene};
+use doodle_export::{Animation, Cut, Joint, Material, MeshNode, OrthoCamera, Ribbon, Scene};
 use doodle_import::{Color, Layer, Sketch};
 use glam::{DVec2, Quat, Vec2, Vec3};
 
@@ -140,8 +140,8 @@ pub fn build(
         .collect();
 
     let mut materials = Materials(Vec::new());
-    let mut by_material: Vec<Primitive> = Vec::new();
-    let tol = (0.2 * frame.scale) as f32;
+    let tolerance = (0.2 * frame.scale) as f32;
+    let mut ribbons = Vec::new();
     for s in &ch.strokes {
         // The stroke's depth: its main bone's side, annotations a little in front.
         let main = s.weights.first().map_or(0, |w| if w[0].1 >= w[1].1 { w[0].0 } else { w[1].0 });
@@ -152,7 +152,7 @@ pub fn build(
         if s.side == Side::Far {
             depth = depth.max(side_depth);
         }
-        let plane = PlaneStroke {
+        let stroke = PlaneStroke {
             points: s
                 .rest
                 .iter()
@@ -163,25 +163,9 @@ pub fn build(
             closed: s.closed,
             filled: s.filled,
         };
-        let mesh = tessellate(&plane, tol);
-        let prim = primitive_for(&mut by_material, materials.get(s.color, s.side == Side::Far));
-        let base = prim.positions.len() as u32;
-        for (p, w) in mesh.positions.iter().zip(&mesh.weights) {
-            prim.positions.push(Vec3::new(depth, p.y, p.x));
-            // Exactly one: the second weight is what the first leaves. On the grid of
-            // normalized 8-bit integers, as they are written: a 255th of a blend is finer than
-            // the ink shows (it moves a vertex a 255th of the way between two bones' places).
-            let w0 = (w[0].1.clamp(0.0, 1.0) * 255.0).round() / 255.0;
-            let (j1, w1) =
-                if w[1].0 == w[0].0 || w[1].1 <= 0.0 || w0 >= 1.0 { (0, 0.0) } else { (w[1].0, 1.0 - w0) };
-            let w0 = if w1 == 0.0 { 1.0 } else { w0 };
-            prim.joints.push([w[0].0, j1, 0, 0]);
-            prim.weights.push([w0, w1, 0.0, 0.0]);
-        }
-        prim.indices.extend(mesh.indices.iter().map(|i| base + i));
+        ribbons.push(Ribbon { material: materials.get(s.color, s.side == Side::Far), depth, stroke });
     }
-    by_material.retain(|p| !p.indices.is_empty());
-    let skinned = Some(MeshNode { name: "body".to_string(), primitives: by_material });
+    let skinned = Some(MeshNode { name: "body".to_string(), ribbons, tolerance });
 
     // World layers: static meshes in the canvas plane.
     let world = |p: DVec2| DVec2::new(p.x - start_x, ground_y - p.y);
@@ -191,9 +175,9 @@ pub fn build(
         (Layer::Water, "water", side_depth * 1.5),
         (Layer::Foreground, "foreground", -(0.5 * opts.height) as f32),
     ] {
-        let mut prims: Vec<Primitive> = Vec::new();
+        let mut ribbons = Vec::new();
         for (_, s) in sketch.layer(layer) {
-            let plane = PlaneStroke {
+            let stroke = PlaneStroke {
                 points: s
                     .points()
                     .iter()
@@ -207,15 +191,12 @@ pub fn build(
                 closed: s.closed,
                 filled: s.filled,
             };
-            let mesh = tessellate(&plane, tol);
-            let prim = primitive_for(&mut prims, materials.get(s.color, false));
-            let base = prim.positions.len() as u32;
-            prim.positions.extend(mesh.positions.iter().map(|p| Vec3::new(depth, p.y, p.x)));
-            prim.indices.extend(mesh.indices.iter().map(|i| base + i));
+            ribbons.push(Ribbon { material: materials.get(s.color, false), depth, stroke });
         }
-        prims.retain(|p| !p.indices.is_empty());
-        if !prims.is_empty() {
-            statics.push(MeshNode { name: name.to_string(), primitives: prims });
+        let node = MeshNode { name: name.to_string(), ribbons, tolerance };
+        // A layer whose strokes leave no triangles is no node.
+        if !node.primitives().is_empty() {
+            statics.push(node);
         }
     }
 
@@ -342,17 +323,6 @@ fn rest_aims(ch: &Character) -> Vec<f64> {
     aim
 }
 
-/// The primitive of material `m`, made when there is none yet: one primitive per material.
-fn primitive_for(prims: &mut Vec<Primitive>, m: usize) -> &mut Primitive {
-    match prims.iter().position(|p| p.material == m) {
-        Some(i) => &mut prims[i],
-        None => {
-            prims.push(Primitive { material: m, ..Primitive::default() });
-            prims.last_mut().expect("just pushed")
-        }
-    }
-}
-
 fn animation(ch: &Character, clip: &Clip, frame: &Frame, joints: &[Joint], tol: Tolerance) -> Animation {
     let sk = &ch.skeleton;
     let times: Vec<f32> = clip.times.iter().map(|&t| t as f32).collect();
@@ -444,7 +414,7 @@ fn camera(scene: &Scene, ch: &Character, clip: Option<&Clip>, frame: &Frame) -> 
     });
     runs.into_iter().flatten().for_each(&mut grow);
     for m in &scene.statics {
-        for p in m.primitives.iter().flat_map(|p| &p.positions) {
+        for p in m.primitives().iter().flat_map(|p| &p.positions) {
             lo = lo.min(Vec2::new(p.z, p.y));
             hi = hi.max(Vec2::new(p.z, p.y));
         }

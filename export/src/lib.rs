@@ -1,6 +1,7 @@
-//! `doodle-export`: a neutral animated scene in — joints, skinned meshes, clips, already in glTF
-//! conventions (metres, +Y up, right-handed) — and skinned glTF 2.0 bytes, reload checks and
-//! helpers to write files safely out.
+//! `doodle-export`: a neutral animated scene in — joints, pen strokes as ribbons (skinned or
+//! static), an unreduced clip, already in glTF conventions (metres, +Y up, right-handed) — and
+//! skinned glTF 2.0 bytes out, with every glTF decision on the way (tessellation, key
+//! reduction, quantization), reload checks and helpers to write files safely.
 //!
 //! It depends on glam and its own small models only, never on the core crate: [`Scene`] is the
 //! whole contract between synthesis and files.
@@ -15,5 +16,5 @@ pub mod scene;
 pub mod write;
 
 pub use files::{same_file, write_atomic, write_gltf};
-pub use scene::{Animation, Cut, Joint, Material, MeshNode, OrthoCamera, Primitive, Scene, ROOT};
+pub use scene::{Animation, Cut, Joint, Material, MeshNode, OrthoCamera, Primitive, Ribbon, Scene, ROOT};
 pub use write::{to_glb, to_gltf};

@@ -12,7 +12,7 @@ use lyon_tessellation::{FillOptions, FillTessellator, FillVertex};
 pub type Influences = [(u16, f32); 2];
 
 /// A stroke in its plane.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct PlaneStroke {
     /// Points (plane coordinates, metres).
     pub points: Vec<Vec2>,

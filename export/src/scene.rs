@@ -1,6 +1,8 @@
-//! The neutral scene `doodle-export` writes: joints, skinned and static meshes, materials, one
-//! animation and a camera, already in glTF conventions (metres, +Y up, right-handed).
+//! The neutral scene `doodle-export` writes: joints, skinned and static meshes of pen strokes
+//! (ribbons, which the writer tessellates), materials, one animation and a camera, already in
+//! glTF conventions (metres, +Y up, right-handed).
 
+use crate::ribbon::{tessellate, PlaneStroke};
 use glam::{Mat4, Quat, Vec3};
 
 /// The name of the root-motion joint (see [`Scene::with_root_motion`]).
@@ -20,7 +22,7 @@ pub struct Joint {
     pub rotation: Quat,
 }
 
-/// Triangles of one material.
+/// Triangles of one material, as a [`MeshNode`]'s ribbons tessellate to.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Primitive {
     /// Material index.
@@ -35,13 +37,68 @@ pub struct Primitive {
     pub weights: Vec<[f32; 4]>,
 }
 
+/// A pen stroke, drawn as a ribbon of its width in a plane across glTF's +X (the side view's
+/// depth): the writer tessellates it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ribbon {
+    /// Material index.
+    pub material: usize,
+    /// The plane's X, metres.
+    pub depth: f32,
+    /// The stroke in the plane: its points' `x` along glTF's +Z and `y` up, metres; in a
+    /// skinned mesh each point's joints (skin joint indices) and weights.
+    pub stroke: PlaneStroke,
+}
+
 /// A mesh node.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MeshNode {
     /// Node and mesh name (`body`, `background`, …).
     pub name: String,
-    /// Its primitives.
-    pub primitives: Vec<Primitive>,
+    /// Its strokes.
+    pub ribbons: Vec<Ribbon>,
+    /// How far the triangles may stray from the strokes' outlines, metres.
+    pub tolerance: f32,
+}
+
+impl MeshNode {
+    /// The triangles of its ribbons: one primitive per material, in the order the materials
+    /// first come, none without triangles. In a skinned mesh each vertex has the two
+    /// strongest of its stroke's influences, the heavier first: its weight on the grid of
+    /// normalized 8-bit integers (as it is written: a 255th of a blend is finer than the ink
+    /// shows) and the second what it leaves, joint 0 where that is nothing.
+    #[must_use]
+    pub fn primitives(&self) -> Vec<Primitive> {
+        let mut out: Vec<Primitive> = Vec::new();
+        for r in &self.ribbons {
+            let mesh = tessellate(&r.stroke, self.tolerance);
+            let prim = match out.iter().position(|p| p.material == r.material) {
+                Some(i) => &mut out[i],
+                None => {
+                    out.push(Primitive { material: r.material, ..Primitive::default() });
+                    out.last_mut().expect("just pushed")
+                }
+            };
+            let base = prim.positions.len() as u32;
+            prim.positions.extend(mesh.positions.iter().map(|p| Vec3::new(r.depth, p.y, p.x)));
+            if !r.stroke.weights.is_empty() {
+                for w in &mesh.weights {
+                    let w0 = (w[0].1.clamp(0.0, 1.0) * 255.0).round() / 255.0;
+                    let (j1, w1) = if w[1].0 == w[0].0 || w[1].1 <= 0.0 || w0 >= 1.0 {
+                        (0, 0.0)
+                    } else {
+                        (w[1].0, 1.0 - w0)
+                    };
+                    let w0 = if w1 == 0.0 { 1.0 } else { w0 };
+                    prim.joints.push([w[0].0, j1, 0, 0]);
+                    prim.weights.push([w0, w1, 0.0, 0.0]);
+                }
+            }
+            prim.indices.extend(mesh.indices.iter().map(|i| base + i));
+        }
+        out.retain(|p| !p.indices.is_empty());
+        out
+    }
 }
 
 /// An unlit, double-sided material.
@@ -151,7 +208,7 @@ impl Scene {
             }
         }
         for m in self.skinned.iter().chain(&self.statics) {
-            for (k, p) in m.primitives.iter().enumerate() {
+            for (k, p) in m.primitives().iter().enumerate() {
                 if let Some(i) = p.positions.iter().position(|v| !v3(v)) {
                     return Some(format!("mesh {}: primitive {k}: vertex {i}", m.name));
                 }
@@ -207,13 +264,9 @@ impl Scene {
             },
         );
         if let Some(body) = &mut self.skinned {
-            for p in &mut body.primitives {
-                for (j, w) in p.joints.iter_mut().zip(&p.weights) {
-                    for c in 0..4 {
-                        if w[c] > 0.0 {
-                            j[c] += 1;
-                        }
-                    }
+            for w in body.ribbons.iter_mut().flat_map(|r| &mut r.stroke.weights) {
+                for (j, _) in w {
+                    *j += 1;
                 }
             }
         }
@@ -250,5 +303,106 @@ impl Scene {
     #[must_use]
     pub fn rest_world(&self) -> Vec<Vec3> {
         self.rest_world_matrices().iter().map(|m| m.w_axis.truncate()).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec2;
+
+    fn ribbon(material: usize, points: &[(f32, f32)], weights: Vec<crate::ribbon::Influences>) -> Ribbon {
+        Ribbon {
+            material,
+            depth: 0.25,
+            stroke: PlaneStroke {
+                points: points.iter().map(|&(x, y)| Vec2::new(x, y)).collect(),
+                weights,
+                width: 0.01,
+                closed: false,
+                filled: false,
+            },
+        }
+    }
+
+    #[test]
+    fn ribbons_make_one_primitive_per_material_in_their_plane_with_weights_as_written() {
+        let line = [(0.0, 0.0), (0.1, 0.0), (0.2, 0.05)];
+        let node = MeshNode {
+            name: "body".into(),
+            ribbons: vec![
+                ribbon(1, &line, vec![[(2, 1.0), (0, 0.0)], [(2, 0.7), (3, 0.3)], [(3, 0.999), (2, 0.001)]]),
+                ribbon(0, &[], Vec::new()),
+                ribbon(1, &line, vec![[(4, 0.001), (5, 0.999)]; 3]),
+            ],
+            tolerance: 1e-4,
+        };
+        let prims = node.primitives();
+        // The empty stroke leaves no primitive; the two of material 1 share one.
+        assert_eq!(prims.len(), 1);
+        let p = &prims[0];
+        assert_eq!(p.material, 1);
+        assert!(!p.indices.is_empty() && p.indices.iter().all(|&i| (i as usize) < p.positions.len()));
+        assert_eq!((p.joints.len(), p.weights.len()), (p.positions.len(), p.positions.len()));
+        for (v, (j, w)) in p.positions.iter().zip(p.joints.iter().zip(&p.weights)) {
+            // In the ribbon's plane, across glTF's X; the plane's x along Z.
+            assert_eq!(v.x, 0.25);
+            assert!((-0.01..=0.21).contains(&v.z) && (-0.01..=0.06).contains(&v.y), "{v}");
+            // The first weight on the 8-bit grid, the second what it leaves.
+            assert_eq!((w[0] * 255.0).round() / 255.0, w[0], "{w:?}");
+            assert_eq!(w[0] + w[1], 1.0, "{w:?}");
+            assert_eq!(&w[2..], &[0.0, 0.0]);
+            // A slot without weight names joint 0.
+            for c in 0..4 {
+                if w[c] == 0.0 {
+                    assert_eq!(j[c], 0, "{j:?} {w:?}");
+                }
+            }
+        }
+        // The heavier influence first; the second stroke's lighter one, under half a 255th,
+        // is none on the grid.
+        assert!(p.weights.iter().all(|w| w[0] >= 0.5));
+        assert!(p
+            .joints
+            .iter()
+            .zip(&p.weights)
+            .any(|(j, w)| *j == [5, 0, 0, 0] && *w == [1.0, 0.0, 0.0, 0.0]));
+    }
+
+    #[test]
+    fn root_motion_moves_the_ribbons_joints_one_down() {
+        let joint = |name: &str, parent| Joint {
+            name: name.into(),
+            parent,
+            translation: Vec3::new(0.0, 1.0, 0.0),
+            rotation: Quat::IDENTITY,
+        };
+        let node = MeshNode {
+            name: "body".into(),
+            ribbons: vec![ribbon(
+                0,
+                &[(0.0, 0.0), (0.1, 0.0)],
+                vec![[(0, 0.6), (1, 0.4)], [(1, 1.0), (0, 0.0)]],
+            )],
+            tolerance: 1e-4,
+        };
+        let mut scene = Scene {
+            joints: vec![joint("hips", None), joint("spine", Some(0))],
+            skinned: Some(node),
+            statics: Vec::new(),
+            materials: Vec::new(),
+            animation: None,
+            camera: None,
+        };
+        let before = scene.skinned.as_ref().unwrap().primitives();
+        scene.with_root_motion();
+        let after = scene.skinned.as_ref().unwrap().primitives();
+        assert_eq!(before[0].positions, after[0].positions);
+        assert_eq!(before[0].weights, after[0].weights);
+        for ((a, b), w) in before[0].joints.iter().zip(&after[0].joints).zip(&after[0].weights) {
+            for c in 0..4 {
+                assert_eq!(b[c], if w[c] > 0.0 { a[c] + 1 } else { 0 }, "{a:?} {b:?} {w:?}");
+            }
+        }
     }
 }

@@ -2,7 +2,7 @@
 //! unreduced motion puts it.
 
 use super::channel::BLOCK;
-use crate::scene::{Animation, Scene};
+use crate::scene::{Animation, MeshNode, Scene};
 use glam::{Affine3A, Quat, Vec3};
 
 /// A joint that moves less than this between samples (metres) stands still there.
@@ -13,7 +13,7 @@ pub(super) const STILL: f32 = 1e-4;
 pub(super) fn furthest_vertices(scene: &Scene, rest: &[Vec3]) -> Vec<Option<(f32, Vec3)>> {
     let n = scene.joints.len();
     let mut far: Vec<Option<(f32, Vec3)>> = vec![None; n];
-    for p in scene.skinned.iter().flat_map(|b| &b.primitives) {
+    for p in scene.skinned.iter().flat_map(MeshNode::primitives) {
         for ((v, j), w) in p.positions.iter().zip(&p.joints).zip(&p.weights) {
             for c in 0..4 {
                 let d = usize::from(j[c]);

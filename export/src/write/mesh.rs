@@ -13,7 +13,7 @@ impl Doc {
         use json::accessor::{ComponentType, Type};
         use json::buffer::Target;
         let mut primitives = Vec::new();
-        for p in &m.primitives {
+        for p in &m.primitives() {
             // Only the vertices the triangles use, in the order they are first used.
             let mut new_index = vec![u32::MAX; p.positions.len()];
             let mut used = Vec::new();
