@@ -5,37 +5,39 @@ use motion_doodles::doodle::Thresholds;
 use motion_doodles::rig::Binding;
 
 /// Output format of `convert`.
-#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Clone, Copy, Default, PartialEq, Eq, clap::ValueEnum)]
 pub(super) enum OutFormat {
     /// Binary glTF, one file.
+    #[default]
     Glb,
     /// JSON glTF with its `.bin` beside it.
     Gltf,
 }
 
-/// The doodle thresholds of `docs/formats.md` §4, as fractions of the leg length.
+/// The doodle thresholds of `docs/formats.md` §4, as fractions of the leg length; the
+/// defaults are [`Thresholds`]'.
 #[derive(clap::Args, Clone)]
 pub(super) struct ThresholdArgs {
     /// Walk height: arcs lower than this are steps.
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = Thresholds::default().walk_height)]
     pub(super) walk_height: f64,
     /// Longest step: longer low arcs are jumps.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = Thresholds::default().max_step)]
     pub(super) max_step: f64,
     /// Stand: the pen moving less than this…
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = Thresholds::default().stand_radius)]
     pub(super) stand_radius: f64,
     /// …for this many ms.
-    #[arg(long, default_value_t = 500.0)]
+    #[arg(long, default_value_t = Thresholds::default().stand_ms)]
     pub(super) stand_ms: f64,
     /// Steps peaking before this fraction of their travel are tip-toes.
-    #[arg(long, default_value_t = 0.35)]
+    #[arg(long, default_value_t = Thresholds::default().tiptoe_below)]
     pub(super) tiptoe_below: f64,
     /// Steps peaking after this fraction are stomps.
-    #[arg(long, default_value_t = 0.65)]
+    #[arg(long, default_value_t = Thresholds::default().stomp_above)]
     pub(super) stomp_above: f64,
     /// Arcs travelling less than this times their height are in place.
-    #[arg(long, default_value_t = 0.15)]
+    #[arg(long, default_value_t = Thresholds::default().in_place_ratio)]
     pub(super) in_place_ratio: f64,
 }
 
@@ -62,6 +64,15 @@ pub(super) enum BindingArg {
     PerVertex,
 }
 
+impl From<Binding> for BindingArg {
+    fn from(b: Binding) -> Self {
+        match b {
+            Binding::Rigid => BindingArg::Rigid,
+            Binding::PerVertex => BindingArg::PerVertex,
+        }
+    }
+}
+
 impl From<BindingArg> for Binding {
     fn from(b: BindingArg) -> Self {
         match b {
@@ -78,6 +89,15 @@ pub(super) enum KeysArg {
     Frames,
     /// Also on stage boundaries and between frames where the body turns fast.
     Adaptive,
+}
+
+impl From<motion_doodles::scene::Keys> for KeysArg {
+    fn from(k: motion_doodles::scene::Keys) -> Self {
+        match k {
+            motion_doodles::scene::Keys::Frames => Self::Frames,
+            motion_doodles::scene::Keys::Adaptive => Self::Adaptive,
+        }
+    }
 }
 
 impl From<KeysArg> for motion_doodles::scene::Keys {

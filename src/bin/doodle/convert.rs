@@ -6,32 +6,33 @@ use crate::batch::{expand_inputs, run_jobs, Progress};
 use crate::out::Failure;
 use motion_doodles::import;
 use motion_doodles::rig::CharacterOptions;
+use motion_doodles::scene::SceneOptions;
 use std::path::PathBuf;
 
 /// The options of `doodle convert`.
 #[derive(clap::Args)]
 pub(super) struct ConvertSettings {
     /// Output format in a folder (a single output file's extension decides otherwise).
-    #[arg(long, value_enum, default_value = "glb")]
+    #[arg(long, value_enum, default_value_t)]
     pub(super) format: OutFormat,
     /// Animation frames a second.
     #[arg(long, default_value_t = motion_doodles::pipeline::DEFAULT_FPS)]
     pub(super) fps: f64,
     /// The character's height, sole to head top, metres.
-    #[arg(long, default_value_t = 1.75)]
+    #[arg(long, default_value_t = SceneOptions::default().height)]
     pub(super) height: f64,
     /// Where the animation's keys fall: on the whole frames of --fps only (the clip a
     /// whole number of frames long), or also on stage boundaries and between frames
     /// where the body turns fast.
-    #[arg(long, value_enum, default_value = "frames")]
+    #[arg(long, value_enum, default_value_t = SceneOptions::default().keys.into())]
     pub(super) keys: KeysArg,
     /// How far, at most, the reduced keys put any joint (and its furthest skinned vertex) from
     /// the motion as synthesized, millimetres: fewer keys the looser. 0 keeps every key, as
     /// floats.
-    #[arg(long, value_name = "MM", default_value_t = 0.5, allow_negative_numbers = true)]
+    #[arg(long, value_name = "MM", default_value_t = default_tolerance_mm(), allow_negative_numbers = true)]
     pub(super) tolerance: f64,
     /// How annotations follow the skeleton.
-    #[arg(long, value_enum, default_value = "per-vertex")]
+    #[arg(long, value_enum, default_value_t = CharacterOptions::default().binding.into())]
     pub(super) binding: BindingArg,
     /// A keyframe database to use instead of the built-in one.
     #[arg(long)]
@@ -57,6 +58,12 @@ pub(super) struct ConvertSettings {
     pub(super) shard: Option<(usize, usize)>,
     #[command(flatten)]
     pub(super) thresholds: ThresholdArgs,
+}
+
+/// The default `--tolerance`, millimetres: the scene's, to the micrometre (it is an `f32` of
+/// metres).
+fn default_tolerance_mm() -> f64 {
+    (f64::from(SceneOptions::default().tolerance.distance) * 1e6).round() / 1e3
 }
 
 /// The loosest `--tolerance`, millimetres: past a centimetre the keys no longer follow the
@@ -95,7 +102,6 @@ pub(super) fn convert_command(
 ) -> Result<(), Failure> {
     use motion_doodles::motion::{Keyframes, MotionOptions};
     use motion_doodles::pipeline::{convert, ConvertOptions};
-    use motion_doodles::scene::SceneOptions;
     let fail = Failure::new;
     if !(s.fps.is_finite() && s.fps > 0.0 && s.fps <= 1000.0) {
         return Err(fail(

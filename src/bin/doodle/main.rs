@@ -8,6 +8,8 @@ static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 use clap::{Parser, Subcommand};
 use motion_doodles::check::Blender;
+use motion_doodles::preview::PreviewOptions;
+use motion_doodles::rig::CharacterOptions;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -71,7 +73,7 @@ enum Command {
         #[arg(long)]
         json: bool,
         /// How annotations follow the skeleton.
-        #[arg(long, value_enum, default_value = "per-vertex")]
+        #[arg(long, value_enum, default_value_t = CharacterOptions::default().binding.into())]
         binding: BindingArg,
     },
     /// Read the motion doodle: steps, tip-toes, stomps, jumps, leaps, flips and stands, with
@@ -130,10 +132,10 @@ enum Command {
         #[arg(long)]
         frames: Option<PathBuf>,
         /// Time between filmstrip poses, ms.
-        #[arg(long, default_value_t = 250.0)]
+        #[arg(long, default_value_t = PreviewOptions::default().every_ms)]
         every: f64,
         /// Sheet width, px.
-        #[arg(long, default_value_t = 1600)]
+        #[arg(long, default_value_t = PreviewOptions::default().width)]
         width: u32,
         /// Frames a second of the clip.
         #[arg(long, default_value_t = motion_doodles::pipeline::DEFAULT_FPS)]
