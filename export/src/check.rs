@@ -3,6 +3,7 @@
 //! the rest pose, weights, key times, quaternion norms and the animation's duration. Also a
 //! small evaluator of the file's own animation, to compare poses with other importers.
 
+use crate::Error;
 use glam::{Mat4, Quat, Vec3};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -82,26 +83,26 @@ pub struct Loaded {
 }
 
 /// Loads a `.glb`, or a `.gltf` with its buffer file beside it (never anything else).
-pub fn load(path: &Path) -> Result<Loaded, String> {
-    let bytes = std::fs::read(path).map_err(|e| format!("cannot read the file: {e}"))?;
+pub fn load(path: &Path) -> Result<Loaded, Error> {
+    let bytes = std::fs::read(path).map_err(Error::Read)?;
     load_bytes(&bytes, path.parent())
 }
 
 /// Loads glTF bytes; a `.gltf`'s buffer is read from `dir`.
-pub fn load_bytes(bytes: &[u8], dir: Option<&Path>) -> Result<Loaded, String> {
-    let g = gltf::Gltf::from_slice(bytes).map_err(|e| format!("not valid glTF: {e}"))?;
+pub fn load_bytes(bytes: &[u8], dir: Option<&Path>) -> Result<Loaded, Error> {
+    let g = gltf::Gltf::from_slice(bytes).map_err(Error::NotGltf)?;
     let bin = match g.blob.clone() {
         Some(b) => b,
         None => {
-            let buffer = g.document.buffers().next().ok_or("the document has no buffer")?;
+            let buffer = g.document.buffers().next().ok_or(Error::NoBuffer)?;
             match buffer.source() {
                 gltf::buffer::Source::Uri(uri)
                     if !uri.contains(':') && !uri.contains('/') && !uri.contains('\\') =>
                 {
-                    let p = dir.unwrap_or(Path::new(".")).join(uri);
-                    std::fs::read(&p).map_err(|e| format!("cannot read the buffer {}: {e}", p.display()))?
+                    let path = dir.unwrap_or(Path::new(".")).join(uri);
+                    std::fs::read(&path).map_err(|source| Error::ReadBuffer { path, source })?
                 }
-                _ => return Err("the buffer is not a file beside the document".into()),
+                _ => return Err(Error::BufferNotBeside),
             }
         }
     };
@@ -413,5 +414,40 @@ fn non_finite(loaded: &Loaded, problems: &mut Vec<String>) {
         if let Some((k, c, v)) = bad {
             problems.push(format!("accessors[{}]: element {k}, component {c} is {v}", a.index()));
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A `.gltf` document of one buffer at `uri` (none without one).
+    fn document(uri: Option<&str>) -> Vec<u8> {
+        let buffers = uri.map_or_else(Vec::new, |u| vec![serde_json::json!({ "byteLength": 4, "uri": u })]);
+        serde_json::to_vec(&serde_json::json!({ "asset": { "version": "2.0" }, "buffers": buffers })).unwrap()
+    }
+
+    #[test]
+    fn a_document_whose_buffer_cannot_be_read_beside_it_is_refused_saying_why() {
+        let dir = std::env::temp_dir().join(format!("doodle-load-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("here.bin"), [1, 2, 3, 4]).unwrap();
+        let loaded = load_bytes(&document(Some("here.bin")), Some(&dir)).unwrap();
+        assert_eq!(loaded.bin, [1, 2, 3, 4]);
+        assert!(matches!(load_bytes(&document(None), Some(&dir)), Err(Error::NoBuffer)));
+        for uri in
+            ["data:application/octet-stream;base64,AAAAAA==", "../here.bin", "sub/here.bin", "a\\b.bin"]
+        {
+            let err = load_bytes(&document(Some(uri)), Some(&dir)).err().unwrap();
+            assert!(matches!(err, Error::BufferNotBeside), "{uri}: {err}");
+        }
+        let err = load_bytes(&document(Some("gone.bin")), Some(&dir)).err().unwrap();
+        assert!(matches!(&err, Error::ReadBuffer { path, .. } if path == &dir.join("gone.bin")), "{err}");
+        assert!(err
+            .to_string()
+            .starts_with(&format!("cannot read the buffer {}: ", dir.join("gone.bin").display())));
+        let err = load_bytes(b"{ not json", None).err().unwrap();
+        assert!(err.to_string().starts_with("not valid glTF: "), "{err}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -8,6 +8,7 @@
 
 pub mod check;
 pub mod cores;
+mod error;
 pub mod files;
 pub mod preview;
 pub mod reduce;
@@ -15,6 +16,7 @@ pub mod ribbon;
 pub mod scene;
 pub mod write;
 
+pub use error::Error;
 pub use files::{same_file, write_atomic, write_gltf};
 pub use scene::{Animation, Cut, Joint, Material, MeshNode, OrthoCamera, Primitive, Ribbon, Scene, ROOT};
 pub use write::{to_glb, to_gltf};

@@ -1,6 +1,7 @@
 //! Preview pictures: a small vector model of labelled marks, written as SVG and rendered to
 //! PNG with resvg. The core fills it from the very rig and clip that `convert` exports.
 
+use crate::Error;
 use std::fmt::Write as _;
 use std::sync::{Arc, OnceLock};
 
@@ -117,14 +118,13 @@ impl Picture {
     }
 
     /// Renders to PNG bytes. Labels need a system font; without one they are left out.
-    pub fn to_png(&self) -> Result<Vec<u8>, String> {
+    pub fn to_png(&self) -> Result<Vec<u8>, Error> {
         let svg = self.to_svg();
         let opts = usvg::Options { fontdb: fonts(), ..usvg::Options::default() };
-        let tree = usvg::Tree::from_str(&svg, &opts).map_err(|e| e.to_string())?;
-        let mut pixmap =
-            resvg::tiny_skia::Pixmap::new(self.width, self.height).ok_or("the picture has no pixels")?;
+        let tree = usvg::Tree::from_str(&svg, &opts).map_err(|e| Error::Picture(e.to_string()))?;
+        let mut pixmap = resvg::tiny_skia::Pixmap::new(self.width, self.height).ok_or(Error::NoPixels)?;
         resvg::render(&tree, resvg::tiny_skia::Transform::identity(), &mut pixmap.as_mut());
-        pixmap.encode_png().map_err(|e| e.to_string())
+        pixmap.encode_png().map_err(|e| Error::Picture(e.to_string()))
     }
 }
 
@@ -140,14 +140,17 @@ fn fonts() -> Arc<usvg::fontdb::Database> {
 }
 
 /// Decodes PNG bytes to (width, height, RGBA pixels), for tests and golden comparisons.
-pub fn decode_png(bytes: &[u8]) -> Result<(u32, u32, Vec<u8>), String> {
-    let p = resvg::tiny_skia::Pixmap::decode_png(bytes).map_err(|e| e.to_string())?;
+pub fn decode_png(bytes: &[u8]) -> Result<(u32, u32, Vec<u8>), Error> {
+    let p = resvg::tiny_skia::Pixmap::decode_png(bytes).map_err(|e| Error::Picture(e.to_string()))?;
     Ok((p.width(), p.height(), p.data().to_vec()))
 }
 
 /// Encodes RGBA pixels as PNG (for diff images).
-pub fn encode_png(width: u32, height: u32, rgba: &[u8]) -> Result<Vec<u8>, String> {
-    let mut p = resvg::tiny_skia::Pixmap::new(width, height).ok_or("no pixels")?;
+pub fn encode_png(width: u32, height: u32, rgba: &[u8]) -> Result<Vec<u8>, Error> {
+    let mut p = resvg::tiny_skia::Pixmap::new(width, height).ok_or(Error::NoPixels)?;
+    if rgba.len() != p.data().len() {
+        return Err(Error::Picture(format!("{} bytes of pixels for {width} x {height}", rgba.len())));
+    }
     p.data_mut().copy_from_slice(rgba);
-    p.encode_png().map_err(|e| e.to_string())
+    p.encode_png().map_err(|e| Error::Picture(e.to_string()))
 }

@@ -75,7 +75,7 @@ pub struct BlenderReport {
 /// Checks a file; with `blender`, also in that Blender. Returns the report and Blender's, or
 /// the reason the file could not be read at all or Blender could not be run.
 pub fn run(path: &Path, blender: Option<&Blender>) -> Result<(Report, Option<BlenderReport>), String> {
-    let loaded = load(path)?;
+    let loaded = load(path).map_err(|e| e.to_string())?;
     let mut report = check(&loaded);
     let Some(blender) = blender else {
         return Ok((report, None));

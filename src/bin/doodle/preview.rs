@@ -36,8 +36,8 @@ pub(super) fn preview_command(
         let n = (duration * fps).floor() as usize + 1;
         for k in 0..n {
             let pic = frame(&sketch, &done, k as f64 / fps, width.min(1280), view);
-            let png = pic.to_png().map_err(|e| fail("preview", e))?;
             let p = dir.join(format!("frame_{:04}.png", k + 1));
+            let png = pic.to_png().map_err(|e| fail("preview", format!("{}: {e}", p.display())))?;
             inputs.refuse(&p)?;
             doodle_export::write_atomic(&p, &png)
                 .map_err(|e| fail("io", format!("{}: cannot write: {e}", p.display())))?;
