@@ -39,15 +39,15 @@ fn bench(c: &mut Criterion) {
         let done = convert(&sketch, &conv).unwrap();
         let ch = &done.character;
         let path = pen_path(&sketch);
-        let params = conv.thresholds.params(ch.leg_length, done.ground_y);
+        let params = conv.thresholds.params(ch.leg_length, done.world.ground_y);
         c.bench_function(&format!("{name}: doodle reading"), |b| {
             b.iter(|| read(black_box(&path), params.clone()))
         });
         let d = read(&path, params.clone());
         c.bench_function(&format!("{name}: motion planning"), |b| {
-            b.iter(|| Motion::new(ch, black_box(&d), done.start_x, &conv.motion))
+            b.iter(|| Motion::new(ch, black_box(&d), done.world.start_x, &conv.motion))
         });
-        let m = Motion::new(ch, &d, done.start_x, &conv.motion);
+        let m = Motion::new(ch, &d, done.world.start_x, &conv.motion);
         c.bench_function(&format!("{name}: motion baking"), |b| {
             b.iter(|| black_box(&m).bake(motion_doodles::pipeline::DEFAULT_FPS))
         });

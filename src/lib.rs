@@ -17,6 +17,7 @@ pub mod preview;
 pub mod report;
 pub mod rig;
 pub mod scene;
+pub mod world;
 
 pub use doodle_import as import;
 pub use error::Error;

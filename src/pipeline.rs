@@ -5,6 +5,7 @@ use crate::error::{Error, SegmentLimit, MAX_PEN_PATH_LEGS};
 use crate::motion::{Clip, Motion, MotionOptions};
 use crate::rig::{self, Character, CharacterOptions, RigOptions, SketchRig};
 use crate::scene::{self, SceneOptions};
+use crate::world::World;
 use doodle_export::Scene;
 use doodle_import::{Layer, Sketch};
 
@@ -43,10 +44,8 @@ pub struct Converted {
     pub clip: Option<Clip>,
     /// The export scene.
     pub scene: Scene,
-    /// The doodle's first point's canvas x, where the character starts.
-    pub start_x: f64,
-    /// The ground's canvas y.
-    pub ground_y: f64,
+    /// Where the character stands in the sketch: the ground and the start.
+    pub world: World,
     /// What the user should know of how the sketch was taken (the sketch's own warnings are
     /// its own): flips given more time than drawn.
     pub warnings: Vec<String>,
@@ -63,10 +62,8 @@ pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, Erro
     if legs.is_nan() || legs > MAX_PEN_PATH_LEGS {
         return Err(Error::PenPathTooLong { legs });
     }
-    let lowest =
-        rig.links.iter().flat_map(|l| l.fit.samples.iter().map(|p| p.y)).fold(f64::NEG_INFINITY, f64::max);
-    let ground_y = doodle::ground_y(sketch, &path, lowest);
-    let start_x = path.first().map_or(rig.joints[rig::Joint::Hip].x, |p| p.0.x);
+    let world = World::new(sketch, &rig, &path);
+    let (ground_y, start_x) = (world.ground_y, world.start_x);
     let fps = if opts.fps > 0.0 { opts.fps } else { DEFAULT_FPS };
     let mut warnings = Vec::new();
     let (doodle, clip) = if sketch.layer(Layer::Motion).next().is_some() && !path.is_empty() {
@@ -121,9 +118,9 @@ pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, Erro
             return Err(Error::NonFinite { place: format!("the motion's pose at {:.3} s", c.times[k]) });
         }
     }
-    let scene = scene::build(&character, clip.as_ref(), sketch, start_x, ground_y, &opts.scene);
+    let scene = scene::build(&character, clip.as_ref(), sketch, &world, &opts.scene);
     if let Some(place) = scene.first_non_finite() {
         return Err(Error::NonFinite { place });
     }
-    Ok(Converted { rig, character, doodle, clip, scene, start_x, ground_y, warnings })
+    Ok(Converted { rig, character, doodle, clip, scene, world, warnings })
 }

@@ -109,7 +109,7 @@ fn pose_at(conv: &Converted, t: f64) -> Pose {
 
 /// Draws the character posed, in canvas px of the doodle.
 fn posed_marks(conv: &Converted, pose: &Pose, fit: &Fit, color: &str, far: &str, out: &mut Vec<Mark>) {
-    let to_canvas = |p: DVec2| DVec2::new(p.x + conv.start_x, conv.ground_y - p.y);
+    let to_canvas = |p: DVec2| conv.world.to_canvas(p);
     let posed = conv.character.posed_strokes(pose);
     // Far side first, so the drawn side is on top.
     for pass in [Side::Far, Side::Near] {
@@ -252,9 +252,9 @@ pub fn sheet(sketch: &Sketch, conv: &Converted, opts: &PreviewOptions) -> (Pictu
         .collect();
     let mut span_pts: Vec<DVec2> = path.iter().map(|p| p.0).collect();
     span_pts.extend(world.iter().copied());
-    span_pts.push(DVec2::new(conv.start_x, conv.ground_y));
+    span_pts.push(DVec2::new(conv.world.start_x, conv.world.ground_y));
     if let Some(d) = &conv.doodle {
-        span_pts.push(DVec2::new(conv.start_x, d.params.ground_y - d.params.h_walk));
+        span_pts.push(DVec2::new(conv.world.start_x, d.params.ground_y - d.params.h_walk));
     }
     let (lo, hi) = bbox(span_pts.iter().copied());
     let top = h1;
@@ -268,7 +268,7 @@ pub fn sheet(sketch: &Sketch, conv: &Converted, opts: &PreviewOptions) -> (Pictu
     );
     let across =
         |y: f64| vec![dd_fit.map(DVec2::new(lo.x - 1000.0, y)), dd_fit.map(DVec2::new(hi.x + 1000.0, y))];
-    marks.push(line(across(conv.ground_y), "#888888", 1.0));
+    marks.push(line(across(conv.world.ground_y), "#888888", 1.0));
     if let Some(d) = &conv.doodle {
         marks.push(Mark::Line {
             points: across(d.params.ground_y - d.params.h_walk),
@@ -280,7 +280,7 @@ pub fn sheet(sketch: &Sketch, conv: &Converted, opts: &PreviewOptions) -> (Pictu
     }
     marks.push(line(path.iter().map(|p| dd_fit.map(p.0)).collect(), "#cc2222", 1.5));
     if let Some(d) = &conv.doodle {
-        let mut last_x = conv.start_x;
+        let mut last_x = conv.world.start_x;
         for s in &d.segments {
             let text = match s.kind {
                 Kind::Step => format!("{} step {}", s.style.as_str(), s.direction.as_str()),
@@ -299,7 +299,7 @@ pub fn sheet(sketch: &Sketch, conv: &Converted, opts: &PreviewOptions) -> (Pictu
                 label(&mut marks, [at[0] - 20.0, at[1] - 6.0], text, title_size * 0.75, "#222");
                 last_x = b.x;
             } else {
-                let at = dd_fit.map(DVec2::new(last_x, conv.ground_y));
+                let at = dd_fit.map(DVec2::new(last_x, conv.world.ground_y));
                 label(&mut marks, [at[0], at[1] + title_size + 4.0], text, title_size * 0.75, "#555");
             }
         }
@@ -324,7 +324,7 @@ pub fn sheet(sketch: &Sketch, conv: &Converted, opts: &PreviewOptions) -> (Pictu
     let poses: Vec<Pose> = times.iter().map(|&t| pose_at(conv, t)).collect();
     for p in &poses {
         for s in ch.posed_strokes(p) {
-            film_pts.extend(s.iter().map(|&q| DVec2::new(q.x + conv.start_x, conv.ground_y - q.y)));
+            film_pts.extend(s.iter().map(|&q| conv.world.to_canvas(q)));
         }
     }
     let (lo, hi) = bbox(film_pts.iter().copied());
@@ -341,8 +341,8 @@ pub fn sheet(sketch: &Sketch, conv: &Converted, opts: &PreviewOptions) -> (Pictu
     }
     marks.push(line(
         vec![
-            film_fit.map(DVec2::new(lo.x - 1000.0, conv.ground_y)),
-            film_fit.map(DVec2::new(hi.x + 1000.0, conv.ground_y)),
+            film_fit.map(DVec2::new(lo.x - 1000.0, conv.world.ground_y)),
+            film_fit.map(DVec2::new(hi.x + 1000.0, conv.world.ground_y)),
         ],
         "#888888",
         1.0,
@@ -377,8 +377,8 @@ pub fn frame(sketch: &Sketch, conv: &Converted, t: f64, width: u32, view: (DVec2
     }
     pic.marks.push(line(
         vec![
-            fit.map(DVec2::new(lo.x - 1000.0, conv.ground_y)),
-            fit.map(DVec2::new(hi.x + 1000.0, conv.ground_y)),
+            fit.map(DVec2::new(lo.x - 1000.0, conv.world.ground_y)),
+            fit.map(DVec2::new(hi.x + 1000.0, conv.world.ground_y)),
         ],
         "#888888",
         1.0,
@@ -397,15 +397,15 @@ pub fn frame_view(sketch: &Sketch, conv: &Converted) -> (DVec2, DVec2) {
     if let Some(c) = &conv.clip {
         for p in c.poses.iter().step_by(3) {
             for s in conv.character.posed_strokes(p) {
-                pts.extend(s.iter().map(|&q| DVec2::new(q.x + conv.start_x, conv.ground_y - q.y)));
+                pts.extend(s.iter().map(|&q| conv.world.to_canvas(q)));
             }
         }
     } else {
         for s in conv.character.posed_strokes(&conv.character.skeleton.rest_pose()) {
-            pts.extend(s.iter().map(|&q| DVec2::new(q.x + conv.start_x, conv.ground_y - q.y)));
+            pts.extend(s.iter().map(|&q| conv.world.to_canvas(q)));
         }
     }
-    pts.push(DVec2::new(conv.start_x, conv.ground_y));
+    pts.push(DVec2::new(conv.world.start_x, conv.world.ground_y));
     let (lo, hi) = bbox(pts.into_iter());
     let pad = (hi - lo) * 0.05;
     (lo - pad, hi + pad)

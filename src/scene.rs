@@ -4,6 +4,7 @@
 
 use crate::motion::Clip;
 use crate::rig::{Character, Pose, Side, StrokeKind};
+use crate::world::World;
 use doodle_export::ribbon::PlaneStroke;
 use doodle_export::scene::Tolerance;
 use doodle_export::{Animation, Cut, Joint, Material, MeshNode, OrthoCamera, Ribbon, Scene};
@@ -98,14 +99,13 @@ impl Materials {
 }
 
 /// Builds the scene. `clip` is none for a sketch without a doodle: the character stands in its
-/// reference pose. `start_x` and `ground_y` place the world layers (canvas px).
+/// reference pose. `world` places the world layers.
 #[must_use]
 pub fn build(
     ch: &Character,
     clip: Option<&Clip>,
     sketch: &Sketch,
-    start_x: f64,
-    ground_y: f64,
+    world: &World,
     opts: &SceneOptions,
 ) -> Scene {
     let frame = Frame { scale: opts.height / ch.height.max(1e-9) };
@@ -168,7 +168,6 @@ pub fn build(
     let skinned = Some(MeshNode { name: "body".to_string(), ribbons, tolerance });
 
     // World layers: static meshes in the canvas plane.
-    let world = |p: DVec2| DVec2::new(p.x - start_x, ground_y - p.y);
     let mut statics = Vec::new();
     for (layer, name, depth) in [
         (Layer::Background, "background", (0.5 * opts.height) as f32),
@@ -182,7 +181,7 @@ pub fn build(
                     .points()
                     .iter()
                     .map(|p| {
-                        let w = world(p.pos);
+                        let w = world.from_canvas(p.pos);
                         Vec2::new((w.x * frame.scale) as f32, (w.y * frame.scale) as f32)
                     })
                     .collect(),

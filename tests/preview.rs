@@ -44,7 +44,7 @@ fn marks_are_where_the_rig_says() {
     let corner = [far[0].clamp(0.0, w as f32 - 1.0), 3.0];
     assert_eq!(pixel(&rgba, w, corner), [255, 255, 255, 255]);
     // The ground line of the doodle panel is drawn.
-    let g = layout.doodle.map(DVec2::new(done.start_x - 40.0, done.ground_y));
+    let g = layout.doodle.map(DVec2::new(done.world.start_x - 40.0, done.world.ground_y));
     let darkest = (-1..=1).map(|dy| pixel(&rgba, w, [g[0], g[1] + dy as f32])[0]).min().unwrap();
     assert!(darkest < 220, "ground line missing: {darkest}");
 }

@@ -50,10 +50,8 @@ pub(super) fn motion_command(
         .map_err(|e| Failure::new("rig", format!("{}: {e}", input.display())))?;
     let character = rig::build(&sketch, &rig, &CharacterOptions::default());
     let path = doodle::pen_path(&sketch);
-    let lowest =
-        rig.links.iter().flat_map(|l| l.fit.samples.iter().map(|p| p.y)).fold(f64::NEG_INFINITY, f64::max);
-    let ground = doodle::ground_y(&sketch, &path, lowest);
-    let read = doodle::read(&path, thresholds.params(character.leg_length, ground));
+    let world = motion_doodles::world::World::new(&sketch, &rig, &path);
+    let read = doodle::read(&path, thresholds.params(character.leg_length, world.ground_y));
     let report = MotionReport::new(&read);
     if json {
         say!("{}", serde_json::to_string_pretty(&report).expect("reports serialize"));
