@@ -46,6 +46,9 @@ pub struct Converted {
     pub scene: Scene,
     /// Where the character stands in the sketch: the ground and the start.
     pub world: World,
+    /// The motion doodle's pen path, as [`doodle::pen_path`] joins its strokes (canvas px,
+    /// ms); empty without one.
+    pub pen_path: Vec<(glam::DVec2, f64)>,
     /// What the user should know of how the sketch was taken (the sketch's own warnings are
     /// its own): flips given more time than drawn.
     pub warnings: Vec<String>,
@@ -122,5 +125,5 @@ pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, Erro
     if let Some(place) = scene.first_non_finite() {
         return Err(Error::NonFinite { place });
     }
-    Ok(Converted { rig, character, doodle, clip, scene, world, warnings })
+    Ok(Converted { rig, character, doodle, clip, scene, world, pen_path: path, warnings })
 }

@@ -243,7 +243,7 @@ pub fn sheet(sketch: &Sketch, conv: &Converted, opts: &PreviewOptions) -> (Pictu
     }
 
     // 3. The doodle, its ground and walk-height lines, and its segments.
-    let path = crate::doodle::pen_path(sketch);
+    let path = &conv.pen_path;
     let world: Vec<DVec2> = sketch
         .strokes()
         .iter()
@@ -392,8 +392,8 @@ pub fn frame(sketch: &Sketch, conv: &Converted, t: f64, width: u32, view: (DVec2
 
 /// The view that frames every frame of the clip (canvas px).
 #[must_use]
-pub fn frame_view(sketch: &Sketch, conv: &Converted) -> (DVec2, DVec2) {
-    let mut pts: Vec<DVec2> = crate::doodle::pen_path(sketch).iter().map(|p| p.0).collect();
+pub fn frame_view(conv: &Converted) -> (DVec2, DVec2) {
+    let mut pts: Vec<DVec2> = conv.pen_path.iter().map(|p| p.0).collect();
     if let Some(c) = &conv.clip {
         for p in c.poses.iter().step_by(3) {
             for s in conv.character.posed_strokes(p) {

@@ -31,7 +31,7 @@ pub(super) fn preview_command(
     say!("{} -> {}", input.display(), output.display());
     if let Some(dir) = frames {
         std::fs::create_dir_all(dir).map_err(|e| fail("io", format!("{}: {e}", dir.display())))?;
-        let view = frame_view(&sketch, &done);
+        let view = frame_view(&done);
         let duration = done.clip.as_ref().map_or(0.0, motion_doodles::motion::Clip::duration);
         let n = (duration * fps).floor() as usize + 1;
         for k in 0..n {
