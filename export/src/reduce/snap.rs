@@ -133,8 +133,9 @@ pub(super) fn snap_toward(q: Quat, parent: &Mat4, translation: Vec3, targets: &[
     best.map_or_else(|| snap(q), |g| Quat::from_array(g.map(|c| c / S)))
 }
 
-/// `x` rounded half away from zero, as [`f32::round`] rounds it, for `|x|` under 2^23 (a
-/// grid coordinate is at most 32,767): the truncation and its remainder are exact there.
+/// `x` rounded half away from zero, as [`f32::round`] rounds it, for a finite `x` under 2^23
+/// across (a grid coordinate is at most 32,767): the truncation and its remainder are exact
+/// there.
 /// `f32::round` is a library call on the x86-64 baseline, which has no rounding instruction.
 #[inline]
 pub(crate) fn grid_round(x: f32) -> f32 {
