@@ -14,6 +14,7 @@ pub mod preview;
 pub mod reduce;
 pub mod ribbon;
 pub mod scene;
+mod spans;
 pub mod write;
 
 pub use error::Error;

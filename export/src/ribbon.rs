@@ -37,7 +37,7 @@ fn simplified(pts: &[Vec2], tolerance: f32) -> Vec<usize> {
         (p + d * u).distance(x)
     };
     let keep = vec![false; pts.len()];
-    crate::reduce::spans(pts.len(), &keep, |a, b| (a + 1..b).all(|k| off_line(a, b, k) <= tolerance))
+    crate::spans::spans(pts.len(), &keep, |a, b| (a + 1..b).all(|k| off_line(a, b, k) <= tolerance))
 }
 
 /// The most a ribbon's mitre stands out of the round pen's outline, as a share of its half

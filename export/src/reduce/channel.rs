@@ -3,10 +3,7 @@
 
 use glam::{Quat, Vec3};
 
-/// The most samples one span between kept keys covers. Finding a span costs a few checks of
-/// its length (doubling, then halving), so the reduction stays near linear in the samples; the
-/// bound only keeps a very long still span from being one key pair.
-pub const MAX_SPAN: usize = 4096;
+pub use crate::spans::MAX_SPAN;
 
 /// Neighbouring rotation keys stay within this angle: importers that interpolate quaternions
 /// component by component (Blender's) then stay within a tenth of a milliradian of a true

@@ -33,8 +33,8 @@ mod probes;
 mod snap;
 
 pub use crate::scene::Tolerance;
+pub use crate::spans::spans;
 pub use channel::{Channel, Values, BLOCK, MAX_SPAN};
-pub use keys::spans;
 pub(crate) use snap::{grid_round, snap};
 
 use crate::scene::{Animation, Scene};
