@@ -345,7 +345,7 @@ mod tests {
         });
         let tol = Tolerance { distance: 1e-6, quantize: false };
         let rest = scene.rest_world();
-        let far = furthest_vertices(&scene, &rest);
+        let far = furthest_vertices(&[], &rest);
         let (lever, probes) = (levers(&scene, &far, &rest), probes(&scene, &far));
         let truth = truth(&scene, &anim, &probes);
         let fit = Fit { scene: &scene, tol, lever: &lever, probes: &probes };

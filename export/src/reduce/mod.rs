@@ -37,8 +37,9 @@ pub use crate::spans::spans;
 pub use channel::{Channel, Values, BLOCK, MAX_SPAN};
 pub(crate) use snap::{grid_round, snap};
 
-use crate::scene::{Animation, Scene};
+use crate::scene::{Animation, Primitive, Scene};
 use block::Fit;
+use glam::Vec3;
 use probes::{furthest_vertices, levers, probes, truth, Still};
 
 /// The animation's channels, reduced so that no joint and no skinned vertex strays more than
@@ -56,12 +57,23 @@ use probes::{furthest_vertices, levers, probes, truth, Still};
 /// channels: where the reduced keys would take more bytes than those of a zero bound (which
 /// hold any bound), those are taken instead. Only keys that take most of what every sample
 /// would are weighed so.
+///
+/// `body` is the skinned mesh's triangles, as [`MeshNode::primitives`](crate::MeshNode::primitives)
+/// makes them (the writer has them already): the error is measured at each joint's furthest
+/// vertex.
 #[must_use]
-pub fn reduce_animation(scene: &Scene, anim: &Animation, tol: Tolerance) -> (Vec<Channel>, f32) {
-    let (channels, err) = reduce_within(scene, anim, tol);
+pub fn reduce_animation(
+    scene: &Scene,
+    body: &[Primitive],
+    anim: &Animation,
+    tol: Tolerance,
+) -> (Vec<Channel>, f32) {
+    let rest = scene.rest_world();
+    let far = furthest_vertices(body, &rest);
+    let (channels, err) = reduce_within(scene, &rest, &far, anim, tol);
     let exact = Tolerance { distance: 0.0, quantize: false };
     if tol != exact && 4 * key_bytes(&channels) > 3 * every_sample_bytes(anim) {
-        let (exact_channels, exact_err) = reduce_within(scene, anim, exact);
+        let (exact_channels, exact_err) = reduce_within(scene, &rest, &far, anim, exact);
         if key_bytes(&exact_channels) < key_bytes(&channels) {
             return (exact_channels, exact_err);
         }
@@ -92,12 +104,17 @@ fn every_sample_bytes(anim: &Animation) -> usize {
     n * (4 + 16 * anim.rotations.len() + 12 * anim.translations.len())
 }
 
-/// [`reduce_animation`] within `tol`, whatever the bytes.
-fn reduce_within(scene: &Scene, anim: &Animation, tol: Tolerance) -> (Vec<Channel>, f32) {
-    let rest = scene.rest_world();
-    let far = furthest_vertices(scene, &rest);
-    let lever = levers(scene, &far, &rest);
-    let probes = probes(scene, &far);
+/// [`reduce_animation`] within `tol`, whatever the bytes, given the joints' rest places and
+/// their furthest vertices.
+fn reduce_within(
+    scene: &Scene,
+    rest: &[Vec3],
+    far: &[Option<(f32, Vec3)>],
+    anim: &Animation,
+    tol: Tolerance,
+) -> (Vec<Channel>, f32) {
+    let lever = levers(scene, far, rest);
+    let probes = probes(scene, far);
     let truth = truth(scene, anim, &probes);
     let still = Still::find(scene, &probes, &truth);
     let fit = Fit { scene, tol, lever: &lever, probes: &probes };

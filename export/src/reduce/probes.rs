@@ -2,18 +2,19 @@
 //! unreduced motion puts it.
 
 use super::channel::BLOCK;
-use crate::scene::{Animation, MeshNode, Scene};
+use crate::scene::{Animation, Primitive, Scene};
 use glam::{Affine3A, Quat, Vec3};
 
 /// A joint that moves less than this between samples (metres) stands still there.
 pub(super) const STILL: f32 = 1e-4;
 
-/// Per joint, the skinned vertex bound to it (with any weight) that is furthest from it in the
-/// rest pose: its distance and its rest position.
-pub(super) fn furthest_vertices(scene: &Scene, rest: &[Vec3]) -> Vec<Option<(f32, Vec3)>> {
-    let n = scene.joints.len();
+/// Per joint, of the skinned mesh's triangles `body`, the vertex bound to it (with any
+/// weight) that is furthest from it in the rest pose (`rest`, every joint's place): its
+/// distance and its rest position.
+pub(super) fn furthest_vertices(body: &[Primitive], rest: &[Vec3]) -> Vec<Option<(f32, Vec3)>> {
+    let n = rest.len();
     let mut far: Vec<Option<(f32, Vec3)>> = vec![None; n];
-    for p in scene.skinned.iter().flat_map(MeshNode::primitives) {
+    for p in body {
         for ((v, j), w) in p.positions.iter().zip(&p.joints).zip(&p.weights) {
             for c in 0..4 {
                 let d = usize::from(j[c]);

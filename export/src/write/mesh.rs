@@ -2,18 +2,27 @@
 //! skinning.
 
 use super::doc::Doc;
-use crate::scene::MeshNode;
+use crate::scene::Primitive;
 use gltf_json as json;
 use json::validation::Checked::Valid;
 use json::Index;
 use std::collections::BTreeMap;
 
 impl Doc {
-    pub(super) fn mesh(&mut self, m: &MeshNode, skinned: bool, joint_count: usize) -> Index<json::Mesh> {
+    /// The mesh `name` of triangles `prims` (a mesh node's, as
+    /// [`MeshNode::primitives`](crate::MeshNode::primitives) makes them), with joints and
+    /// weights if `skinned`.
+    pub(super) fn mesh(
+        &mut self,
+        name: &str,
+        prims: &[Primitive],
+        skinned: bool,
+        joint_count: usize,
+    ) -> Index<json::Mesh> {
         use json::accessor::{ComponentType, Type};
         use json::buffer::Target;
         let mut primitives = Vec::new();
-        for p in &m.primitives() {
+        for p in prims {
             // Only the vertices the triangles use, in the order they are first used.
             let mut new_index = vec![u32::MAX; p.positions.len()];
             let mut used = Vec::new();
@@ -100,7 +109,7 @@ impl Doc {
         self.root.push(json::Mesh {
             extensions: None,
             extras: None,
-            name: Some(m.name.clone()),
+            name: Some(name.to_string()),
             primitives,
             weights: None,
         })

@@ -5,7 +5,7 @@
 //! buffer, `mesh` and `animation` what each writes into it, `text` the JSON.
 
 use crate::reduce::reduce_animation;
-use crate::scene::Scene;
+use crate::scene::{MeshNode, Scene};
 use glam::Quat;
 use gltf_json as json;
 use json::validation::{Checked::Valid, USize64};
@@ -95,6 +95,8 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
         character.push(Index::new(0));
     }
     let mut body_node = None;
+    // The skinned mesh's triangles, made once for the mesh and the key reduction's measure.
+    let body_triangles = scene.skinned.as_ref().map(MeshNode::primitives).unwrap_or_default();
     if let Some(body) = &scene.skinned {
         // Inverse bind matrices: the inverse of each joint's world rest transform, with the
         // fourth row written exactly 0 0 0 1.
@@ -119,7 +121,7 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
             name: Some("armature".to_string()),
             skeleton: Some(Index::new(0)),
         });
-        let mesh = doc.mesh(body, true, n);
+        let mesh = doc.mesh(&body.name, &body_triangles, true, n);
         let mut nd = node(&body.name);
         nd.mesh = Some(mesh);
         nd.skin = Some(skin);
@@ -133,7 +135,7 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
     }
     scene_nodes.extend(body_node);
     for m in &scene.statics {
-        let mesh = doc.mesh(m, false, n);
+        let mesh = doc.mesh(&m.name, &m.primitives(), false, n);
         let mut nd = node(&m.name);
         nd.mesh = Some(mesh);
         scene_nodes.push(doc.root.push(nd));
@@ -161,7 +163,7 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
         scene_nodes.push(doc.root.push(nd));
     }
     if let Some(a) = &scene.animation {
-        let (channels, _) = reduce_animation(scene, a, a.tolerance);
+        let (channels, _) = reduce_animation(scene, &body_triangles, a, a.tolerance);
         doc.animation(&a.name, &channels, &a.extras);
         for cut in &a.clips {
             doc.animation(&cut.name, &cut_channels(a, &channels, cut), &cut.extras);
