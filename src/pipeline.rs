@@ -121,7 +121,7 @@ pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, Erro
             return Err(Error::NonFinite { place: format!("the motion's pose at {:.3} s", c.times[k]) });
         }
     }
-    let scene = scene::build(&character, clip.as_ref(), sketch, &world, &opts.scene);
+    let scene = scene::build(&character, clip.as_ref(), &world, &opts.scene);
     if let Some(place) = scene.first_non_finite() {
         return Err(Error::NonFinite { place });
     }

@@ -8,7 +8,7 @@ use crate::world::World;
 use doodle_export::ribbon::PlaneStroke;
 use doodle_export::scene::Tolerance;
 use doodle_export::{Animation, Cut, Joint, Material, MeshNode, OrthoCamera, Ribbon, Scene};
-use doodle_import::{Color, Layer, Sketch};
+use doodle_import::{Color, Layer};
 use glam::{DVec2, Quat, Vec2, Vec3};
 
 /// Where the animation's keys may fall.
@@ -99,15 +99,9 @@ impl Materials {
 }
 
 /// Builds the scene. `clip` is none for a sketch without a doodle: the character stands in its
-/// reference pose. `world` places the world layers.
+/// reference pose. `world` holds the world layers, and places them.
 #[must_use]
-pub fn build(
-    ch: &Character,
-    clip: Option<&Clip>,
-    sketch: &Sketch,
-    world: &World,
-    opts: &SceneOptions,
-) -> Scene {
+pub fn build(ch: &Character, clip: Option<&Clip>, world: &World, opts: &SceneOptions) -> Scene {
     let frame = Frame { scale: opts.height / ch.height.max(1e-9) };
     let sk = &ch.skeleton;
     // Near limbs toward −X, far limbs toward +X, the trunk between (formats.md §6).
@@ -175,15 +169,12 @@ pub fn build(
         (Layer::Foreground, "foreground", -(0.5 * opts.height) as f32),
     ] {
         let mut ribbons = Vec::new();
-        for (_, s) in sketch.layer(layer) {
+        for s in world.strokes.iter().filter(|s| s.layer == layer) {
             let stroke = PlaneStroke {
                 points: s
-                    .points()
+                    .points
                     .iter()
-                    .map(|p| {
-                        let w = world.from_canvas(p.pos);
-                        Vec2::new((w.x * frame.scale) as f32, (w.y * frame.scale) as f32)
-                    })
+                    .map(|w| Vec2::new((w.x * frame.scale) as f32, (w.y * frame.scale) as f32))
                     .collect(),
                 weights: Vec::new(),
                 width: (s.width * frame.scale) as f32,

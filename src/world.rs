@@ -1,20 +1,40 @@
-//! Where the character stands in the sketch: the ground line and the doodle's first point.
-//! The one place the canvas (px, y down) and the world the character moves in (px, x from
-//! where it starts, y up from the ground) meet; the scene turns that world into metres.
+//! Where the character stands in the sketch, and what is drawn around it: the ground line,
+//! the doodle's first point and the world layers (background, water, foreground). The one
+//! place the canvas (px, y down) and the world the character moves in (px, x from where it
+//! starts, y up from the ground) meet; the scene turns that world into metres.
 
 use crate::doodle;
 use crate::rig::SketchRig;
-use doodle_import::Sketch;
+use doodle_import::{Color, Layer, Sketch};
 use glam::DVec2;
 
-/// The ground and the start, in canvas px.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The ground, the start and the world layers' strokes.
+#[derive(Clone, Debug, PartialEq)]
 pub struct World {
     /// The ground's canvas y: the sketch's ground line, else the doodle's lowest point, else
     /// the skeleton's lowest ink.
     pub ground_y: f64,
     /// The canvas x where the character starts: the doodle's first point, else the hip.
     pub start_x: f64,
+    /// The strokes of the background, water and foreground layers, in the sketch's order.
+    pub strokes: Vec<WorldStroke>,
+}
+
+/// A stroke of a world layer, in the world.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorldStroke {
+    /// Its layer: background, water or foreground.
+    pub layer: Layer,
+    /// Its points, world px (x from the start, y up from the ground).
+    pub points: Vec<DVec2>,
+    /// Pen width, px.
+    pub width: f64,
+    /// Colour.
+    pub color: Color,
+    /// Closed outline.
+    pub closed: bool,
+    /// Filled inside.
+    pub filled: bool,
 }
 
 impl World {
@@ -26,10 +46,26 @@ impl World {
             .iter()
             .flat_map(|l| l.fit.samples.iter().map(|p| p.y))
             .fold(f64::NEG_INFINITY, f64::max);
-        Self {
+        let mut world = Self {
             ground_y: doodle::ground_y(sketch, path, lowest),
             start_x: path.first().map_or(rig.joints[crate::rig::Joint::Hip].x, |p| p.0.x),
-        }
+            strokes: Vec::new(),
+        };
+        let layers = [Layer::Background, Layer::Water, Layer::Foreground];
+        world.strokes = sketch
+            .strokes()
+            .iter()
+            .filter(|s| layers.contains(&s.layer))
+            .map(|s| WorldStroke {
+                layer: s.layer,
+                points: s.points().iter().map(|p| world.from_canvas(p.pos)).collect(),
+                width: s.width,
+                color: s.color,
+                closed: s.closed,
+                filled: s.filled,
+            })
+            .collect();
+        world
     }
 
     /// A canvas point in the world: x from the start, y up from the ground.
@@ -51,7 +87,7 @@ mod tests {
 
     #[test]
     fn canvas_and_world_are_one_map_and_its_inverse() {
-        let w = World { ground_y: 480.0, start_x: 120.0 };
+        let w = World { ground_y: 480.0, start_x: 120.0, strokes: Vec::new() };
         assert_eq!(w.from_canvas(DVec2::new(120.0, 480.0)), DVec2::ZERO);
         // Up the canvas is up the world; right is forward.
         assert_eq!(w.from_canvas(DVec2::new(130.0, 400.0)), DVec2::new(10.0, 80.0));

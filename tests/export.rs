@@ -144,3 +144,51 @@ fn the_camera_frames_the_motion_in_a_16_by_9_render() {
         assert!(widest.0 <= 1.0 && widest.1 <= 1.0, "{name}: a joint leaves the view: {widest:?}");
     }
 }
+
+/// The world layers become static meshes of their own, in the sketch's order within each,
+/// placed from where the character starts and the ground: a foreground stroke drawn 100 px
+/// ahead of the doodle's first point and 50 px over the ground stands 100 px ahead (+Z) and
+/// 50 px up (+Y), in metres, in front of the character (−X); water behind it.
+#[test]
+fn world_layers_are_static_meshes_placed_from_the_start_and_the_ground() {
+    let mut doc: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(example("walker.json")).unwrap()).unwrap();
+    let sketch =
+        motion_doodles::import::from_bytes(&serde_json::to_vec(&doc).unwrap(), &Options::default()).unwrap();
+    let plain = convert(&sketch, &ConvertOptions::default()).unwrap();
+    let (x0, g) = (plain.world.start_x, plain.world.ground_y);
+    let strokes = doc["strokes"].as_array_mut().unwrap();
+    // Drawn after the rest, as pen strokes are, in time order.
+    let last = strokes.iter().flat_map(|s| s["points"].as_array().unwrap()).map(|p| p[2].as_f64().unwrap());
+    let t = last.fold(0.0, f64::max) + 100.0;
+    let line = |layer: &str, dx: f64, dy: f64, t: f64| {
+        serde_json::json!({ "layer": layer, "width": 2.0, "points": [
+            [x0 + dx, g - dy, t], [x0 + dx + 40.0, g - dy, t + 50.0]
+        ] })
+    };
+    strokes.push(line("foreground", 100.0, 50.0, t));
+    strokes.push(line("water", -60.0, 10.0, t + 100.0));
+    let sketch =
+        motion_doodles::import::from_bytes(&serde_json::to_vec(&doc).unwrap(), &Options::default()).unwrap();
+    let done = convert(&sketch, &ConvertOptions::default()).unwrap();
+    assert_eq!((done.world.start_x, done.world.ground_y), (x0, g));
+    let names: Vec<&str> = done.scene.statics.iter().map(|m| m.name.as_str()).collect();
+    assert_eq!(names, ["background", "water", "foreground"]);
+    let metres = 1.75 / done.character.height;
+    let extent = |name: &str| {
+        let m = done.scene.statics.iter().find(|m| m.name == name).unwrap();
+        let pts: Vec<Vec3> = m.primitives().iter().flat_map(|p| p.positions.clone()).collect();
+        let lo = pts.iter().fold(Vec3::splat(f32::INFINITY), |a, p| a.min(*p));
+        let hi = pts.iter().fold(Vec3::splat(f32::NEG_INFINITY), |a, p| a.max(*p));
+        (lo, hi)
+    };
+    let half = (1.0 * metres) as f32;
+    let (lo, hi) = extent("foreground");
+    assert!(lo.x == hi.x && lo.x < 0.0, "{lo} {hi}");
+    let near = |a: f32, b: f64| (a - b as f32).abs() <= 1e-4;
+    assert!(near(lo.z + half, 100.0 * metres) && near(hi.z - half, 140.0 * metres), "{lo} {hi}");
+    assert!(near(lo.y + half, 50.0 * metres) && near(hi.y - half, 50.0 * metres), "{lo} {hi}");
+    let (lo, hi) = extent("water");
+    assert!(lo.x == hi.x && lo.x > 0.0, "{lo} {hi}");
+    assert!(near(lo.z + half, -60.0 * metres) && near(lo.y + half, 10.0 * metres), "{lo} {hi}");
+}
