@@ -183,10 +183,8 @@ pub fn build(ch: &Character, clip: Option<&Clip>, world: &World, opts: &SceneOpt
             };
             ribbons.push(Ribbon { material: materials.get(s.color, false), depth, stroke });
         }
-        let node = MeshNode { name: name.to_string(), ribbons, tolerance };
-        // A layer whose strokes leave no triangles is no node.
-        if !node.primitives().is_empty() {
-            statics.push(node);
+        if !ribbons.is_empty() {
+            statics.push(MeshNode { name: name.to_string(), ribbons, tolerance });
         }
     }
 

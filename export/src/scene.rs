@@ -186,7 +186,7 @@ pub struct Scene {
     pub joints: Vec<Joint>,
     /// The skinned mesh (`body`).
     pub skinned: Option<MeshNode>,
-    /// Static world meshes.
+    /// Static world meshes (one whose strokes leave no triangles is not written).
     pub statics: Vec<MeshNode>,
     /// Materials.
     pub materials: Vec<Material>,

@@ -135,7 +135,12 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
     }
     scene_nodes.extend(body_node);
     for m in &scene.statics {
-        let mesh = doc.mesh(&m.name, &m.primitives(), false, n);
+        // A glTF mesh has at least one primitive: strokes that leave no triangles are no node.
+        let triangles = m.primitives();
+        if triangles.is_empty() {
+            continue;
+        }
+        let mesh = doc.mesh(&m.name, &triangles, false, n);
         let mut nd = node(&m.name);
         nd.mesh = Some(mesh);
         scene_nodes.push(doc.root.push(nd));
