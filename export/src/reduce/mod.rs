@@ -118,6 +118,12 @@ fn reduce_within(
     let truth = truth(scene, anim, &probes);
     let still = Still::find(scene, &probes, &truth);
     let fit = Fit { scene, tol, lever: &lever, probes: &probes };
+    if fit.bound() == 0.0 {
+        // No bound leaves nothing to spend: what float arithmetic is off by already misses
+        // it, so every try would miss and end in the bounds that hold by construction (keys
+        // but where the samples repeat exactly). Those, at once.
+        return fit.floats(anim, &truth, &still);
+    }
     let n = anim.times.len();
     let blocks = blocks(n);
     // The blocks are independent of one another: each starts and ends on its samples.
