@@ -61,7 +61,7 @@ fn bench(c: &mut Criterion) {
 /// The walker's sketch with its motion doodle drawn `times` times over, 0.3 s apart.
 fn walker_times(times: usize) -> (Vec<u8>, f64) {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/walker.json");
-    motion_doodles::gen::write::doodle_repeated(&std::fs::read(path).unwrap(), times, 300.0).unwrap()
+    doodle_gen::write::doodle_repeated(&std::fs::read(path).unwrap(), times, 300.0).unwrap()
 }
 
 /// Parsing against the whole conversion (as `doodle convert` does it: parse, convert, write

@@ -2,9 +2,9 @@
 //! stroke logs: `cargo run --example batch -- DIR [N]`. `tests/run.sh` converts and validates
 //! them.
 
-use motion_doodles::gen::examples::random_sketch;
-use motion_doodles::gen::write::to_json;
-use motion_doodles::gen::Rng;
+use doodle_gen::examples::random_sketch;
+use doodle_gen::write::to_json;
+use doodle_gen::Rng;
 
 fn main() -> std::io::Result<()> {
     let mut args = std::env::args().skip(1);

@@ -10,7 +10,6 @@ mod approx;
 pub mod check;
 pub mod doodle;
 pub mod error;
-pub mod gen;
 pub mod motion;
 pub mod pipeline;
 pub mod preview;

@@ -407,19 +407,19 @@ fn check_blender_python_runs_the_script_and_names_the_version() {
 /// names the file, the segment and the times.
 #[test]
 fn convert_warns_of_a_flip_given_more_time_than_drawn() {
-    use motion_doodles::gen::doodle::{Action, StepStyle, Travel};
-    use motion_doodles::gen::examples::{scripted_sketch, Script};
+    use doodle_gen::doodle::{Action, StepStyle, Travel};
+    use doodle_gen::examples::{scripted_sketch, Script};
     let script = vec![
         Action::Flip { front: true, rotations: 1, travel: Travel::Forward },
         Action::Step(StepStyle::Normal, Travel::Forward),
     ];
-    let mut gen = scripted_sketch(&mut motion_doodles::gen::Rng::new(3), Script::Actions(script), 1.0);
+    let mut gen = scripted_sketch(&mut doodle_gen::Rng::new(3), Script::Actions(script), 1.0);
     let motion = gen.strokes.last_mut().unwrap();
     let t0 = motion.samples[0].1;
     for p in &mut motion.samples {
         p.1 = t0 + (p.1 - t0) * 0.2;
     }
-    let input = temp_file("quick-flip.json", motion_doodles::gen::write::to_json(&gen).as_bytes());
+    let input = temp_file("quick-flip.json", doodle_gen::write::to_json(&gen).as_bytes());
     let out = input.with_file_name("quick-flip.glb");
     let run = doodle(&["convert", input.to_str().unwrap(), "-o", out.to_str().unwrap()]);
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));

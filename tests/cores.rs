@@ -11,8 +11,7 @@ fn split_work_gives_the_bytes_one_core_does() {
     // 12 times over: 80 s, 4,800 frames (19 runs of frames, three of swings, nine blocks of
     // keys), flips in each, and the frames after each flip baked again.
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/walker.json");
-    let bytes =
-        motion_doodles::gen::write::doodle_repeated(&std::fs::read(path).unwrap(), 12, 300.0).unwrap().0;
+    let bytes = doodle_gen::write::doodle_repeated(&std::fs::read(path).unwrap(), 12, 300.0).unwrap().0;
     let sketch = from_bytes(&bytes, &Options::default()).unwrap();
     let opts = ConvertOptions::default();
     let machine = std::thread::available_parallelism().map_or(1, usize::from);

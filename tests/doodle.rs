@@ -2,15 +2,15 @@
 //! drawing, overshooting landings, no explicit ground, several strokes), the paper's
 //! Figure 13, the shared sample, and online reading agreeing with batch reading.
 
-use glam::DVec2;
-use motion_doodles::doodle::{read, Params, Segment, Segmenter, Thresholds};
-use motion_doodles::gen::doodle::{
+use doodle_gen::doodle::{
     doodle, random_script, random_script_turning, Action, Doodle, DoodleSpec, Expected, StepStyle, Travel,
 };
-use motion_doodles::gen::examples::{scripted_sketch, Script};
-use motion_doodles::gen::hand::Hand;
-use motion_doodles::gen::write::to_json;
-use motion_doodles::gen::Rng;
+use doodle_gen::examples::{scripted_sketch, Script};
+use doodle_gen::hand::Hand;
+use doodle_gen::write::to_json;
+use doodle_gen::Rng;
+use glam::DVec2;
+use motion_doodles::doodle::{read, Params, Segment, Segmenter, Thresholds};
 use std::collections::BTreeMap;
 
 const LEG: f64 = 110.0;

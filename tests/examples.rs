@@ -10,7 +10,7 @@ fn examples_dir() -> PathBuf {
 
 #[test]
 fn examples_are_current_with_the_generator() {
-    for (name, content) in motion_doodles::gen::examples::files() {
+    for (name, content) in doodle_gen::examples::files() {
         let on_disk = std::fs::read_to_string(examples_dir().join(name)).unwrap_or_default();
         assert!(on_disk == content, "examples/{name} is stale: run `cargo run --example generate`");
     }

@@ -106,8 +106,8 @@ fn reduced_keys_keep_every_joint_and_vertex_within_half_a_millimetre() {
 /// Blender does), every joint keeps within the bound at every frame and halfway between.
 #[test]
 fn generated_sketches_keep_the_bound_for_either_kind_of_reader() {
-    use motion_doodles::gen::examples::{scripted_sketch, Script};
-    use motion_doodles::gen::Rng;
+    use doodle_gen::examples::{scripted_sketch, Script};
+    use doodle_gen::Rng;
     use motion_doodles::import::from_bytes;
     let mut rng = Rng::new(12);
     let (mut worst_joint, mut worst_vertex) = (0.0f32, 0.0f32);
@@ -115,7 +115,7 @@ fn generated_sketches_keep_the_bound_for_either_kind_of_reader() {
         let script = if k % 2 == 0 { Script::Varied } else { Script::Random { extra_actions: 5 } };
         let slowness = rng.range(0.7, 1.5);
         let sketch = scripted_sketch(&mut rng, script, slowness);
-        let bytes = motion_doodles::gen::write::to_json(&sketch);
+        let bytes = doodle_gen::write::to_json(&sketch);
         let sketch = from_bytes(bytes.as_bytes(), &Options::default()).unwrap();
         let root_motion = k % 3 == 0;
         let glb = |tolerance| {
@@ -396,7 +396,7 @@ fn resample_finds_almost_nothing_to_drop() {
 /// The walker's sketch with its motion doodle drawn `times` times over, 0.3 s apart.
 fn walker_times(times: usize) -> Vec<u8> {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/walker.json");
-    motion_doodles::gen::write::doodle_repeated(&std::fs::read(path).unwrap(), times, 300.0).unwrap().0
+    doodle_gen::write::doodle_repeated(&std::fs::read(path).unwrap(), times, 300.0).unwrap().0
 }
 
 /// A long doodle (40 s, reduced in blocks that share their end keys) keeps the bound at

@@ -1,13 +1,13 @@
 //! Motion quality over generated doodles on generated characters, in metres at a 1.75 m
 //! character, with the figures printed.
 
+use doodle_gen::doodle::{doodle, random_script, DoodleSpec};
+use doodle_gen::figure::{figure, Placement, Pose as GenPose, Proportions, Style};
+use doodle_gen::hand::Hand;
+use doodle_gen::write::{to_sketch, GenSketch};
+use doodle_gen::Rng;
 use glam::DVec2;
 use motion_doodles::doodle::{read, Direction, Doodle, Kind, Style as DoodleStyle, Thresholds};
-use motion_doodles::gen::doodle::{doodle, random_script, DoodleSpec};
-use motion_doodles::gen::figure::{figure, Placement, Pose as GenPose, Proportions, Style};
-use motion_doodles::gen::hand::Hand;
-use motion_doodles::gen::write::{to_sketch, GenSketch};
-use motion_doodles::gen::Rng;
 use motion_doodles::motion::{Motion, MotionOptions, Phase};
 use motion_doodles::rig::{build, infer, Character, CharacterOptions, NodeId, Part, RigOptions, Side};
 

@@ -12,12 +12,12 @@
 
 mod measure;
 
+use doodle_gen::doodle::{Action, StepStyle, Travel};
+use doodle_gen::examples::{random_sketch, scripted_sketch, Script};
+use doodle_gen::write::{to_json, to_sketch};
+use doodle_gen::Rng;
 use glam::DVec2;
 use motion_doodles::doodle::Kind;
-use motion_doodles::gen::doodle::{Action, StepStyle, Travel};
-use motion_doodles::gen::examples::{random_sketch, scripted_sketch, Script};
-use motion_doodles::gen::write::{to_json, to_sketch};
-use motion_doodles::gen::Rng;
 use motion_doodles::pipeline::{convert, ConvertOptions};
 use std::path::PathBuf;
 
@@ -312,7 +312,7 @@ fn measure_one_file() {
 }
 
 /// A back flip (and a step after it) whose motion stroke is drawn at a fifth of its time.
-fn quick_flip(rng: &mut Rng, hurry: f64) -> motion_doodles::gen::write::GenSketch {
+fn quick_flip(rng: &mut Rng, hurry: f64) -> doodle_gen::write::GenSketch {
     use Action::{Flip, Step};
     let script = vec![
         Flip { front: false, rotations: 1, travel: Travel::Forward },

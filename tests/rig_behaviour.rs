@@ -1,12 +1,12 @@
 //! Rig inference: invariance, failure messages, the reference pose, masses and annotation
 //! binding.
 
+use doodle_gen::figure::{figure, Placement, Pose, Proportions, Style};
+use doodle_gen::hand::Hand;
+use doodle_gen::write::{to_sketch, GenSketch};
+use doodle_gen::Rng;
 use glam::{DAffine2, DVec2};
 use motion_doodles::assert_approx_eq;
-use motion_doodles::gen::figure::{figure, Placement, Pose, Proportions, Style};
-use motion_doodles::gen::hand::Hand;
-use motion_doodles::gen::write::{to_sketch, GenSketch};
-use motion_doodles::gen::Rng;
 use motion_doodles::import::{
     from_file, Color, Format, Layer, Options, Point, Sketch, Source, Stroke, StrokeStyle, Timing,
 };

@@ -12,11 +12,11 @@
 //! inference reaches now (593 and 599 of 600; 59 and 60 of 60 evaluated), so that it cannot
 //! get worse unseen.
 
+use doodle_gen::figure::{figure, Placement, Pose, Proportions, Style};
+use doodle_gen::hand::Hand;
+use doodle_gen::write::{to_json, to_svg, GenSketch, SvgTiming};
+use doodle_gen::Rng;
 use glam::DVec2;
-use motion_doodles::gen::figure::{figure, Placement, Pose, Proportions, Style};
-use motion_doodles::gen::hand::Hand;
-use motion_doodles::gen::write::{to_json, to_svg, GenSketch, SvgTiming};
-use motion_doodles::gen::Rng;
 use motion_doodles::report::RigReport;
 use motion_doodles::rig::{build, infer, CharacterOptions, Facing, Joint, LinkRole, RigOptions};
 

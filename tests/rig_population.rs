@@ -2,11 +2,11 @@
 //! proportions, poses from upright to lying and upside down, any stroke order and direction,
 //! outlines and single lines, hand jitter and bumps. Prints the figures.
 
+use doodle_gen::figure::{figure, Placement, Pose, Proportions, Style};
+use doodle_gen::hand::Hand;
+use doodle_gen::write::{to_sketch, GenSketch};
+use doodle_gen::Rng;
 use glam::DVec2;
-use motion_doodles::gen::figure::{figure, Placement, Pose, Proportions, Style};
-use motion_doodles::gen::hand::Hand;
-use motion_doodles::gen::write::{to_sketch, GenSketch};
-use motion_doodles::gen::Rng;
 use motion_doodles::rig::{infer, Facing, Joint, LinkRole, RigOptions};
 
 struct Outcome {

@@ -2,13 +2,11 @@
 //! a bell-shaped pen speed at 120 Hz), decorations, a world layer and a motion doodle.
 //! `cargo run --example generate` writes them to `examples/`; a test checks they are current.
 
-use crate::gen::doodle::{
-    doodle, random_script, random_script_turning, Action, DoodleSpec, StepStyle, Travel,
-};
-use crate::gen::figure::{figure, GenStroke, Placement, Pose, Proportions, Style};
-use crate::gen::hand::Hand;
-use crate::gen::write::{to_json, to_quickdraw, to_svg, GenSketch, SvgTiming};
-use crate::gen::Rng;
+use crate::doodle::{doodle, random_script, random_script_turning, Action, DoodleSpec, StepStyle, Travel};
+use crate::figure::{figure, GenStroke, Placement, Pose, Proportions, Style};
+use crate::hand::Hand;
+use crate::write::{to_json, to_quickdraw, to_svg, GenSketch, SvgTiming};
+use crate::Rng;
 use doodle_import::Layer;
 use glam::DVec2;
 

@@ -2,9 +2,9 @@
 
 use super::hand::{Hand, Sample};
 use super::Rng;
-use crate::rig::LinkRole;
 use doodle_import::Layer;
 use glam::{DMat2, DVec2};
+use motion_doodles::rig::LinkRole;
 use std::f64::consts::{FRAC_PI_2, TAU};
 
 /// Link lengths in canvas px.
