@@ -3,9 +3,11 @@
 //! annotation re-expressed in its bone's frame and skinned to the skeleton; and the mass of
 //! each link, so that the centre of mass of any pose is known.
 
-use super::fit::OrientedBox;
+use super::fit::area_and_centre;
 use super::infer::{Facing, SketchRig};
 use super::joint::Joint;
+use super::link::bone;
+use super::marks::{annotation_link, closest_link};
 use super::skeleton::{Node, NodeId, Part, Pose, Side, Skeleton};
 use super::LinkRole;
 use doodle_import::{Color, Layer, Sketch};
@@ -258,246 +260,6 @@ pub fn canvas_to_character(facing: Facing) -> DAffine2 {
     DAffine2::from_cols_array(&[mx, 0.0, 0.0, -1.0, 0.0, 0.0])
 }
 
-/// The link a point is nearest, with the mean distance of `points` to each link's stroke.
-fn closest_link(points: &[DVec2], rig: &SketchRig) -> LinkRole {
-    let n = points.len().max(1) as f64;
-    // Links in order of a lower bound on their mean distance (to their boxes, which hold their
-    // strokes); the exact mean is needed only while the bound is below the best so far.
-    let mut order: Vec<(f64, usize)> = rig
-        .links
-        .iter()
-        .enumerate()
-        .map(|(i, l)| (points.iter().map(|&p| l.fit.distance_to_box(p)).sum::<f64>() / n, i))
-        .collect();
-    order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-    let mut best = (f64::INFINITY, usize::MAX, LinkRole::Torso);
-    for (bound, i) in order {
-        if bound > best.0 {
-            break;
-        }
-        let link = &rig.links[i];
-        let d = points.iter().map(|&p| link.fit.distance_to_stroke(p)).sum::<f64>() / n;
-        // Ties go to the earlier link, as a plain scan in link order would have it.
-        if d < best.0 || (d == best.0 && i < best.1) {
-            best = (d, i, link.role);
-        }
-    }
-    best.2
-}
-
-/// The link an annotation stroke belongs to, and the other reading when the drawing allows
-/// two (a mark on the face that a limb held over the face crosses):
-/// - one that the open stroke crosses steeply right through its middle, away from the link's
-///   ends, its centre on the link's axis (a belt across the torso, a cuff across the forearm);
-///   of several, the one crossed nearest the middle and whose width the stroke spans best;
-///   on the face (inside the head's outline) only a forearm crossed square claims it (a cuff
-///   on a hand held to the face; a limb over the face crosses a mouth at any angle);
-/// - else the head, for a mark on the face;
-/// - else the innermost link whose closed outline holds most of the stroke;
-/// - else the link nearest along the stroke, a stroke drawn along a link counting nearer it
-///   than one it meets at an angle.
-pub(crate) fn annotation_link(points: &[DVec2], rig: &SketchRig) -> (LinkRole, Option<LinkRole>) {
-    if points.len() < 2 {
-        return (closest_link(points, rig), None);
-    }
-    // Arc length at each point, to place crossings along the stroke.
-    let mut along = vec![0.0];
-    for w in points.windows(2) {
-        along.push(along[along.len() - 1] + w[0].distance(w[1]));
-    }
-    let total = along[along.len() - 1].max(1e-9);
-    let centre = points.iter().copied().sum::<DVec2>() / points.len() as f64;
-    let chord = points[points.len() - 1] - points[0];
-    // A ring or a dot (an eye) closes on itself: it has no middle to be crossed at.
-    let ring = chord.length() < 0.3 * total;
-    let closed = |link: &crate::rig::Link| link.fit.closes();
-    // A face mark: mostly inside the head's outline. A limb held over the face crosses such
-    // marks by chance, at any angle; one drawn across the limb crosses it square.
-    let on_face = rig.links.iter().find(|l| l.role == LinkRole::Head).is_some_and(|head| {
-        closed(head)
-            && points.iter().filter(|&&p| head.fit.holds(p)).count() as f64
-                >= FACE_SHARE * points.len() as f64
-    });
-    // The best crossing (score, link), and the best of those that may claim a face mark.
-    let mut crossed: Option<(f64, LinkRole)> = None;
-    let mut square: Option<(f64, LinkRole)> = None;
-    for link in rig.links.iter().filter(|l| l.role != LinkRole::Head && !ring) {
-        // The link's axis (a line's own course, an outline's middle) crossed through, not only
-        // near an end: the stroke's centre is on it. (A head's axis means little: it is round.)
-        let f = &link.fit;
-        let t = (centre - f.centre).dot(f.major).clamp(-f.half_length, f.half_length);
-        if centre.distance(f.centre + f.major * t) > 0.25 * total + f.half_width {
-            continue;
-        }
-        // An outline's middle is its bone, from joint to joint, where the box's axis may lie off
-        // it (a belly drawn on one side).
-        let (a, b) = bone(link.role);
-        let axis: Vec<DVec2> =
-            if closed(link) { vec![rig.joints[a], rig.joints[b]] } else { f.samples.clone() };
-        let mut axis_along = vec![0.0];
-        for v in axis.windows(2) {
-            axis_along.push(axis_along[axis_along.len() - 1] + v[0].distance(v[1]));
-        }
-        let axis_total = axis_along[axis_along.len() - 1].max(1e-9);
-        // A mark drawn across a link spans about its width: an outline's own, a line's as a
-        // limb's usually is. Of two links crossing it (a forearm lying along the torso, both
-        // through the belt), the one whose width it spans better claims it.
-        let span = if closed(link) { 2.0 * f.half_width } else { SPAN_OF_LENGTH * f.length() };
-        let misfit = (total / span.max(1e-9)).ln().abs();
-        for (k, w) in points.windows(2).enumerate() {
-            for (i, v) in axis.windows(2).enumerate() {
-                let across = chord.normalize_or_zero().perp_dot((v[1] - v[0]).normalize_or_zero()).abs();
-                if across < ACROSS {
-                    continue;
-                }
-                if let Some(u) = crossing(w[0], w[1], v[0], v[1]) {
-                    // Not where the link ends: a mark starting there (laces at the ankle) is
-                    // on the next link.
-                    let x = w[0] + (w[1] - w[0]) * u;
-                    let on_axis = (axis_along[i] + v[0].distance(x)) / axis_total;
-                    if (2.0 * on_axis - 1.0).abs() > LINK_END {
-                        continue;
-                    }
-                    let off = ((along[k] + u * w[0].distance(w[1])) / total - 0.5).abs();
-                    // A drawn line wavers by about its box's half width: a short mark (a cuff)
-                    // is crossed off its middle by that much.
-                    let off = if closed(link) { off } else { (off - f.half_width / total).max(0.0) };
-                    let score = off + SPAN_WEIGHT * misfit;
-                    if off >= CENTRED {
-                        continue;
-                    }
-                    if crossed.is_none_or(|(s, _)| score < s) {
-                        crossed = Some((score, link.role));
-                    }
-                    // On the face only a forearm claims a mark, at the wrist (a cuff, a
-                    // watch); an upper arm over the face crosses the face's marks.
-                    if across >= ACROSS_ON_FACE
-                        && link.role == LinkRole::LowerArm
-                        && square.is_none_or(|(s, _)| score < s)
-                    {
-                        square = Some((score, link.role));
-                    }
-                }
-            }
-        }
-    }
-    // Crossed right through its middle: that link's, whatever outline holds it; on the face,
-    // crossed square (and then the face is the other reading).
-    if let Some((_, role)) = if on_face { square } else { crossed } {
-        return (role, on_face.then_some(LinkRole::Head));
-    }
-    if on_face {
-        return (LinkRole::Head, crossed.map(|(_, role)| role));
-    }
-    let mut inside: Option<(f64, LinkRole)> = None;
-    for link in rig.links.iter().filter(|l| closed(l)) {
-        let within = points.iter().filter(|&&p| link.fit.holds(p)).count();
-        if within * 5 >= points.len() * 4 {
-            let area = polygon_area(&link.fit.samples);
-            if inside.is_none_or(|(a, _)| area < a) {
-                inside = Some((area, link.role));
-            }
-        }
-    }
-    if let Some((_, role)) = inside {
-        return (role, None);
-    }
-    // Else the nearest, where a line drawn along a link (laces along a foot) is nearer that
-    // link than one it meets at an angle (the shin above the laces).
-    let n = points.len() as f64;
-    let long = chord.length() > 0.5 * total;
-    let mut best = (f64::INFINITY, LinkRole::Torso);
-    for link in &rig.links {
-        let mean = points.iter().map(|&p| link.fit.distance_to_stroke(p)).sum::<f64>() / n;
-        let across = if long { chord.normalize().perp_dot(link.fit.major).abs() } else { 0.0 };
-        let score = mean * (1.0 + ALONG_WEIGHT * across);
-        if score < best.0 {
-            best = (score, link.role);
-        }
-    }
-    (best.1, None)
-}
-
-/// How near the middle of an annotation stroke, as a fraction of its length, a link must cross
-/// it to claim it over an outline that holds it.
-const CENTRED: f64 = 0.2;
-
-/// How much nearer a link a mark drawn along it counts than one drawn square to it: the
-/// distance times 1 along, 1 + this square.
-const ALONG_WEIGHT: f64 = 4.0;
-
-/// The joints a link's bone runs between, from the one nearer the hips.
-fn bone(role: LinkRole) -> (Joint, Joint) {
-    match role {
-        LinkRole::Head => (Joint::Neck, Joint::HeadTop),
-        LinkRole::Torso => (Joint::Hip, Joint::Neck),
-        LinkRole::UpperArm => (Joint::Shoulder, Joint::Elbow),
-        LinkRole::LowerArm => (Joint::Elbow, Joint::Wrist),
-        LinkRole::UpperLeg => (Joint::Hip, Joint::Knee),
-        LinkRole::LowerLeg => (Joint::Knee, Joint::Ankle),
-        LinkRole::Foot => (Joint::Ankle, Joint::Toe),
-    }
-}
-
-/// How far along a link from its middle (a share of its half length) a crossing counts.
-const LINK_END: f64 = 0.85;
-
-/// How steeply (the sine of the angle) a mark must cross a link's axis to be drawn across it:
-/// anywhere (49°), and on the face (58°).
-const ACROSS: f64 = 0.75;
-const ACROSS_ON_FACE: f64 = 0.85;
-
-/// The share of a mark inside the head's outline that makes it a face mark.
-const FACE_SHARE: f64 = 0.6;
-
-/// The width a line link is taken to have, as a share of its length, for a mark across it.
-const SPAN_OF_LENGTH: f64 = 0.3;
-
-/// How much a mark's length against the width of the link crossing it counts, beside how near
-/// its middle the crossing is (per unit of log ratio).
-const SPAN_WEIGHT: f64 = 0.2;
-
-/// Where segment `a`–`b` crosses segment `c`–`d`, as a fraction along `a`–`b`.
-fn crossing(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> Option<f64> {
-    let (r, s) = (b - a, d - c);
-    let den = r.perp_dot(s);
-    if den.abs() < 1e-12 {
-        return None;
-    }
-    let u = (c - a).perp_dot(s) / den;
-    let v = (c - a).perp_dot(r) / den;
-    ((0.0..=1.0).contains(&u) && (0.0..=1.0).contains(&v)).then_some(u)
-}
-
-fn polygon_area(poly: &[DVec2]) -> f64 {
-    let mut a2 = 0.0;
-    for i in 0..poly.len() {
-        a2 += poly[i].perp_dot(poly[(i + 1) % poly.len()]);
-    }
-    a2.abs() / 2.0
-}
-
-/// Area and centroid of a drawn outline: the closed polygon's when the stroke closes on
-/// itself, else its box with a minimum thickness.
-pub(crate) fn area_and_centre(b: &OrientedBox, min_thickness: f64) -> (f64, DVec2) {
-    let s = &b.samples;
-    if b.closes() {
-        let (mut a2, mut c) = (0.0, DVec2::ZERO);
-        for i in 0..s.len() {
-            let (p, q) = (s[i], s[(i + 1) % s.len()]);
-            let cross = p.perp_dot(q);
-            a2 += cross;
-            c += (p + q) * cross;
-        }
-        let area = a2.abs() / 2.0;
-        if area > 0.2 * b.area() && area > 0.0 {
-            return (area, c / (3.0 * a2));
-        }
-    }
-    let width = (2.0 * b.half_width).max(min_thickness * b.length());
-    (b.length() * width, b.centre)
-}
-
 /// Builds the character from the inferred rig.
 #[must_use]
 pub fn build(sketch: &Sketch, rig: &SketchRig, opts: &CharacterOptions) -> Character {
@@ -642,7 +404,7 @@ pub fn build(sketch: &Sketch, rig: &SketchRig, opts: &CharacterOptions) -> Chara
     // each vertex is closest to, blended over `blend` px of the stroke where that changes.
     for (i, s) in sketch.layer(Layer::Annotation) {
         let pts: Vec<DVec2> = s.points().iter().map(|p| p.pos).collect();
-        let closest = rig.mark(i).unwrap_or_else(|| annotation_link(&pts, rig).0);
+        let closest = rig.mark(i).unwrap_or_else(|| annotation_link(&pts, &rig.links, &rig.joints).0);
         let roles: Vec<(LinkRole, LinkRole, f64)> = match opts.binding {
             Binding::Rigid => vec![(closest, closest, 0.0); pts.len()],
             Binding::PerVertex => blend_roles(&pts, rig, blend),
@@ -788,7 +550,7 @@ pub fn build(sketch: &Sketch, rig: &SketchRig, opts: &CharacterOptions) -> Chara
 /// link along the stroke, and how far (0..1) it has blended into the second, over `blend` px
 /// of arc length either side of the change.
 fn blend_roles(pts: &[DVec2], rig: &SketchRig, blend: f64) -> Vec<(LinkRole, LinkRole, f64)> {
-    let own: Vec<LinkRole> = pts.iter().map(|&p| closest_link(&[p], rig)).collect();
+    let own: Vec<LinkRole> = pts.iter().map(|&p| closest_link(&[p], &rig.links)).collect();
     let mut arc = Vec::with_capacity(pts.len());
     let mut acc = 0.0;
     for (k, p) in pts.iter().enumerate() {

@@ -237,6 +237,36 @@ fn chunks_of(samples: &[DVec2]) -> Vec<(DVec2, f64)> {
         .collect()
 }
 
+/// The area a closed polygon encloses, whichever way it runs.
+pub(crate) fn polygon_area(poly: &[DVec2]) -> f64 {
+    let mut a2 = 0.0;
+    for i in 0..poly.len() {
+        a2 += poly[i].perp_dot(poly[(i + 1) % poly.len()]);
+    }
+    a2.abs() / 2.0
+}
+
+/// Area and centroid of a drawn outline: the closed polygon's when the stroke closes on
+/// itself, else its box with a minimum thickness.
+pub(crate) fn area_and_centre(b: &OrientedBox, min_thickness: f64) -> (f64, DVec2) {
+    let s = &b.samples;
+    if b.closes() {
+        let (mut a2, mut c) = (0.0, DVec2::ZERO);
+        for i in 0..s.len() {
+            let (p, q) = (s[i], s[(i + 1) % s.len()]);
+            let cross = p.perp_dot(q);
+            a2 += cross;
+            c += (p + q) * cross;
+        }
+        let area = a2.abs() / 2.0;
+        if area > 0.2 * b.area() && area > 0.0 {
+            return (area, c / (3.0 * a2));
+        }
+    }
+    let width = (2.0 * b.half_width).max(min_thickness * b.length());
+    (b.length() * width, b.centre)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

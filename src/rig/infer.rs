@@ -1,10 +1,11 @@
 //! From seven sketched links to a labelled, jointed character (the paper's Figure 4, made
 //! robust by [`super::label`]).
 
-use super::fit::{fit, OrientedBox};
+use super::fit::{area_and_centre, fit, OrientedBox};
 use super::joint::{Joint, Joints};
 use super::label::{label, Labelling, Placed, Weights};
-use super::LinkRole;
+use super::link::{Link, LinkRole};
+use super::marks::annotation_link;
 use doodle_import::{Layer, Sketch, SKELETON_STROKES};
 use glam::{DMat2, DVec2};
 
@@ -62,21 +63,6 @@ impl Facing {
             Facing::Left => "left",
         }
     }
-}
-
-/// One labelled link.
-#[derive(Clone, Debug)]
-pub struct Link {
-    /// Its role.
-    pub role: LinkRole,
-    /// Index of its stroke in the sketch (input order).
-    pub stroke: usize,
-    /// Its fitted box.
-    pub fit: OrientedBox,
-    /// The box end nearer the torso (for the torso, the hip end).
-    pub proximal: DVec2,
-    /// The other end.
-    pub distal: DVec2,
 }
 
 /// The character as the sketch shows it.
@@ -258,7 +244,7 @@ pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> 
     // The head top is across the head from the neck, through the middle of what the outline
     // holds (a nose or an ear moves that little, the outline's box much more).
     let head = &l(LinkRole::Head).fit;
-    let middle = crate::rig::character::area_and_centre(head, 0.0).1;
+    let middle = area_and_centre(head, 0.0).1;
     let across = middle - j[Joint::Neck];
     j[Joint::HeadTop] = middle + across.normalize_or(head.major) * extent_from(head, middle, across);
     j[Joint::Waist] = j[Joint::Hip].lerp(j[Joint::Neck], opts.waist_fraction);
@@ -326,7 +312,7 @@ pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> 
     // ways.
     for (i, s) in sketch.layer(Layer::Annotation) {
         let pts: Vec<DVec2> = s.points().iter().map(|p| p.pos).collect();
-        let (on, rival) = crate::rig::character::annotation_link(&pts, &rig);
+        let (on, rival) = annotation_link(&pts, &rig.links, &rig.joints);
         rig.marks.push((i, on));
         if let Some(other) = rival {
             let (limb, redraw) = if other == LinkRole::Head {

@@ -1,5 +1,8 @@
 //! The seven links of the human template.
 
+use super::fit::OrientedBox;
+use super::joint::Joint;
+use glam::DVec2;
 use std::fmt;
 
 /// One of the seven sketched links.
@@ -57,5 +60,33 @@ impl LinkRole {
 impl fmt::Display for LinkRole {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.as_str())
+    }
+}
+
+/// One labelled link.
+#[derive(Clone, Debug)]
+pub struct Link {
+    /// Its role.
+    pub role: LinkRole,
+    /// Index of its stroke in the sketch (input order).
+    pub stroke: usize,
+    /// Its fitted box.
+    pub fit: OrientedBox,
+    /// The box end nearer the torso (for the torso, the hip end).
+    pub proximal: DVec2,
+    /// The other end.
+    pub distal: DVec2,
+}
+
+/// The joints a link's bone runs between, from the one nearer the hips.
+pub(crate) fn bone(role: LinkRole) -> (Joint, Joint) {
+    match role {
+        LinkRole::Head => (Joint::Neck, Joint::HeadTop),
+        LinkRole::Torso => (Joint::Hip, Joint::Neck),
+        LinkRole::UpperArm => (Joint::Shoulder, Joint::Elbow),
+        LinkRole::LowerArm => (Joint::Elbow, Joint::Wrist),
+        LinkRole::UpperLeg => (Joint::Hip, Joint::Knee),
+        LinkRole::LowerLeg => (Joint::Knee, Joint::Ankle),
+        LinkRole::Foot => (Joint::Ankle, Joint::Toe),
     }
 }

@@ -6,10 +6,11 @@ pub mod infer;
 mod joint;
 pub mod label;
 mod link;
+mod marks;
 pub mod skeleton;
 
 pub use character::{build, Binding, Character, CharacterOptions, Extent, SkinnedStroke, StrokeKind};
-pub use infer::{infer, Facing, Link, RigError, RigOptions, SketchRig};
+pub use infer::{infer, Facing, RigError, RigOptions, SketchRig};
 pub use joint::{Joint, Joints};
-pub use link::LinkRole;
+pub use link::{Link, LinkRole};
 pub use skeleton::{NodeId, Part, Pose, Side, Skeleton};
