@@ -3,12 +3,13 @@
 //! annotation re-expressed in its bone's frame and skinned to the skeleton; and the mass of
 //! each link, so that the centre of mass of any pose is known.
 
+use super::extent::Extent;
 use super::fit::area_and_centre;
 use super::infer::{Facing, SketchRig};
 use super::joint::Joint;
 use super::link::bone;
-use super::marks::{annotation_link, closest_link};
-use super::skeleton::{Node, NodeId, Part, Pose, Side, Skeleton};
+use super::marks::{annotation_link, blend_roles};
+use super::skeleton::{Influences, Node, NodeId, Part, Pose, Side, Skeleton};
 use super::LinkRole;
 use doodle_import::{Color, Layer, Sketch};
 use glam::{DAffine2, DVec2};
@@ -43,9 +44,6 @@ impl Default for CharacterOptions {
         Self { binding: Binding::PerVertex, blend: 0.08, min_thickness: 0.12, head_pivot: 0.1 }
     }
 }
-
-/// Up to two skinning influences: (node index, weight), weights summing to one.
-pub type Influences = [(usize, f64); 2];
 
 /// What a skinned stroke is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -116,57 +114,6 @@ pub struct Character {
     pub extent: Extent,
 }
 
-/// What the extremes of a posed character are made of. The ink is a ribbon: each vertex
-/// stands for a disk of half the pen width, so every extreme reaches that radius past the
-/// vertices' own.
-#[derive(Clone, Debug, Default)]
-pub struct Extent {
-    /// Per node and pen width: the convex hull of the rest vertices riding on that node
-    /// alone, and their ribbon's half-width.
-    pub hulls: Vec<(usize, Vec<DVec2>, f64)>,
-    /// Vertices blended between two nodes, with their ribbon's half-width.
-    pub blended: Vec<(Influences, DVec2, f64)>,
-}
-
-impl Extent {
-    /// The lowest and highest corners under the skinning matrices `skin`.
-    #[must_use]
-    pub fn bounds(&self, skin: &[DAffine2]) -> (DVec2, DVec2) {
-        let mut lo = DVec2::splat(f64::INFINITY);
-        let mut hi = DVec2::splat(f64::NEG_INFINITY);
-        for (n, h, r) in &self.hulls {
-            for p in h {
-                let q = skin[*n].transform_point2(*p);
-                lo = lo.min(q - *r);
-                hi = hi.max(q + *r);
-            }
-        }
-        for (w, p, r) in &self.blended {
-            let q: DVec2 = w.iter().map(|&(n, x)| skin[n].transform_point2(*p) * x).sum();
-            lo = lo.min(q - *r);
-            hi = hi.max(q + *r);
-        }
-        (lo, hi)
-    }
-
-    /// The ink that rides mostly on other nodes than `nodes` (blended ink with at most half
-    /// its weight on them).
-    #[must_use]
-    pub fn without(&self, nodes: &[usize]) -> Extent {
-        Extent {
-            hulls: self.hulls.iter().filter(|(n, _, _)| !nodes.contains(n)).cloned().collect(),
-            blended: self
-                .blended
-                .iter()
-                .filter(|(w, _, _)| {
-                    w.iter().filter(|(n, _)| nodes.contains(n)).map(|(_, x)| *x).sum::<f64>() <= 0.5
-                })
-                .cloned()
-                .collect(),
-        }
-    }
-}
-
 /// The two nodes with the most weight among `pairs` (a node may come more than once),
 /// normalized to sum to one.
 fn strongest_two(pairs: impl Iterator<Item = (usize, f64)>) -> Influences {
@@ -183,53 +130,6 @@ fn strongest_two(pairs: impl Iterator<Item = (usize, f64)>) -> Influences {
         [(n, _)] => [(*n, 1.0), (0, 0.0)],
         [(a, x), (b, y), ..] => [(*a, x / (x + y)), (*b, y / (x + y))],
     }
-}
-
-/// Convex hull (monotone chain), counterclockwise.
-fn hull(mut pts: Vec<DVec2>) -> Vec<DVec2> {
-    pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
-    pts.dedup();
-    if pts.len() < 3 {
-        return pts;
-    }
-    let cross = |o: DVec2, a: DVec2, b: DVec2| (a - o).perp_dot(b - o);
-    let mut lower: Vec<DVec2> = Vec::new();
-    for &p in &pts {
-        while lower.len() >= 2 && cross(lower[lower.len() - 2], lower[lower.len() - 1], p) <= 0.0 {
-            lower.pop();
-        }
-        lower.push(p);
-    }
-    let mut upper: Vec<DVec2> = Vec::new();
-    for &p in pts.iter().rev() {
-        while upper.len() >= 2 && cross(upper[upper.len() - 2], upper[upper.len() - 1], p) <= 0.0 {
-            upper.pop();
-        }
-        upper.push(p);
-    }
-    lower.pop();
-    upper.pop();
-    lower.extend(upper);
-    lower
-}
-
-/// One hull per node and pen width, so that every extreme is exact.
-fn extent_of(strokes: &[SkinnedStroke]) -> Extent {
-    let mut per: std::collections::BTreeMap<(usize, u64), Vec<DVec2>> = std::collections::BTreeMap::new();
-    let mut blended = Vec::new();
-    for s in strokes {
-        let r = s.width / 2.0;
-        for (p, w) in s.rest.iter().zip(&s.weights) {
-            let main = if w[0].1 >= w[1].1 { w[0] } else { w[1] };
-            if main.1 >= 1.0 - 1e-12 {
-                per.entry((main.0, r.to_bits())).or_default().push(*p);
-            } else {
-                blended.push((*w, *p, r));
-            }
-        }
-    }
-    let hulls = per.into_iter().map(|((i, r), v)| (i, hull(v), f64::from_bits(r))).collect();
-    Extent { hulls, blended }
 }
 
 /// A bone frame: origin, unit axis, unit normal (the axis turned counterclockwise).
@@ -407,7 +307,7 @@ pub fn build(sketch: &Sketch, rig: &SketchRig, opts: &CharacterOptions) -> Chara
         let closest = rig.mark(i).unwrap_or_else(|| annotation_link(&pts, &rig.links, &rig.joints).0);
         let roles: Vec<(LinkRole, LinkRole, f64)> = match opts.binding {
             Binding::Rigid => vec![(closest, closest, 0.0); pts.len()],
-            Binding::PerVertex => blend_roles(&pts, rig, blend),
+            Binding::PerVertex => blend_roles(&pts, &rig.links, blend),
         };
         let (rest, mut weights): (Vec<DVec2>, Vec<Influences>) = pts
             .iter()
@@ -533,7 +433,9 @@ pub fn build(sketch: &Sketch, rig: &SketchRig, opts: &CharacterOptions) -> Chara
     }
     let head_top = skeleton.nodes[idx(&skeleton, t(HeadEnd))].rest.y;
     let highest = strokes.iter().flat_map(|s| s.rest.iter().map(|p| p.y)).fold(head_top, f64::max);
-    let extent = extent_of(&strokes);
+    let extent = Extent::of(
+        strokes.iter().flat_map(|s| s.rest.iter().zip(&s.weights).map(move |(p, w)| (*w, *p, s.width / 2.0))),
+    );
     Character {
         skeleton,
         strokes,
@@ -544,44 +446,6 @@ pub fn build(sketch: &Sketch, rig: &SketchRig, opts: &CharacterOptions) -> Chara
         height: highest,
         extent,
     }
-}
-
-/// For each vertex of an annotation: the link before and after the nearest change of closest
-/// link along the stroke, and how far (0..1) it has blended into the second, over `blend` px
-/// of arc length either side of the change.
-fn blend_roles(pts: &[DVec2], rig: &SketchRig, blend: f64) -> Vec<(LinkRole, LinkRole, f64)> {
-    let own: Vec<LinkRole> = pts.iter().map(|&p| closest_link(&[p], &rig.links)).collect();
-    let mut arc = Vec::with_capacity(pts.len());
-    let mut acc = 0.0;
-    for (k, p) in pts.iter().enumerate() {
-        if k > 0 {
-            acc += p.distance(pts[k - 1]);
-        }
-        arc.push(acc);
-    }
-    let changes: Vec<(f64, LinkRole, LinkRole)> = (1..pts.len())
-        .filter(|&k| own[k] != own[k - 1])
-        .map(|k| ((arc[k] + arc[k - 1]) / 2.0, own[k - 1], own[k]))
-        .collect();
-    // The changes are in arc order: the nearest is one of the two around the vertex (the
-    // first of equals, as a scan would pick), found by bisection.
-    let nearest = |x: f64| {
-        let i = changes.partition_point(|c| c.0 < x);
-        let below = i.checked_sub(1).map(|j| changes.partition_point(|c| c.0 < changes[j].0));
-        match (below, changes.get(i)) {
-            (Some(j), Some(above)) if (above.0 - x).abs() < (x - changes[j].0).abs() => Some(above),
-            (Some(j), _) => Some(&changes[j]),
-            (None, above) => above,
-        }
-    };
-    (0..pts.len())
-        .map(|k| match nearest(arc[k]) {
-            Some(&(at, a, b)) if (arc[k] - at).abs() < blend && blend > 0.0 => {
-                (a, b, (0.5 + 0.5 * (arc[k] - at) / blend).clamp(0.0, 1.0))
-            }
-            _ => (own[k], own[k], 0.0),
-        })
-        .collect()
 }
 
 impl Character {

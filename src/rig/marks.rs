@@ -206,3 +206,41 @@ fn crossing(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> Option<f64> {
     let v = (c - a).perp_dot(r) / den;
     ((0.0..=1.0).contains(&u) && (0.0..=1.0).contains(&v)).then_some(u)
 }
+
+/// For each vertex of an annotation: the link before and after the nearest change of closest
+/// link along the stroke, and how far (0..1) it has blended into the second, over `blend` px
+/// of arc length either side of the change.
+pub(crate) fn blend_roles(pts: &[DVec2], links: &[Link], blend: f64) -> Vec<(LinkRole, LinkRole, f64)> {
+    let own: Vec<LinkRole> = pts.iter().map(|&p| closest_link(&[p], links)).collect();
+    let mut arc = Vec::with_capacity(pts.len());
+    let mut acc = 0.0;
+    for (k, p) in pts.iter().enumerate() {
+        if k > 0 {
+            acc += p.distance(pts[k - 1]);
+        }
+        arc.push(acc);
+    }
+    let changes: Vec<(f64, LinkRole, LinkRole)> = (1..pts.len())
+        .filter(|&k| own[k] != own[k - 1])
+        .map(|k| ((arc[k] + arc[k - 1]) / 2.0, own[k - 1], own[k]))
+        .collect();
+    // The changes are in arc order: the nearest is one of the two around the vertex (the
+    // first of equals, as a scan would pick), found by bisection.
+    let nearest = |x: f64| {
+        let i = changes.partition_point(|c| c.0 < x);
+        let below = i.checked_sub(1).map(|j| changes.partition_point(|c| c.0 < changes[j].0));
+        match (below, changes.get(i)) {
+            (Some(j), Some(above)) if (above.0 - x).abs() < (x - changes[j].0).abs() => Some(above),
+            (Some(j), _) => Some(&changes[j]),
+            (None, above) => above,
+        }
+    };
+    (0..pts.len())
+        .map(|k| match nearest(arc[k]) {
+            Some(&(at, a, b)) if (arc[k] - at).abs() < blend && blend > 0.0 => {
+                (a, b, (0.5 + 0.5 * (arc[k] - at) / blend).clamp(0.0, 1.0))
+            }
+            _ => (own[k], own[k], 0.0),
+        })
+        .collect()
+}

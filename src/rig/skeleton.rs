@@ -9,6 +9,9 @@
 use glam::{DAffine2, DMat2, DVec2};
 use std::fmt;
 
+/// Up to two skinning influences: (node index, weight), weights summing to one.
+pub type Influences = [(usize, f64); 2];
+
 /// The side of a limb.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Side {
