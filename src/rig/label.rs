@@ -9,7 +9,7 @@
 //! ambiguous.
 
 use super::fit::OrientedBox;
-use super::LinkRole;
+use super::link::LinkRole;
 
 /// One link's place in a labelling: the stroke (index among the seven skeleton strokes) and
 /// which of its box ends is proximal (nearer the torso; for the torso, its bottom, the hip).
