@@ -3,7 +3,7 @@
 use super::budget::{reduce_budgeted, BUDGET};
 use super::channel::{between, chord_of, Channel, Values, MAX_KEY_TURN};
 use super::keys::{reduce_with, resample_snapped, Missed};
-use super::measure::{error_against, largest_error, Reader};
+use super::measure::{error_against, largest_error, largest_error_at, Reader};
 use super::probes::{probe_origins, Still};
 use super::snap::{snap_chains, snap_targets, snap_toward};
 use crate::scene::{Animation, Scene, Tolerance};
@@ -29,6 +29,52 @@ pub(super) fn key_at<T>(times: &mut Vec<f32>, values: &mut Vec<T>, t: f32, value
         times.insert(s, t);
         values.insert(s, value);
     }
+}
+
+/// The samples (of `times`) whose interpolation may differ between channels `before` and
+/// `after` (the same channels, some keys added or changed): for each key that is not in both
+/// alike, those from its neighbour before it (read at its own time as the start of a span that
+/// now ends elsewhere, and a slerp there depends, in its last bits, on where it ends) to just
+/// short of its neighbour after it, or to the end where that neighbour is the last key.
+pub(super) fn changed_between(before: &[Channel], after: &[Channel], times: &[f32]) -> Vec<bool> {
+    let mut out = vec![false; times.len()];
+    let mut mark = |keys: &[f32], i: usize| {
+        let lo = if i == 0 { f32::NEG_INFINITY } else { keys[i - 1] };
+        let hi = keys.get(i + 1).copied().unwrap_or(f32::INFINITY);
+        // The last key is read at its time as the end of the span before it.
+        let to = if i + 2 >= keys.len() { times.len() } else { times.partition_point(|x| *x < hi) };
+        let from = times.partition_point(|x| *x < lo);
+        for o in out.iter_mut().take(to).skip(from) {
+            *o = true;
+        }
+    };
+    for (b, a) in before.iter().zip(after) {
+        if b == a {
+            continue;
+        }
+        let same = |x: &Channel, i: usize, y: &Channel| {
+            let j = y.times.partition_point(|t| *t < x.times[i]);
+            if y.times.get(j) != Some(&x.times[i]) {
+                return false;
+            }
+            match (&x.values, &y.values) {
+                (Values::Rotation(p), Values::Rotation(q)) => p[i] == q[j],
+                (Values::Translation(p), Values::Translation(q)) => p[i] == q[j],
+                _ => false,
+            }
+        };
+        for i in 0..a.times.len() {
+            if !same(a, i, b) {
+                mark(&a.times, i);
+            }
+        }
+        for i in 0..b.times.len() {
+            if !same(b, i, a) {
+                mark(&b.times, i);
+            }
+        }
+    }
+    out
 }
 
 /// What the reduction of one block needs of the scene.
@@ -112,21 +158,32 @@ impl Fit<'_> {
             };
             let mut channels: Vec<Channel> = channels.into_iter().map(|(c, _)| c).collect();
             let mut over = vec![false; n];
-            let err = largest_error(scene, anim, &channels, self.probes, truth, bound, &mut over);
+            let mut errs = vec![0.0f32; n];
+            let sink = (bound, &mut over[..]);
+            let err = largest_error_at(scene, anim, &channels, self.probes, truth, sink, None, &mut errs);
             if err <= bound {
                 return Some((channels, err));
             }
             // A miss at a few samples (the rounding's, mostly) is mended where it is, which
-            // costs a key per channel there and a measure, not the whole block again. Where
-            // that does not do, the block is reduced again as the first try missed.
+            // costs a key per channel there and a measure of the samples between the new keys'
+            // neighbours, not the whole block again. Where that does not do, the block is
+            // reduced again as the first try missed.
             let mut mended_over = over.clone();
             let rounds = if bound > 0.0 { MENDS } else { 0 };
             for _ in 0..rounds {
+                let before = channels.clone();
                 if !self.mend(anim, truth, &mut channels, &mended_over) {
                     break;
                 }
-                mended_over.fill(false);
-                let err = largest_error(scene, anim, &channels, self.probes, truth, bound, &mut mended_over);
+                let again = changed_between(&before, &channels, &anim.times);
+                for ((o, e), a) in mended_over.iter_mut().zip(&mut errs).zip(&again) {
+                    if *a {
+                        (*o, *e) = (false, 0.0);
+                    }
+                }
+                let sink = (bound, &mut mended_over[..]);
+                largest_error_at(scene, anim, &channels, self.probes, truth, sink, Some(&again), &mut errs);
+                let err = errs.iter().copied().fold(0.0f32, f32::max);
                 if err <= bound {
                     return Some((channels, err));
                 }
@@ -185,7 +242,7 @@ impl Fit<'_> {
         // Which joints' probes strayed, at which of those samples, for any kind of reader.
         let mut hits = Vec::new();
         for reader in [Reader::Slerp, Reader::RawSlerp, Reader::ComponentWise] {
-            let sink = (self.bound(), &mut [][..], Some(&mut hits));
+            let sink = (self.bound(), &mut [][..], Some(&mut hits), &mut [][..]);
             error_against(scene, anim, channels, probes, sampled, reader, Some(over), sink);
         }
         let mut rot_of = vec![None; nj];
@@ -371,6 +428,83 @@ mod tests {
         let mut many = vec![true; n];
         many[0] = false;
         assert!(!fit.mend(&anim, &truth, &mut channels.clone(), &many));
+    }
+
+    #[test]
+    fn measuring_again_only_what_a_mend_changed_gives_the_whole_measure() {
+        let n = 40;
+        let (scene, anim) = chain_and_sibling(n);
+        // Keys every fourth sample: the motion strays between them nearly everywhere.
+        let every_fourth = |c: &Channel| {
+            let kept: Vec<usize> = (0..n).filter(|k| k % 4 == 0 || *k == n - 1).collect();
+            let times = kept.iter().map(|&k| anim.times[k]).collect();
+            let values = match &c.values {
+                Values::Rotation(q) => Values::Rotation(kept.iter().map(|&k| q[k]).collect()),
+                Values::Translation(v) => Values::Translation(kept.iter().map(|&k| v[k]).collect()),
+            };
+            Channel { joint: c.joint, times, values, quantized: false }
+        };
+        let mut channels: Vec<Channel> = anim
+            .rotations
+            .iter()
+            .map(|(j, q)| Channel {
+                joint: *j,
+                times: anim.times.clone(),
+                values: Values::Rotation(q.clone()),
+                quantized: false,
+            })
+            .chain(anim.translations.iter().map(|(j, v)| Channel {
+                joint: *j,
+                times: anim.times.clone(),
+                values: Values::Translation(v.clone()),
+                quantized: false,
+            }))
+            .map(|c| every_fourth(&c))
+            .collect();
+        let tol = Tolerance { distance: 1e-6, quantize: false };
+        let rest = scene.rest_world();
+        let far = furthest_vertices(&[], &rest);
+        let (lever, probes) = (levers(&scene, &far, &rest), probes(&scene, &far));
+        let truth = truth(&scene, &anim, &probes);
+        let fit = Fit { scene: &scene, tol, lever: &lever, probes: &probes };
+        let (mut over, mut errs) = (vec![false; n], vec![0.0f32; n]);
+        largest_error_at(
+            &scene,
+            &anim,
+            &channels,
+            &probes,
+            &truth,
+            (tol.distance, &mut over),
+            None,
+            &mut errs,
+        );
+        assert!(over.iter().filter(|o| **o).count() > 20);
+        // Mend two of the samples that missed.
+        let at: Vec<bool> = (0..n).map(|k| k == 10 || k == 22).collect();
+        let before = channels.clone();
+        assert!(fit.mend(&anim, &truth, &mut channels, &at));
+        let again = changed_between(&before, &channels, &anim.times);
+        let marked: Vec<usize> = (0..n).filter(|&k| again[k]).collect();
+        assert_eq!(marked, [8, 9, 10, 11, 20, 21, 22, 23]);
+        for k in marked {
+            (over[k], errs[k]) = (false, 0.0);
+        }
+        largest_error_at(
+            &scene,
+            &anim,
+            &channels,
+            &probes,
+            &truth,
+            (tol.distance, &mut over),
+            Some(&again),
+            &mut errs,
+        );
+        let (mut whole_over, mut whole_errs) = (vec![false; n], vec![0.0f32; n]);
+        let sink = (tol.distance, &mut whole_over[..]);
+        largest_error_at(&scene, &anim, &channels, &probes, &truth, sink, None, &mut whole_errs);
+        assert_eq!(over, whole_over);
+        assert_eq!(errs, whole_errs);
+        assert!(errs[10] < 1e-6, "{}", errs[10]);
     }
 
     #[test]

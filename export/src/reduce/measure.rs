@@ -17,6 +17,25 @@ pub(super) fn largest_error(
     bound: f32,
     over: &mut [bool],
 ) -> f32 {
+    largest_error_at(scene, anim, channels, probes, truth, (bound, over), None, &mut [])
+}
+
+/// [`largest_error`] at the samples of `at` only (every sample without), each measured
+/// sample's largest error, over every probe and kind of reader, into `errs` (where it has
+/// room). Each sample's error depends only on the keys either side of it in each channel, so
+/// after keys change in a few places only the samples between their neighbours need
+/// measuring again.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn largest_error_at(
+    scene: &Scene,
+    anim: &Animation,
+    channels: &[Channel],
+    probes: &[Vec<Vec3>],
+    truth: &(Vec<Vec3>, Vec<usize>),
+    (bound, over): (f32, &mut [bool]),
+    at: Option<&[bool]>,
+    errs: &mut [f32],
+) -> f32 {
     // Between neighbouring keys that turn no more than `NARROW` apart, interpolating the
     // components strays from a slerp by under half a micrometre a metre (the turn cubed over
     // 250): the same motion, and not worth measuring again. Only the samples inside a wider
@@ -35,6 +54,11 @@ pub(super) fn largest_error(
             }
         }
     }
+    if let Some(at) = at {
+        for (w, a) in wide_at.iter_mut().zip(at) {
+            *w &= *a;
+        }
+    }
     let wide = wide_at.contains(&true);
     // Keys on the 16-bit grid are a little off unit length, which a reader that takes them as
     // they are (three.js) turns into a little scaling of everything below the joint.
@@ -46,31 +70,28 @@ pub(super) fn largest_error(
     if wide {
         readers.push(Reader::ComponentWise);
     }
-    let only = |reader: Reader| (reader == Reader::ComponentWise).then_some(&wide_at[..]);
+    let only = |reader: Reader| if reader == Reader::ComponentWise { Some(&wide_at[..]) } else { at };
     if readers.len() == 1 {
-        return error_against(scene, anim, channels, probes, truth, readers[0], None, (bound, over, None));
+        let sink = (bound, over, None, errs);
+        return error_against(scene, anim, channels, probes, truth, readers[0], only(readers[0]), sink);
     }
     // The kinds of reader at once, where cores are free.
+    let room = errs.len();
     let passes = crate::cores::map(readers.len(), |pass| {
-        let mut missed = vec![false; over.len()];
+        let (mut missed, mut pass_errs) = (vec![false; over.len()], vec![0.0f32; room]);
         let reader = readers[pass];
-        let err = error_against(
-            scene,
-            anim,
-            channels,
-            probes,
-            truth,
-            reader,
-            only(reader),
-            (bound, &mut missed, None),
-        );
-        (err, missed)
+        let sink = (bound, &mut missed[..], None, &mut pass_errs[..]);
+        let err = error_against(scene, anim, channels, probes, truth, reader, only(reader), sink);
+        (err, missed, pass_errs)
     });
     let mut worst = 0.0f32;
-    for (err, missed) in passes {
+    for (err, missed, pass_errs) in passes {
         worst = worst.max(err);
         for (o, m) in over.iter_mut().zip(missed) {
             *o |= m;
+        }
+        for (e, p) in errs.iter_mut().zip(pass_errs) {
+            *e = e.max(p);
         }
     }
     worst
@@ -122,8 +143,9 @@ pub(super) fn raw_slerp(a: Quat, b: Quat, u: f32) -> Quat {
 pub(super) const NARROW: f32 = 0.05;
 
 /// Where [`error_against`] tells what strayed: the bound, the samples at which anything
-/// strayed past it, and (if wanted) each sample and probe place that did.
-pub(super) type Strays<'a> = (f32, &'a mut [bool], Option<&'a mut Vec<(usize, usize)>>);
+/// strayed past it, (if wanted) each sample and probe place that did, and each measured
+/// sample's largest error (where the slice has room).
+pub(super) type Strays<'a> = (f32, &'a mut [bool], Option<&'a mut Vec<(usize, usize)>>, &'a mut [f32]);
 
 /// The largest distance from `truth` of the reduced channels' probes, with rotations
 /// interpolated as `reader` does, at every sample or those of `only`.
@@ -136,7 +158,7 @@ pub(super) fn error_against(
     (truth, offsets): &(Vec<Vec3>, Vec<usize>),
     reader: Reader,
     only: Option<&[bool]>,
-    (bound, over, mut hits): Strays,
+    (bound, over, mut hits, errs): Strays,
 ) -> f32 {
     let n = anim.times.len();
     let nj = scene.joints.len();
@@ -189,6 +211,9 @@ pub(super) fn error_against(
             for (place, (x, y)) in p.iter().zip(&truth[offsets[k]..offsets[k + 1]]).enumerate() {
                 let d = x.distance(*y);
                 worst = worst.max(d);
+                if let Some(e) = errs.get_mut(k) {
+                    *e = e.max(d);
+                }
                 if d > bound {
                     if let Some(o) = over.get_mut(k) {
                         *o = true;
