@@ -395,10 +395,15 @@ fn camera(scene: &Scene, ch: &Character, clip: Option<&Clip>, frame: &Frame) -> 
     };
     let rest = ch.skeleton.rest_pose();
     let poses: Vec<&Pose> = clip.map_or_else(|| vec![&rest], |c| c.poses.iter().step_by(3).collect());
-    // The extremes, run by run on the cores there are: they are the same in any order.
+    // The extremes, run by run on the cores there are: they are the same in any order, and
+    // scaling and rounding keep their order, so a run's own are what its poses' give.
     const RUN: usize = 1024;
     let runs = doodle_export::cores::runs(poses.len(), RUN, |run| {
-        poses[run].iter().flat_map(|p| <[DVec2; 2]>::from(ch.bounds(p))).collect::<Vec<_>>()
+        let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+        for p in &poses[run] {
+            ch.extent.grow(&ch.skeleton.skinning(p), &mut lo, &mut hi);
+        }
+        [lo, hi]
     });
     runs.into_iter().flatten().for_each(&mut grow);
     for m in &scene.statics {

@@ -431,3 +431,42 @@ fn a_sleeve_across_the_elbow_bends_with_it() {
     let first = sleeve.weights[0][0].0;
     assert!(sleeve.weights.iter().all(|w| w[0] == (first, 1.0)));
 }
+
+/// A character's extent gives the extremes of its posed ink exactly, in any pose, and grown
+/// over many poses the extremes of them all: a hull, or a group of blended vertices, whose
+/// disk lies inside what is found already is passed over, and that never changes them.
+#[test]
+fn the_extent_gives_the_posed_inks_extremes_in_any_pose() {
+    for name in ["walker.json", "flipper.svg", "leaper.json", "stomper.json"] {
+        let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples").join(name);
+        let sketch = from_file(&p, &Options::default()).unwrap();
+        let rig = infer(&sketch, &RigOptions::default()).unwrap();
+        for binding in [Binding::PerVertex, Binding::Rigid] {
+            let ch = build(&sketch, &rig, &CharacterOptions { binding, ..CharacterOptions::default() });
+            let mut rng = Rng::new(17);
+            let (mut all_lo, mut all_hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+            let (mut grown_lo, mut grown_hi) = (all_lo, all_hi);
+            for k in 0..300 {
+                let mut pose = ch.skeleton.rest_pose();
+                pose.root += DVec2::new(rng.range(-400.0, 400.0), rng.range(-100.0, 300.0));
+                // Small turns most of the time (the grown extremes then pass most ink over),
+                // any turn now and then.
+                let most = if k % 10 == 0 { std::f64::consts::PI } else { 0.4 };
+                for a in &mut pose.angles {
+                    *a = rng.range(-most, most);
+                }
+                let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+                for (s, pts) in ch.strokes.iter().zip(ch.posed_strokes(&pose)) {
+                    for q in pts {
+                        lo = lo.min(q - s.width / 2.0);
+                        hi = hi.max(q + s.width / 2.0);
+                    }
+                }
+                assert_eq!(ch.bounds(&pose), (lo, hi), "{name} {binding:?} pose {k}");
+                (all_lo, all_hi) = (all_lo.min(lo), all_hi.max(hi));
+                ch.extent.grow(&ch.skeleton.skinning(&pose), &mut grown_lo, &mut grown_hi);
+            }
+            assert_eq!((grown_lo, grown_hi), (all_lo, all_hi), "{name} {binding:?}");
+        }
+    }
+}

@@ -16,6 +16,36 @@ pub struct Extent {
     pub hulls: Vec<(usize, Vec<DVec2>, f64)>,
     /// Vertices blended between two nodes, with their ribbon's half-width.
     pub blended: Vec<(Influences, DVec2, f64)>,
+    /// For each hull, a disk that holds it (centre, radius), in its node's rest frame.
+    discs: Vec<(DVec2, f64)>,
+    /// The blended vertices by the two nodes they ride on: the nodes, a disk that holds the
+    /// group's rest places, and the vertices' places in `blended`.
+    groups: Vec<Group>,
+}
+
+/// Blended vertices between the same two nodes, for [`Extent::grow`].
+#[derive(Clone, Debug, Default)]
+struct Group {
+    nodes: [usize; 2],
+    centre: DVec2,
+    radius: f64,
+    members: Vec<usize>,
+}
+
+/// The blended vertices grouped by the two nodes they ride on (a vertex whose second weight
+/// is nothing rides on its first twice).
+fn groups(blended: &[(Influences, DVec2, f64)]) -> Vec<Group> {
+    let mut by: BTreeMap<[usize; 2], Vec<usize>> = BTreeMap::new();
+    for (k, (w, _, _)) in blended.iter().enumerate() {
+        by.entry([w[0].0, w[1].0]).or_default().push(k);
+    }
+    by.into_iter()
+        .map(|(nodes, members)| {
+            let (centre, radius) = disc(&members.iter().map(|&k| blended[k].1).collect::<Vec<_>>());
+            let widest = members.iter().map(|&k| blended[k].2).fold(0.0, f64::max);
+            Group { nodes, centre, radius: radius + widest, members }
+        })
+        .collect()
 }
 
 impl Extent {
@@ -34,8 +64,11 @@ impl Extent {
                 blended.push((w, p, r));
             }
         }
-        let hulls = per.into_iter().map(|((i, r), v)| (i, hull(v), f64::from_bits(r))).collect();
-        Extent { hulls, blended }
+        let hulls: Vec<(usize, Vec<DVec2>, f64)> =
+            per.into_iter().map(|((i, r), v)| (i, hull(v), f64::from_bits(r))).collect();
+        let discs = hulls.iter().map(|(_, h, _)| disc(h)).collect();
+        let groups = groups(&blended);
+        Extent { hulls, blended, discs, groups }
     }
 
     /// The lowest and highest corners under the skinning matrices `skin`.
@@ -43,37 +76,74 @@ impl Extent {
     pub fn bounds(&self, skin: &[DAffine2]) -> (DVec2, DVec2) {
         let mut lo = DVec2::splat(f64::INFINITY);
         let mut hi = DVec2::splat(f64::NEG_INFINITY);
-        for (n, h, r) in &self.hulls {
+        self.grow(skin, &mut lo, &mut hi);
+        (lo, hi)
+    }
+
+    /// `lo` and `hi` grown to take in the ink under the skinning matrices `skin` (rigid, as
+    /// the skeleton's are): the corners of [`Extent::bounds`] and of theirs together, exactly.
+    /// A hull whose disk lies inside them already cannot grow them and is passed over.
+    pub fn grow(&self, skin: &[DAffine2], lo: &mut DVec2, hi: &mut DVec2) {
+        for ((n, h, r), (centre, radius)) in self.hulls.iter().zip(&self.discs) {
+            let c = skin[*n].transform_point2(*centre);
+            // Past the disk by more than the transform's rounding can move a point.
+            let reach = radius + r + 1e-6 * (1.0 + c.abs().max_element());
+            if c.x - reach > lo.x && c.x + reach < hi.x && c.y - reach > lo.y && c.y + reach < hi.y {
+                continue;
+            }
             for p in h {
                 let q = skin[*n].transform_point2(*p);
-                lo = lo.min(q - *r);
-                hi = hi.max(q + *r);
+                *lo = lo.min(q - *r);
+                *hi = hi.max(q + *r);
             }
         }
-        for (w, p, r) in &self.blended {
-            let q: DVec2 = w.iter().map(|&(n, x)| skin[n].transform_point2(*p) * x).sum();
-            lo = lo.min(q - *r);
-            hi = hi.max(q + *r);
+        // A blended vertex is a weighted mean of two rigid images of its rest place, so it
+        // lies within the group's radius of the segment between the images of its centre.
+        for g in &self.groups {
+            let (a, b) =
+                (skin[g.nodes[0]].transform_point2(g.centre), skin[g.nodes[1]].transform_point2(g.centre));
+            let reach = g.radius + 1e-6 * (1.0 + a.abs().max(b.abs()).max_element());
+            let (low, high) = (a.min(b) - reach, a.max(b) + reach);
+            if low.x > lo.x && high.x < hi.x && low.y > lo.y && high.y < hi.y {
+                continue;
+            }
+            for &k in &g.members {
+                let (w, p, r) = &self.blended[k];
+                let q: DVec2 = w.iter().map(|&(n, x)| skin[n].transform_point2(*p) * x).sum();
+                *lo = lo.min(q - *r);
+                *hi = hi.max(q + *r);
+            }
         }
-        (lo, hi)
     }
 
     /// The ink that rides mostly on other nodes than `nodes` (blended ink with at most half
     /// its weight on them).
     #[must_use]
     pub fn without(&self, nodes: &[usize]) -> Extent {
+        let kept = |(n, _, _): &&(usize, Vec<DVec2>, f64)| !nodes.contains(n);
+        let blended: Vec<(Influences, DVec2, f64)> = self
+            .blended
+            .iter()
+            .filter(|(w, _, _)| {
+                w.iter().filter(|(n, _)| nodes.contains(n)).map(|(_, x)| *x).sum::<f64>() <= 0.5
+            })
+            .cloned()
+            .collect();
         Extent {
-            hulls: self.hulls.iter().filter(|(n, _, _)| !nodes.contains(n)).cloned().collect(),
-            blended: self
-                .blended
-                .iter()
-                .filter(|(w, _, _)| {
-                    w.iter().filter(|(n, _)| nodes.contains(n)).map(|(_, x)| *x).sum::<f64>() <= 0.5
-                })
-                .cloned()
-                .collect(),
+            hulls: self.hulls.iter().filter(kept).cloned().collect(),
+            blended: blended.clone(),
+            discs: self.hulls.iter().zip(&self.discs).filter(|(h, _)| kept(h)).map(|(_, d)| *d).collect(),
+            groups: groups(&blended),
         }
     }
+}
+
+/// A disk that holds `points`: about the middle of their box, out to the furthest.
+fn disc(points: &[DVec2]) -> (DVec2, f64) {
+    let lo = points.iter().fold(DVec2::splat(f64::INFINITY), |a, p| a.min(*p));
+    let hi = points.iter().fold(DVec2::splat(f64::NEG_INFINITY), |a, p| a.max(*p));
+    let centre = if points.is_empty() { DVec2::ZERO } else { (lo + hi) / 2.0 };
+    (centre, points.iter().map(|p| p.distance(centre)).fold(0.0, f64::max))
 }
 
 /// Convex hull (monotone chain), counterclockwise.
