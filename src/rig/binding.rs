@@ -7,7 +7,7 @@ use super::link::LinkRole;
 use super::marks::{annotation_link, blend_roles};
 use super::reference::Reference;
 use super::skeleton::{Influences, NodeId, Part, Side, Skeleton};
-use doodle_import::{Color, Layer, Sketch};
+use doodle_import::{Color, Layer, Sketch, Stroke};
 use glam::DVec2;
 
 /// How annotations follow the skeleton.
@@ -139,17 +139,7 @@ pub(super) fn bind(
         let rest: Vec<DVec2> =
             s.points().iter().map(|p| r.to_ref(link.role, r.to_c.transform_point2(p.pos))).collect();
         let weights = rest.iter().map(|&p| weights_of(link.role, p)).collect();
-        strokes.push(SkinnedStroke {
-            stroke: link.stroke,
-            kind: StrokeKind::Link(link.role),
-            side: Side::Near,
-            rest,
-            weights,
-            color: s.color,
-            width: s.width,
-            closed: s.closed,
-            filled: s.filled,
-        });
+        strokes.push(near(link.stroke, s, StrokeKind::Link(link.role), rest, weights));
     }
     for (i, s) in sketch.layer(Layer::Annotation) {
         let pts: Vec<DVec2> = s.points().iter().map(|p| p.pos).collect();
@@ -189,19 +179,30 @@ pub(super) fn bind(
             let top = (0..counts.len()).max_by(|&a, &b| counts[a].total_cmp(&counts[b])).unwrap_or(0);
             weights = vec![[(top, 1.0), (0, 0.0)]; rest.len()];
         }
-        strokes.push(SkinnedStroke {
-            stroke: i,
-            kind: StrokeKind::Annotation(closest),
-            side: Side::Near,
-            rest,
-            weights,
-            color: s.color,
-            width: s.width,
-            closed: s.closed,
-            filled: s.filled,
-        });
+        strokes.push(near(i, s, StrokeKind::Annotation(closest), rest, weights));
     }
     strokes
+}
+
+/// Sketch stroke `index` (`s`) bound on the near side, with its ink's look.
+fn near(
+    index: usize,
+    s: &Stroke,
+    kind: StrokeKind,
+    rest: Vec<DVec2>,
+    weights: Vec<Influences>,
+) -> SkinnedStroke {
+    SkinnedStroke {
+        stroke: index,
+        kind,
+        side: Side::Near,
+        rest,
+        weights,
+        color: s.color,
+        width: s.width,
+        closed: s.closed,
+        filled: s.filled,
+    }
 }
 
 /// The far side: copies of the limbs' strokes and of the annotations that ride only on limbs,

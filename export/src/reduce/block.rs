@@ -467,17 +467,11 @@ mod tests {
         let (lever, probes) = (levers(&scene, &far, &rest), probes(&scene, &far));
         let truth = truth(&scene, &anim, &probes);
         let fit = Fit { scene: &scene, tol, lever: &lever, probes: &probes };
+        let measure = |channels: &[Channel], over: &mut [bool], at: Option<&[bool]>, errs: &mut [f32]| {
+            largest_error_at(&scene, &anim, channels, &probes, &truth, (tol.distance, over), at, errs)
+        };
         let (mut over, mut errs) = (vec![false; n], vec![0.0f32; n]);
-        largest_error_at(
-            &scene,
-            &anim,
-            &channels,
-            &probes,
-            &truth,
-            (tol.distance, &mut over),
-            None,
-            &mut errs,
-        );
+        measure(&channels, &mut over, None, &mut errs);
         assert!(over.iter().filter(|o| **o).count() > 20);
         // Mend two of the samples that missed.
         let at: Vec<bool> = (0..n).map(|k| k == 10 || k == 22).collect();
@@ -489,19 +483,9 @@ mod tests {
         for k in marked {
             (over[k], errs[k]) = (false, 0.0);
         }
-        largest_error_at(
-            &scene,
-            &anim,
-            &channels,
-            &probes,
-            &truth,
-            (tol.distance, &mut over),
-            Some(&again),
-            &mut errs,
-        );
+        measure(&channels, &mut over, Some(&again), &mut errs);
         let (mut whole_over, mut whole_errs) = (vec![false; n], vec![0.0f32; n]);
-        let sink = (tol.distance, &mut whole_over[..]);
-        largest_error_at(&scene, &anim, &channels, &probes, &truth, sink, None, &mut whole_errs);
+        measure(&channels, &mut whole_over, None, &mut whole_errs);
         assert_eq!(over, whole_over);
         assert_eq!(errs, whole_errs);
         assert!(errs[10] < 1e-6, "{}", errs[10]);
