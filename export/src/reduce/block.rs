@@ -376,6 +376,18 @@ mod tests {
         (scene, anim)
     }
 
+    /// The unreduced motion's probes, sample after sample, and where each sample's start.
+    type Sampled = (Vec<Vec3>, Vec<usize>);
+
+    /// The levers, the probes (the joints only: no mesh) and the unreduced motion's probes.
+    fn measured(scene: &Scene, anim: &Animation) -> (Vec<f32>, Vec<Vec<Vec3>>, Sampled) {
+        let rest = scene.rest_world();
+        let far = furthest_vertices(&[], &rest);
+        let (lever, probes) = (levers(scene, &far, &rest), probes(scene, &far));
+        let truth = truth(scene, anim, &probes);
+        (lever, probes, truth)
+    }
+
     #[test]
     fn a_miss_at_a_sample_is_mended_with_keys_there_on_the_chain_that_strayed() {
         let n = 20;
@@ -401,10 +413,7 @@ mod tests {
             quantized: false,
         });
         let tol = Tolerance { distance: 1e-6, quantize: false };
-        let rest = scene.rest_world();
-        let far = furthest_vertices(&[], &rest);
-        let (lever, probes) = (levers(&scene, &far, &rest), probes(&scene, &far));
-        let truth = truth(&scene, &anim, &probes);
+        let (lever, probes, truth) = measured(&scene, &anim);
         let fit = Fit { scene: &scene, tol, lever: &lever, probes: &probes };
         let mut over = vec![false; n];
         let before = largest_error(&scene, &anim, &channels, &probes, &truth, tol.distance, &mut over);
@@ -462,10 +471,7 @@ mod tests {
             .map(|c| every_fourth(&c))
             .collect();
         let tol = Tolerance { distance: 1e-6, quantize: false };
-        let rest = scene.rest_world();
-        let far = furthest_vertices(&[], &rest);
-        let (lever, probes) = (levers(&scene, &far, &rest), probes(&scene, &far));
-        let truth = truth(&scene, &anim, &probes);
+        let (lever, probes, truth) = measured(&scene, &anim);
         let fit = Fit { scene: &scene, tol, lever: &lever, probes: &probes };
         let measure = |channels: &[Channel], over: &mut [bool], at: Option<&[bool]>, errs: &mut [f32]| {
             largest_error_at(&scene, &anim, channels, &probes, &truth, (tol.distance, over), at, errs)
