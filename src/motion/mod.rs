@@ -11,12 +11,14 @@ mod ease;
 mod flight;
 pub mod ik;
 pub mod keyframes;
+mod phase;
 mod plan;
 mod timeline;
 
 pub use flight::{Flight, Spin};
 pub use keyframes::{KeyframeError, Keyframes};
-pub use plan::{Phase, MAX_STRIDE};
+pub use phase::Phase;
+pub use plan::MAX_STRIDE;
 pub use timeline::Motion;
 
 use crate::doodle::{Direction, Kind, Style};

@@ -6,7 +6,7 @@ use super::{in_frame_of, Motion, GROUND_TOLERANCE, LIFT_SOFTNESS, MAX_LIMB_SPEED
 use crate::motion::ease::{ease_out, smooth, soft_lift, wrap};
 use crate::motion::flight::{Flight, Legs, Spin};
 use crate::motion::ik::two_bone;
-use crate::motion::plan::Phase;
+use crate::motion::phase::Phase;
 use crate::rig::Pose;
 use glam::DVec2;
 

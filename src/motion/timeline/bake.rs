@@ -3,7 +3,7 @@
 
 use super::swing::Swung;
 use super::Motion;
-use crate::motion::plan::Phase;
+use crate::motion::phase::Phase;
 use crate::motion::{Clip, SegmentSpan};
 use crate::rig::Pose;
 

@@ -5,7 +5,7 @@ use super::{Motion, GROUND_TOLERANCE, LIFT_SOFTNESS};
 use crate::motion::ease::{smooth, soft_lift, soft_min, wrap};
 use crate::motion::flight::Legs;
 use crate::motion::ik::two_bone;
-use crate::motion::plan::{FootPath, Phase};
+use crate::motion::phase::{FootPath, Phase};
 use crate::rig::Pose;
 use glam::DVec2;
 

@@ -9,7 +9,8 @@
 use super::catmull::{Channel, Channels};
 use super::flight::Flight;
 use super::keyframes::Ch;
-use super::plan::{plan, FootPath, Geometry, Phase, Plan, MIN_KEY_GAP_MS};
+use super::phase::{FootPath, Geometry, Phase, MIN_KEY_GAP_MS};
+use super::plan::{plan, Plan};
 use super::MotionOptions;
 use crate::doodle::{Doodle, Segment};
 use crate::rig::{Character, NodeId, Part, Pose, Side};
