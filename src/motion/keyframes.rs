@@ -102,18 +102,184 @@ impl StagePose {
     }
 }
 
-/// The stage names and time shares of one phase of a motion.
+/// A part of a motion with a timing of its own.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Part {
+    /// A step, in any style.
+    Step,
+    /// A jump, from the ground to its apex.
+    JumpAscent,
+    /// A jump, from its apex to the ground.
+    JumpDescent,
+    /// A flip, from the ground to its apex.
+    FlipAscent,
+    /// A flip, from its apex to the ground.
+    FlipDescent,
+    /// Standing still, the feet brought together.
+    Stand,
+}
+
+impl Part {
+    /// Every part, as a database lists their timings.
+    pub const ALL: [Part; 6] =
+        [Part::Step, Part::JumpAscent, Part::JumpDescent, Part::FlipAscent, Part::FlipDescent, Part::Stand];
+
+    /// Its name in a database's `timing`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Part::Step => "step",
+            Part::JumpAscent => "jump_ascent",
+            Part::JumpDescent => "jump_descent",
+            Part::FlipAscent => "flip_ascent",
+            Part::FlipDescent => "flip_descent",
+            Part::Stand => "stand",
+        }
+    }
+
+    /// The families whose poses its stages key (none for a stand, which keys the standing
+    /// pose).
+    fn families(self) -> &'static [Family] {
+        match self {
+            Part::Step => &[Family::Step, Family::Tiptoe, Family::Stomp],
+            Part::JumpAscent | Part::JumpDescent => &[Family::Jump],
+            Part::FlipAscent | Part::FlipDescent => &[Family::Flip],
+            Part::Stand => &[],
+        }
+    }
+}
+
+/// A family of stage poses: a step in each of its styles, a jump, a flip.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Family {
+    /// A plain step.
+    Step,
+    /// A step on the toes.
+    Tiptoe,
+    /// A stamping step.
+    Stomp,
+    /// A jump or a leap.
+    Jump,
+    /// A front or back flip.
+    Flip,
+}
+
+impl Family {
+    /// Every family.
+    pub const ALL: [Family; 5] = [Family::Step, Family::Tiptoe, Family::Stomp, Family::Jump, Family::Flip];
+
+    /// Its name, before the stage's in a pose's (`step.contact`).
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Family::Step => "step",
+            Family::Tiptoe => "tiptoe",
+            Family::Stomp => "stomp",
+            Family::Jump => "jump",
+            Family::Flip => "flip",
+        }
+    }
+}
+
+/// A stage of a motion: a timing's share of time, and in a family the pose keyed at its end
+/// (at its start for a step's stages).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// A step's foot strike.
+    Contact,
+    /// A step's weight taken on the front leg.
+    Down,
+    /// A step's swing foot passing the other.
+    Passing,
+    /// A step's push up off the back foot.
+    Up,
+    /// A jump's wind-up.
+    Anticipate,
+    /// A flip's crouch before it leaves the ground.
+    Crouch,
+    /// The push off the ground.
+    Launch,
+    /// Rising.
+    Ascent,
+    /// A flip tucking in.
+    Curl,
+    /// A flip turning over.
+    Spin,
+    /// A flip opening out.
+    Uncurl,
+    /// A jump falling.
+    Descent,
+    /// The touch-down.
+    Landing,
+    /// Settling after the landing.
+    FollowThrough,
+    /// A stand's feet brought together.
+    Gather,
+    /// A stand's stillness.
+    Rest,
+}
+
+impl Stage {
+    /// Every stage.
+    pub const ALL: [Stage; 16] = [
+        Stage::Contact,
+        Stage::Down,
+        Stage::Passing,
+        Stage::Up,
+        Stage::Anticipate,
+        Stage::Crouch,
+        Stage::Launch,
+        Stage::Ascent,
+        Stage::Curl,
+        Stage::Spin,
+        Stage::Uncurl,
+        Stage::Descent,
+        Stage::Landing,
+        Stage::FollowThrough,
+        Stage::Gather,
+        Stage::Rest,
+    ];
+
+    /// Its name in a database.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Contact => "contact",
+            Stage::Down => "down",
+            Stage::Passing => "passing",
+            Stage::Up => "up",
+            Stage::Anticipate => "anticipate",
+            Stage::Crouch => "crouch",
+            Stage::Launch => "launch",
+            Stage::Ascent => "ascent",
+            Stage::Curl => "curl",
+            Stage::Spin => "spin",
+            Stage::Uncurl => "uncurl",
+            Stage::Descent => "descent",
+            Stage::Landing => "landing",
+            Stage::FollowThrough => "follow_through",
+            Stage::Gather => "gather",
+            Stage::Rest => "rest",
+        }
+    }
+
+    fn named(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| s.name() == name)
+    }
+}
+
+/// The stages and time shares of one part of a motion.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Timing {
-    /// Stage names in order with their shares (summing to 1).
-    pub stages: Vec<(String, f64)>,
+    /// The stages in order with their shares (summing to 1).
+    pub stages: Vec<(Stage, f64)>,
 }
 
 impl Timing {
-    /// The share of the phase taken by the stages named in `names`.
+    /// The share of the part taken by the stages in `stages`.
     #[must_use]
-    pub fn share(&self, names: &[&str]) -> f64 {
-        self.stages.iter().filter(|(n, _)| names.contains(&n.as_str())).map(|(_, s)| *s).sum()
+    pub fn share(&self, stages: &[Stage]) -> f64 {
+        self.stages.iter().filter(|(n, _)| stages.contains(n)).map(|(_, s)| *s).sum()
     }
 }
 
@@ -122,8 +288,10 @@ impl Timing {
 pub struct Keyframes {
     /// Degrees added to the far side's hip and shoulder in jumps and flips.
     pub far_offset: f64,
-    timings: Vec<(String, Timing)>,
-    poses: Vec<(String, StagePose)>,
+    /// In [`Part::ALL`] order.
+    timings: Vec<Timing>,
+    stand: StagePose,
+    poses: Vec<((Family, Stage), StagePose)>,
 }
 
 /// What is wrong with a keyframe file.
@@ -139,9 +307,6 @@ pub struct KeyframeError {
 fn err(path: impl Into<String>, message: impl Into<String>) -> KeyframeError {
     KeyframeError { path: path.into(), message: message.into() }
 }
-
-/// The timings and poses every database must have.
-const TIMINGS: [&str; 6] = ["step", "jump_ascent", "jump_descent", "flip_ascent", "flip_descent", "stand"];
 
 /// The built-in database.
 pub const BUILT_IN: &str = include_str!("keyframes.json");
@@ -167,24 +332,30 @@ impl Keyframes {
         let timing_obj =
             v.get("timing").and_then(Value::as_object).ok_or_else(|| err("timing", "expected an object"))?;
         let mut timings = Vec::new();
-        for name in TIMINGS {
+        for part in Part::ALL {
+            let name = part.name();
             let t = timing_obj
                 .get(name)
                 .and_then(Value::as_object)
                 .ok_or_else(|| err(format!("timing.{name}"), "missing"))?;
             let mut stages = Vec::new();
             for (stage, share) in t {
+                let place = || format!("timing.{name}.{stage}");
+                let known = Stage::named(stage).ok_or_else(|| {
+                    let all: Vec<&str> = Stage::ALL.iter().map(|s| s.name()).collect();
+                    err(place(), format!("unknown stage (the stages are {})", all.join(", ")))
+                })?;
                 let share = share
                     .as_f64()
                     .filter(|s| *s > 0.0 && s.is_finite())
-                    .ok_or_else(|| err(format!("timing.{name}.{stage}"), "expected a positive number"))?;
-                stages.push((stage.clone(), share));
+                    .ok_or_else(|| err(place(), "expected a positive number"))?;
+                stages.push((known, share));
             }
             let total: f64 = stages.iter().map(|s| s.1).sum();
             if (total - 1.0).abs() > 1e-6 {
                 return Err(err(format!("timing.{name}"), format!("shares add up to {total}, not 1")));
             }
-            timings.push((name.to_string(), Timing { stages }));
+            timings.push(Timing { stages });
         }
         let poses_obj =
             v.get("poses").and_then(Value::as_object).ok_or_else(|| err("poses", "expected an object"))?;
@@ -218,28 +389,30 @@ impl Keyframes {
                     angles,
                 })
             };
-        let stand_pose = read_pose("stand", stand, None)?;
-        let mut poses = vec![("stand".to_string(), stand_pose.clone())];
+        let stand = read_pose("stand", stand, None)?;
+        let mut poses = Vec::new();
         for (name, p) in poses_obj {
-            if name != "stand" {
-                poses.push((name.clone(), read_pose(name, p, Some(&stand_pose))?));
+            if name == "stand" {
+                continue;
             }
+            let known = name.split_once('.').and_then(|(family, stage)| {
+                Some((Family::ALL.into_iter().find(|f| f.name() == family)?, Stage::named(stage)?))
+            });
+            let key = known.ok_or_else(|| {
+                err(
+                    format!("poses.{name}"),
+                    "unknown pose (a pose is \"stand\" or a family's stage, as \"step.contact\")",
+                )
+            })?;
+            poses.push((key, read_pose(name, p, Some(&stand))?));
         }
-        let db = Self { far_offset, timings, poses };
-        // Every stage a timing names must have a pose.
-        for (phase, t) in &db.timings {
-            let prefix = match phase.as_str() {
-                "jump_ascent" | "jump_descent" => "jump",
-                "flip_ascent" | "flip_descent" => "flip",
-                "stand" => continue,
-                _ => "step",
-            };
-            let prefixes: &[&str] = if prefix == "step" { &["step", "tiptoe", "stomp"] } else { &[prefix] };
-            for (stage, _) in &t.stages {
-                for p in prefixes {
-                    let key = format!("{p}.{stage}");
-                    if db.pose(&key).is_none() {
-                        return Err(err(format!("poses.{key}"), "missing"));
+        let db = Self { far_offset, timings, stand, poses };
+        // Every stage a timing names must have a pose in each family it keys.
+        for part in Part::ALL {
+            for (stage, _) in &db.timing(part).stages {
+                for &family in part.families() {
+                    if db.pose(family, *stage).is_none() {
+                        return Err(err(format!("poses.{}.{}", family.name(), stage.name()), "missing"));
                     }
                 }
             }
@@ -247,22 +420,28 @@ impl Keyframes {
         Ok(db)
     }
 
-    /// A phase's timing.
+    /// A part's timing.
     #[must_use]
-    pub fn timing(&self, phase: &str) -> &Timing {
-        &self.timings.iter().find(|t| t.0 == phase).expect("checked on load").1
+    pub fn timing(&self, part: Part) -> &Timing {
+        &self.timings[part as usize]
     }
 
-    /// A pose by name.
+    /// A family's pose for a stage.
     #[must_use]
-    pub fn pose(&self, name: &str) -> Option<&StagePose> {
-        self.poses.iter().find(|p| p.0 == name).map(|p| &p.1)
+    pub fn pose(&self, family: Family, stage: Stage) -> Option<&StagePose> {
+        self.poses.iter().find(|p| p.0 == (family, stage)).map(|p| &p.1)
     }
 
-    /// A pose by name, or the standing pose.
+    /// The standing pose.
     #[must_use]
-    pub fn pose_or_stand(&self, name: &str) -> &StagePose {
-        self.pose(name).unwrap_or_else(|| self.pose("stand").expect("checked on load"))
+    pub fn stand(&self) -> &StagePose {
+        &self.stand
+    }
+
+    /// A family's pose for a stage, or the standing pose.
+    #[must_use]
+    pub fn pose_or_stand(&self, family: Family, stage: Stage) -> &StagePose {
+        self.pose(family, stage).unwrap_or(&self.stand)
     }
 }
 
@@ -273,8 +452,8 @@ mod tests {
     #[test]
     fn built_in_loads() {
         let k = Keyframes::default();
-        assert_eq!(k.timing("step").stages.len(), 4);
-        assert!(k.pose("flip.spin").unwrap().get(Ch::SwingKnee) > 100.0);
+        assert_eq!(k.timing(Part::Step).stages.len(), 4);
+        assert!(k.pose(Family::Flip, Stage::Spin).unwrap().get(Ch::SwingKnee) > 100.0);
     }
 
     #[test]
@@ -285,5 +464,36 @@ mod tests {
         let bad = BUILT_IN.replace("\"swing_knee\": 140", "\"swing_kne\": 140");
         let e = Keyframes::from_json(&bad).unwrap_err();
         assert_eq!(e.to_string(), "poses.flip.spin.swing_kne: unknown channel");
+        let bad = BUILT_IN.replace("\"passing\": 0.25", "\"pasing\": 0.25");
+        let e = Keyframes::from_json(&bad).unwrap_err();
+        assert!(
+            e.to_string().starts_with("timing.step.pasing: unknown stage (the stages are contact, "),
+            "{e}"
+        );
+        let bad = BUILT_IN.replace("\"step.up\"", "\"step.upp\"");
+        let e = Keyframes::from_json(&bad).unwrap_err();
+        assert!(e.to_string().starts_with("poses.step.upp: unknown pose"), "{e}");
+        // A stage a timing names needs its pose in every family that part keys.
+        let bad = BUILT_IN.replace("\"stomp.up\"", "\"jump.up\"");
+        let e = Keyframes::from_json(&bad).unwrap_err();
+        assert_eq!(e.to_string(), "poses.stomp.up: missing");
+    }
+
+    /// Every part's stages, as the built-in database times them, each with a pose in every
+    /// family the part keys.
+    #[test]
+    fn every_stage_of_the_built_in_parts_has_its_poses() {
+        let k = Keyframes::default();
+        for part in Part::ALL {
+            assert!(!k.timing(part).stages.is_empty(), "{}", part.name());
+            for &(stage, _) in &k.timing(part).stages {
+                for &family in part.families() {
+                    assert!(k.pose(family, stage).is_some(), "{}.{}", family.name(), stage.name());
+                }
+            }
+        }
+        let jump = k.timing(Part::JumpAscent);
+        let on_ground = jump.share(&[Stage::Anticipate, Stage::Launch]);
+        assert!((on_ground + jump.share(&[Stage::Ascent]) - 1.0).abs() < 1e-12, "{on_ground}");
     }
 }

@@ -3,7 +3,7 @@
 use super::Planner;
 use crate::doodle::{Direction, Kind, Segment};
 use crate::motion::flight::{Blend, Flight, Legs, Spin};
-use crate::motion::keyframes::Ch;
+use crate::motion::keyframes::{Ch, Family, Part, Stage};
 use crate::motion::phase::{Key, Phase};
 use glam::DVec2;
 use std::f64::consts::TAU;
@@ -22,7 +22,8 @@ const SPIN_EFFICIENCY: f64 = 0.65;
 const TUCK_SPIN_EFFICIENCY: f64 = 0.5;
 
 /// The stages of a jump or flip spent on the ground.
-const FLIP_GROUND_STAGES: [&str; 5] = ["anticipate", "crouch", "launch", "landing", "follow_through"];
+const FLIP_GROUND_STAGES: [Stage; 5] =
+    [Stage::Anticipate, Stage::Crouch, Stage::Launch, Stage::Landing, Stage::FollowThrough];
 
 /// The least share of their drawn time a quick flip's ground stages keep.
 const MIN_GROUND_SCALE: f64 = 0.2;
@@ -61,12 +62,12 @@ impl Planner<'_> {
     /// A flip's time (ms) from `t0` over its apex at `tp` to `t1`: in the air, and on the
     /// ground in the stages that may shrink.
     fn flip_air(&self, t0: f64, tp: f64, t1: f64) -> (f64, f64) {
-        let air = |phase: &str, d: f64| {
-            let on_ground = self.kf.timing(phase).share(&FLIP_GROUND_STAGES);
+        let air = |part: Part, d: f64| {
+            let on_ground = self.kf.timing(part).share(&FLIP_GROUND_STAGES);
             (d * (1.0 - on_ground), d * on_ground)
         };
         let ((a_air, a_ground), (d_air, d_ground)) =
-            (air("flip_ascent", tp - t0), air("flip_descent", t1 - tp));
+            (air(Part::FlipAscent, tp - t0), air(Part::FlipDescent, t1 - tp));
         (a_air + d_air, a_ground + d_ground)
     }
 
@@ -98,10 +99,10 @@ impl Planner<'_> {
     pub(super) fn airborne(&mut self, s: &Segment, t0: f64, tp: f64, t1: f64, peak: DVec2, landing_x: f64) {
         let g = self.geo;
         let flip = matches!(s.kind, Kind::FrontFlip | Kind::BackFlip);
-        let (up, down, prefix) = if flip {
-            ("flip_ascent", "flip_descent", "flip")
+        let (up, down, family) = if flip {
+            (Part::FlipAscent, Part::FlipDescent, Family::Flip)
         } else {
-            ("jump_ascent", "jump_descent", "jump")
+            (Part::JumpAscent, Part::JumpDescent, Family::Jump)
         };
         // A flip drawn too quick to turn in the air at a speed a body can turn at leaves the
         // ground sooner and meets it later: the ground stages shrink, to a fifth at most.
@@ -127,13 +128,13 @@ impl Planner<'_> {
         let descent = self.stage_bounds_scaled(down, tp, t1, &ground_stages, scale);
         // Leave the ground at the end of the launch, touch down at the end of the first
         // descent stage that is not in the air (the one before landing).
-        let launch = ascent.iter().find(|x| x.0 == "launch").map_or((t0, t0), |x| (x.1, x.2));
-        let landing = descent.iter().find(|x| x.0 == "landing").map_or((t1, t1), |x| (x.1, x.2));
+        let launch = ascent.iter().find(|x| x.0 == Stage::Launch).map_or((t0, t0), |x| (x.1, x.2));
+        let landing = descent.iter().find(|x| x.0 == Stage::Landing).map_or((t1, t1), |x| (x.1, x.2));
         let (launch_end, touch) = (launch.1, landing.0);
         let fall = (peak.y - 0.0).max(0.0) / g.leg;
         let far_offset = self.kf.far_offset;
-        let tucked = |name: &str| {
-            let mut pose = self.kf.pose_or_stand(&format!("{prefix}.{name}")).clone();
+        let tucked = |stage: Stage| {
+            let mut pose = self.kf.pose_or_stand(family, stage).clone();
             for (c, deg) in TIGHT_TUCK {
                 let a = &mut pose.angles[c as usize];
                 *a += (deg - *a) * tuck;
@@ -141,14 +142,14 @@ impl Planner<'_> {
             pose
         };
         for (name, _, b) in ascent.iter().chain(descent.iter()) {
-            let mut pose = self.kf.pose_or_stand(&format!("{prefix}.{name}")).clone();
+            let mut pose = self.kf.pose_or_stand(family, *name).clone();
             if tuck > 0.0 {
                 // The ascent's reach up and the uncurl's opening out go towards the tuck too:
                 // a hurried flip goes straight into its tuck and opens late.
-                let toward = match name.as_str() {
-                    "curl" | "spin" => Some((tucked(name), 1.0)),
-                    "ascent" => Some((tucked("curl"), tuck)),
-                    "uncurl" => Some((tucked("spin"), 0.5 * tuck)),
+                let toward = match name {
+                    Stage::Curl | Stage::Spin => Some((tucked(*name), 1.0)),
+                    Stage::Ascent => Some((tucked(Stage::Curl), tuck)),
+                    Stage::Uncurl => Some((tucked(Stage::Spin), 0.5 * tuck)),
                     _ => None,
                 };
                 if let Some((target, w)) = toward {

@@ -3,7 +3,7 @@
 
 mod flip;
 
-use super::keyframes::{Ch, Keyframes, StagePose};
+use super::keyframes::{Ch, Family, Keyframes, Part, Stage, StagePose};
 use super::phase::{FootPath, Geometry, Key, Phase, MIN_KEY_GAP_MS};
 use crate::doodle::{Direction, Doodle, Kind, Segment, Style};
 use glam::DVec2;
@@ -113,7 +113,7 @@ pub(super) fn plan(kf: &Keyframes, geo: Geometry, doodle: &Doodle, start_x: f64)
             let end = Key { t: t_end, ..last.clone() };
             planner.keys.push(end);
         }
-        None => planner.key(t_end, kf.pose_or_stand("stand").clone(), None, 0.0),
+        None => planner.key(t_end, kf.stand().clone(), None, 0.0),
     }
     let Planner { keys: raw_keys, phases, stages, .. } = planner;
     let mut keys: Vec<Key> = Vec::with_capacity(raw_keys.len());
@@ -211,30 +211,29 @@ impl Planner<'_> {
         self.phases.push(Phase::Ground { t0, t1, feet, blends: Vec::new() });
     }
 
-    /// Stage boundaries of `phase` over `[t0, t1]`.
-    fn stage_bounds(&mut self, phase: &str, t0: f64, t1: f64) -> Vec<(String, f64, f64)> {
-        self.stage_bounds_scaled(phase, t0, t1, &[], 1.0)
+    /// Stage boundaries of `part` over `[t0, t1]`.
+    fn stage_bounds(&mut self, part: Part, t0: f64, t1: f64) -> Vec<(Stage, f64, f64)> {
+        self.stage_bounds_scaled(part, t0, t1, &[], 1.0)
     }
 
-    /// Stage boundaries of `phase` over `[t0, t1]`, the stages named in `scaled` taking
-    /// `scale` of their share and the others the rest in proportion.
+    /// Stage boundaries of `part` over `[t0, t1]`, the stages in `scaled` taking `scale` of
+    /// their share and the others the rest in proportion.
     fn stage_bounds_scaled(
         &mut self,
-        phase: &str,
+        part: Part,
         t0: f64,
         t1: f64,
-        scaled: &[&str],
+        scaled: &[Stage],
         scale: f64,
-    ) -> Vec<(String, f64, f64)> {
-        let timing = self.kf.timing(phase).clone();
-        let is_scaled = |name: &str| scaled.contains(&name);
+    ) -> Vec<(Stage, f64, f64)> {
+        let timing = self.kf.timing(part);
         let shrunk = timing.share(scaled);
         let others = (1.0 - shrunk).max(1e-9);
         let grow = (others + shrunk * (1.0 - scale)) / others;
         let mut out = Vec::new();
         let mut a = t0;
-        for (name, share) in timing.stages {
-            let share = if is_scaled(&name) { share * scale } else { share * grow };
+        for &(name, share) in &timing.stages {
+            let share = if scaled.contains(&name) { share * scale } else { share * grow };
             let b = a + share * (t1 - t0);
             out.push((name, a, b));
             self.stages.push(a);
@@ -246,7 +245,7 @@ impl Planner<'_> {
 
     fn stand(&mut self, t0: f64, t1: f64) {
         // The trailing foot comes forward beside the other.
-        let stages = self.stage_bounds("stand", t0, t1);
+        let stages = self.stage_bounds(Part::Stand, t0, t1);
         let gather_end = stages.first().map_or(t1, |s| s.2);
         let front = 1 - self.trailing;
         let mut feet = self.planted();
@@ -254,7 +253,7 @@ impl Planner<'_> {
         let lift = if (self.feet[tr] - self.feet[front]).abs() > 1e-6 { 0.06 * self.geo.leg } else { 0.0 };
         feet[tr] = FootPath { from: (t0, self.feet[tr]), to: (gather_end, self.feet[front]), lift };
         self.phases.push(Phase::Ground { t0, t1, feet, blends: Vec::new() });
-        let stand = self.kf.pose_or_stand("stand").clone();
+        let stand = self.kf.stand().clone();
         self.key(gather_end, stand.clone(), None, 0.0);
         self.key(t1, stand, None, 0.0);
         self.feet[tr] = self.feet[front];
@@ -266,19 +265,19 @@ impl Planner<'_> {
         let g = self.geo;
         let swing = self.trailing;
         let stance = 1 - swing;
-        let prefix = match style {
-            Style::Normal => "step",
-            Style::Tiptoe => "tiptoe",
-            Style::Stomp => "stomp",
+        let family = match style {
+            Style::Normal => Family::Step,
+            Style::Tiptoe => Family::Tiptoe,
+            Style::Stomp => Family::Stomp,
         };
-        let stages = self.stage_bounds("step", t0, t1);
+        let stages = self.stage_bounds(Part::Step, t0, t1);
         let lift_start = stages.first().map_or(t0, |s| s.2);
         let lift = (0.5 * peak_h).clamp(0.06 * g.leg, 0.3 * g.leg);
         let mut feet = self.planted();
         feet[swing] = FootPath { from: (lift_start, self.feet[swing]), to: (t1, landing_x), lift };
         self.phases.push(Phase::Ground { t0, t1, feet, blends: Vec::new() });
         for (k, (name, a, _)) in stages.iter().enumerate() {
-            let mut pose = self.kf.pose_or_stand(&format!("{prefix}.{name}")).clone();
+            let mut pose = self.kf.pose_or_stand(family, *name).clone();
             // The front foot at contact is as the last step brought it down — on its heel after
             // a stomp — or, when it has stood a while, at least flat.
             if k == 0 {
@@ -292,7 +291,7 @@ impl Planner<'_> {
             }
             self.key(*a, pose, Some(swing), 0.0);
         }
-        let mut contact = self.kf.pose_or_stand(&format!("{prefix}.contact")).clone();
+        let mut contact = self.kf.pose_or_stand(family, Stage::Contact).clone();
         let heel = &mut contact.angles[Ch::StanceHeel as usize];
         // Stepping backward the foot comes down toes first: a heel strike turned round.
         if backward {
