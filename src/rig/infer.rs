@@ -164,6 +164,18 @@ fn meet_point(a: &OrientedBox, pa: DVec2, b: &OrientedBox, pb: DVec2, prior: f64
 
 /// Infers the sketched character: fits, labels, joints and facing.
 pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> {
+    let (links, labelling) = labelled_links(sketch, opts)?;
+    let joints = joints_of(&links, opts);
+    let (facing, facing_doubt) = facing_of(sketch, &links, &joints);
+    let (marks, mark_doubts) = marks_of(sketch, &links, &joints);
+    let doubts = facing_doubt.into_iter().chain(mark_doubts).collect();
+    Ok(SketchRig { links, joints, facing, labelling, doubts, marks })
+}
+
+/// The seven skeleton strokes as links, each with the role the labelling gives it and its
+/// ends the way round it runs: refused when there are not seven, when one is too short to
+/// read, when two that should meet do not, or when another labelling is nearly as good.
+fn labelled_links(sketch: &Sketch, opts: &RigOptions) -> Result<(Vec<Link>, Labelling), RigError> {
     let strokes: Vec<(usize, Vec<DVec2>)> =
         sketch.layer(Layer::Skeleton).map(|(i, s)| (i, s.points().iter().map(|p| p.pos).collect())).collect();
     if strokes.len() != SKELETON_STROKES {
@@ -222,6 +234,12 @@ pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> 
             }
         })
         .collect();
+    Ok((links, labelling))
+}
+
+/// The joints where the links meet (each between the ends that meet and the links' axes),
+/// the ends of the limbs and the head, and the points along the torso and foot.
+fn joints_of(links: &[Link], opts: &RigOptions) -> Joints {
     let l = |r: LinkRole| &links[r as usize];
     let prior = opts.joint_prior;
     let mut j = Joints::default();
@@ -250,7 +268,13 @@ pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> 
     j[Joint::Waist] = j[Joint::Hip].lerp(j[Joint::Neck], opts.waist_fraction);
     j[Joint::UpperBack] = j[Joint::Hip].lerp(j[Joint::Neck], opts.upper_back_fraction);
     j[Joint::Ball] = j[Joint::Ankle].lerp(j[Joint::Toe], opts.ball_fraction);
+    j
+}
 
+/// Which way the character faces, and a doubt to tell the user when the sketch hardly
+/// shows it.
+fn facing_of(sketch: &Sketch, links: &[Link], j: &Joints) -> (Facing, Option<String>) {
+    let l = |r: LinkRole| &links[r as usize];
     // Facing, by the evidence of the leg, the arm and the face once the torso is turned
     // upright: the toe points forward, a knee bends backwards, an elbow forwards, the eyes
     // and mouth sit on the front of the head. Each counts by how clearly it shows (the sine
@@ -285,18 +309,17 @@ pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> 
     };
     let evidence = FOOT_WEIGHT * foot + KNEE_WEIGHT * knee + ELBOW_WEIGHT * elbow + FACE_WEIGHT * face;
     let facing = if evidence >= 0.0 { Facing::Right } else { Facing::Left };
-    let mut doubts = Vec::new();
-    if evidence.abs() < FACING_DOUBT {
-        let side = |x: f64, right: &str, left: &str| {
-            if x.abs() < 0.2 {
-                "neither way".to_string()
-            } else if x > 0.0 {
-                right.to_string()
-            } else {
-                left.to_string()
-            }
-        };
-        doubts.push(format!(
+    let side = |x: f64, right: &str, left: &str| {
+        if x.abs() < 0.2 {
+            "neither way".to_string()
+        } else if x > 0.0 {
+            right.to_string()
+        } else {
+            left.to_string()
+        }
+    };
+    let unclear = || {
+        format!(
             "the facing is unclear: the foot (stroke {}) points {}, the knee (strokes {} and {}) bends {}; \
              read as facing {}: draw the foot pointing forward from the ankle, or the knee bent",
             l(LinkRole::Foot).stroke,
@@ -305,15 +328,19 @@ pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> 
             l(LinkRole::LowerLeg).stroke,
             side(knee, "as facing right", "as facing left"),
             facing.as_str()
-        ));
-    }
-    let mut rig = SketchRig { links, joints: j, facing, labelling, doubts, marks: Vec::new() };
-    // Each mark's link, once; one on the face that a limb held over the face crosses reads two
-    // ways.
+        )
+    };
+    (facing, (evidence.abs() < FACING_DOUBT).then(unclear))
+}
+
+/// Each mark's link; a doubt for each mark on the face that a limb held over the face
+/// crosses, which reads two ways.
+fn marks_of(sketch: &Sketch, links: &[Link], joints: &Joints) -> (Vec<(usize, LinkRole)>, Vec<String>) {
+    let (mut marks, mut doubts) = (Vec::new(), Vec::new());
     for (i, s) in sketch.layer(Layer::Annotation) {
         let pts: Vec<DVec2> = s.points().iter().map(|p| p.pos).collect();
-        let (on, rival) = annotation_link(&pts, &rig.links, &rig.joints);
-        rig.marks.push((i, on));
+        let (on, rival) = annotation_link(&pts, links, joints);
+        marks.push((i, on));
         if let Some(other) = rival {
             let (limb, redraw) = if other == LinkRole::Head {
                 (on, format!("on the face clear of the {on}"))
@@ -322,13 +349,13 @@ pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> 
             } else {
                 (other, format!("across the {other} where it is off the face"))
             };
-            rig.doubts.push(format!(
+            doubts.push(format!(
                 "stroke {i} is on the face and the {limb} crosses it: it rides on the {on}; \
                  to have it ride on the {other}, draw it {redraw}"
             ));
         }
     }
-    Ok(rig)
+    (marks, doubts)
 }
 
 /// How much the foot's direction, the knee's bend and the elbow's bend count towards the
