@@ -158,13 +158,18 @@ impl Motion<'_> {
                     }
                     p
                 };
-                let tried: Vec<(f64, f64)> = (0..=8)
+                // The furthest of eight steps towards the keys that keeps under it (tried from
+                // the furthest down), else none.
+                let (best, best_body) = (1..=8)
+                    .rev()
                     .map(|j| f64::from(j) / 8.0)
-                    .map(|s| (s, step(&body(&toward(s)), before)))
-                    .collect();
-                let best = tried.iter().rev().find(|(_, d)| *d <= max_step).map_or(0.0, |b| b.0);
+                    .find_map(|s| {
+                        let b = body(&toward(s));
+                        (step(&b, before) <= max_step).then_some((s, Some(b)))
+                    })
+                    .unwrap_or((0.0, None));
                 limited = toward(best);
-                now = body(&limited);
+                now = best_body.unwrap_or_else(|| body(&limited));
                 lagging = true;
             }
             if !lagging {
@@ -174,8 +179,10 @@ impl Motion<'_> {
             // A lagging arm must not reach under the ground the keyed pose keeps clear: where
             // it would, it swings only as far as stays above (held where it was, if that is
             // clear), or else catches up with its keys as far as it must.
-            let floor = self.lowest(&keyed).min(0.0) - 1e-6;
-            if self.lowest(&limited) < floor {
+            // The floor is never above -1e-6: ink above that needs no look at the keyed pose.
+            let low = self.lowest(&limited);
+            let floor = if low < -1e-6 { self.lowest(&keyed).min(0.0) - 1e-6 } else { f64::NEG_INFINITY };
+            if low < floor {
                 let from = |base: &Pose, s: f64| {
                     let mut p = base.clone();
                     for &(n, _) in &rates {
