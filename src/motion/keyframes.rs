@@ -102,9 +102,9 @@ impl StagePose {
     }
 }
 
-/// A part of a motion with a timing of its own.
+/// A movement with a timing of its own: a step, a jump's or a flip's way up or down, a stand.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Part {
+pub enum Movement {
     /// A step, in any style.
     Step,
     /// A jump, from the ground to its apex.
@@ -119,32 +119,38 @@ pub enum Part {
     Stand,
 }
 
-impl Part {
-    /// Every part, as a database lists their timings.
-    pub const ALL: [Part; 6] =
-        [Part::Step, Part::JumpAscent, Part::JumpDescent, Part::FlipAscent, Part::FlipDescent, Part::Stand];
+impl Movement {
+    /// Every movement, in the order [`Keyframes`] keeps their timings.
+    pub const ALL: [Movement; 6] = [
+        Movement::Step,
+        Movement::JumpAscent,
+        Movement::JumpDescent,
+        Movement::FlipAscent,
+        Movement::FlipDescent,
+        Movement::Stand,
+    ];
 
     /// Its name in a database's `timing`.
     #[must_use]
     pub fn name(self) -> &'static str {
         match self {
-            Part::Step => "step",
-            Part::JumpAscent => "jump_ascent",
-            Part::JumpDescent => "jump_descent",
-            Part::FlipAscent => "flip_ascent",
-            Part::FlipDescent => "flip_descent",
-            Part::Stand => "stand",
+            Movement::Step => "step",
+            Movement::JumpAscent => "jump_ascent",
+            Movement::JumpDescent => "jump_descent",
+            Movement::FlipAscent => "flip_ascent",
+            Movement::FlipDescent => "flip_descent",
+            Movement::Stand => "stand",
         }
     }
 
     /// The families whose poses its stages key (none for a stand, which keys the standing
-    /// pose).
+    /// pose whatever its stages).
     fn families(self) -> &'static [Family] {
         match self {
-            Part::Step => &[Family::Step, Family::Tiptoe, Family::Stomp],
-            Part::JumpAscent | Part::JumpDescent => &[Family::Jump],
-            Part::FlipAscent | Part::FlipDescent => &[Family::Flip],
-            Part::Stand => &[],
+            Movement::Step => &[Family::Step, Family::Tiptoe, Family::Stomp],
+            Movement::JumpAscent | Movement::JumpDescent => &[Family::Jump],
+            Movement::FlipAscent | Movement::FlipDescent => &[Family::Flip],
+            Movement::Stand => &[],
         }
     }
 }
@@ -181,8 +187,10 @@ impl Family {
     }
 }
 
-/// A stage of a motion: a timing's share of time, and in a family the pose keyed at its end
-/// (at its start for a step's stages).
+/// A stage of a movement: a share of its timing, and in each family the movement keys the
+/// pose keyed at the stage's end (at its start for a step's stages). The built-in stages are
+/// the ones the planning knows by name (a flip's launch and landing, say); a database may add
+/// stages of its own to a timing, with their poses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {
     /// A step's foot strike.
@@ -213,14 +221,18 @@ pub enum Stage {
     Landing,
     /// Settling after the landing.
     FollowThrough,
-    /// A stand's feet brought together.
+    /// The built-in stand's first stage, in which the feet come together (whatever a stand's
+    /// first stage is called, they come together in it).
     Gather,
-    /// A stand's stillness.
+    /// The built-in stand's stillness.
     Rest,
+    /// A stage a database adds: the `n`th name of its own, in the order its timings name them
+    /// ([`Keyframes::stage_name`]).
+    Added(usize),
 }
 
 impl Stage {
-    /// Every stage.
+    /// Every built-in stage.
     pub const ALL: [Stage; 16] = [
         Stage::Contact,
         Stage::Down,
@@ -240,10 +252,10 @@ impl Stage {
         Stage::Rest,
     ];
 
-    /// Its name in a database.
+    /// Its name in a database, for a built-in stage.
     #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
+    pub fn name(self) -> Option<&'static str> {
+        Some(match self {
             Stage::Contact => "contact",
             Stage::Down => "down",
             Stage::Passing => "passing",
@@ -260,15 +272,17 @@ impl Stage {
             Stage::FollowThrough => "follow_through",
             Stage::Gather => "gather",
             Stage::Rest => "rest",
-        }
+            Stage::Added(_) => return None,
+        })
     }
 
+    /// The built-in stage of that name.
     fn named(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|s| s.name() == name)
+        Self::ALL.into_iter().find(|s| s.name() == Some(name))
     }
 }
 
-/// The stages and time shares of one part of a motion.
+/// The stages and time shares of one movement.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Timing {
     /// The stages in order with their shares (summing to 1).
@@ -276,7 +290,7 @@ pub struct Timing {
 }
 
 impl Timing {
-    /// The share of the part taken by the stages in `stages`.
+    /// The share of the movement taken by the stages in `stages`.
     #[must_use]
     pub fn share(&self, stages: &[Stage]) -> f64 {
         self.stages.iter().filter(|(n, _)| stages.contains(n)).map(|(_, s)| *s).sum()
@@ -288,8 +302,10 @@ impl Timing {
 pub struct Keyframes {
     /// Degrees added to the far side's hip and shoulder in jumps and flips.
     pub far_offset: f64,
-    /// In [`Part::ALL`] order.
+    /// In [`Movement::ALL`] order.
     timings: Vec<Timing>,
+    /// The names of the stages it adds ([`Stage::Added`]).
+    added: Vec<String>,
     stand: StagePose,
     poses: Vec<((Family, Stage), StagePose)>,
 }
@@ -332,24 +348,27 @@ impl Keyframes {
         let timing_obj =
             v.get("timing").and_then(Value::as_object).ok_or_else(|| err("timing", "expected an object"))?;
         let mut timings = Vec::new();
-        for part in Part::ALL {
-            let name = part.name();
+        let mut added: Vec<String> = Vec::new();
+        for movement in Movement::ALL {
+            let name = movement.name();
             let t = timing_obj
                 .get(name)
                 .and_then(Value::as_object)
                 .ok_or_else(|| err(format!("timing.{name}"), "missing"))?;
             let mut stages = Vec::new();
             for (stage, share) in t {
-                let place = || format!("timing.{name}.{stage}");
-                let known = Stage::named(stage).ok_or_else(|| {
-                    let all: Vec<&str> = Stage::ALL.iter().map(|s| s.name()).collect();
-                    err(place(), format!("unknown stage (the stages are {})", all.join(", ")))
-                })?;
                 let share = share
                     .as_f64()
                     .filter(|s| *s > 0.0 && s.is_finite())
-                    .ok_or_else(|| err(place(), "expected a positive number"))?;
-                stages.push((known, share));
+                    .ok_or_else(|| err(format!("timing.{name}.{stage}"), "expected a positive number"))?;
+                let stage = Stage::named(stage).unwrap_or_else(|| {
+                    let k = added.iter().position(|a| a == stage).unwrap_or_else(|| {
+                        added.push(stage.clone());
+                        added.len() - 1
+                    });
+                    Stage::Added(k)
+                });
+                stages.push((stage, share));
             }
             let total: f64 = stages.iter().map(|s| s.1).sum();
             if (total - 1.0).abs() > 1e-6 {
@@ -395,24 +414,32 @@ impl Keyframes {
             if name == "stand" {
                 continue;
             }
-            let known = name.split_once('.').and_then(|(family, stage)| {
-                Some((Family::ALL.into_iter().find(|f| f.name() == family)?, Stage::named(stage)?))
+            let key = name.split_once('.').and_then(|(family, stage)| {
+                let family = Family::ALL.into_iter().find(|f| f.name() == family)?;
+                let stage = Stage::named(stage)
+                    .or_else(|| added.iter().position(|a| a == stage).map(Stage::Added))?;
+                Some((family, stage))
             });
-            let key = known.ok_or_else(|| {
+            let key = key.ok_or_else(|| {
+                let families: Vec<&str> = Family::ALL.iter().map(|f| f.name()).collect();
                 err(
                     format!("poses.{name}"),
-                    "unknown pose (a pose is \"stand\" or a family's stage, as \"step.contact\")",
+                    format!(
+                        "unknown pose: a pose is \"stand\" or a family ({}) and a stage of a timing, as \"step.contact\"",
+                        families.join(", ")
+                    ),
                 )
             })?;
             poses.push((key, read_pose(name, p, Some(&stand))?));
         }
-        let db = Self { far_offset, timings, stand, poses };
+        let db = Self { far_offset, timings, added, stand, poses };
         // Every stage a timing names must have a pose in each family it keys.
-        for part in Part::ALL {
-            for (stage, _) in &db.timing(part).stages {
-                for &family in part.families() {
+        for movement in Movement::ALL {
+            for (stage, _) in &db.timing(movement).stages {
+                for &family in movement.families() {
                     if db.pose(family, *stage).is_none() {
-                        return Err(err(format!("poses.{}.{}", family.name(), stage.name()), "missing"));
+                        let place = format!("poses.{}.{}", family.name(), db.stage_name(*stage));
+                        return Err(err(place, "missing"));
                     }
                 }
             }
@@ -420,16 +447,25 @@ impl Keyframes {
         Ok(db)
     }
 
-    /// A part's timing.
+    /// A movement's timing.
     #[must_use]
-    pub fn timing(&self, part: Part) -> &Timing {
-        &self.timings[part as usize]
+    pub fn timing(&self, movement: Movement) -> &Timing {
+        &self.timings[movement as usize]
     }
 
     /// A family's pose for a stage.
     #[must_use]
     pub fn pose(&self, family: Family, stage: Stage) -> Option<&StagePose> {
         self.poses.iter().find(|p| p.0 == (family, stage)).map(|p| &p.1)
+    }
+
+    /// A stage's name: a built-in one's, or the one the database gave the stage it adds.
+    #[must_use]
+    pub fn stage_name(&self, stage: Stage) -> &str {
+        match stage {
+            Stage::Added(k) => self.added.get(k).map_or("?", String::as_str),
+            built_in => built_in.name().unwrap_or("?"),
+        }
     }
 
     /// The standing pose.
@@ -452,7 +488,7 @@ mod tests {
     #[test]
     fn built_in_loads() {
         let k = Keyframes::default();
-        assert_eq!(k.timing(Part::Step).stages.len(), 4);
+        assert_eq!(k.timing(Movement::Step).stages.len(), 4);
         assert!(k.pose(Family::Flip, Stage::Spin).unwrap().get(Ch::SwingKnee) > 100.0);
     }
 
@@ -464,36 +500,69 @@ mod tests {
         let bad = BUILT_IN.replace("\"swing_knee\": 140", "\"swing_kne\": 140");
         let e = Keyframes::from_json(&bad).unwrap_err();
         assert_eq!(e.to_string(), "poses.flip.spin.swing_kne: unknown channel");
+        // A misspelt stage is one the database adds, and its poses are missing.
         let bad = BUILT_IN.replace("\"passing\": 0.25", "\"pasing\": 0.25");
         let e = Keyframes::from_json(&bad).unwrap_err();
-        assert!(
-            e.to_string().starts_with("timing.step.pasing: unknown stage (the stages are contact, "),
-            "{e}"
-        );
+        assert_eq!(e.to_string(), "poses.step.pasing: missing");
         let bad = BUILT_IN.replace("\"step.up\"", "\"step.upp\"");
         let e = Keyframes::from_json(&bad).unwrap_err();
         assert!(e.to_string().starts_with("poses.step.upp: unknown pose"), "{e}");
-        // A stage a timing names needs its pose in every family that part keys.
+        // A stage a timing names needs its pose in every family that movement keys.
         let bad = BUILT_IN.replace("\"stomp.up\"", "\"jump.up\"");
         let e = Keyframes::from_json(&bad).unwrap_err();
         assert_eq!(e.to_string(), "poses.stomp.up: missing");
     }
 
-    /// Every part's stages, as the built-in database times them, each with a pose in every
-    /// family the part keys.
+    /// The built-in names are one each, and each enum's list is in the order the database
+    /// and its lookups rely on.
     #[test]
-    fn every_stage_of_the_built_in_parts_has_its_poses() {
-        let k = Keyframes::default();
-        for part in Part::ALL {
-            assert!(!k.timing(part).stages.is_empty(), "{}", part.name());
-            for &(stage, _) in &k.timing(part).stages {
-                for &family in part.families() {
-                    assert!(k.pose(family, stage).is_some(), "{}.{}", family.name(), stage.name());
-                }
-            }
+    fn names_and_orders_are_one_to_one() {
+        for (k, m) in Movement::ALL.into_iter().enumerate() {
+            assert_eq!(m as usize, k, "{}", m.name());
         }
-        let jump = k.timing(Part::JumpAscent);
-        let on_ground = jump.share(&[Stage::Anticipate, Stage::Launch]);
-        assert!((on_ground + jump.share(&[Stage::Ascent]) - 1.0).abs() < 1e-12, "{on_ground}");
+        for (k, c) in Ch::ALL.into_iter().enumerate() {
+            assert_eq!(c as usize, k, "{}", c.name());
+        }
+        for s in Stage::ALL {
+            let name = s.name().expect("a built-in stage has a name");
+            assert_eq!(Stage::named(name), Some(s));
+        }
+        let mut names: Vec<&str> = Stage::ALL.iter().filter_map(|s| s.name()).collect();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), Stage::ALL.len());
+    }
+
+    /// A database may add a stage to a timing, with its pose in every family the movement
+    /// keys; the steps then key it, and a pose of a stage no timing has is refused.
+    #[test]
+    fn a_database_adds_stages_of_its_own() {
+        let mut v: Value = serde_json::from_str(BUILT_IN).unwrap();
+        v["timing"]["step"] =
+            serde_json::json!({ "contact": 0.2, "hold": 0.1, "down": 0.15, "passing": 0.25, "up": 0.3 });
+        for family in ["step", "tiptoe", "stomp"] {
+            v["poses"][format!("{family}.hold")] = serde_json::json!({ "spine": 20 });
+        }
+        let k = Keyframes::from_json(&v.to_string()).unwrap();
+        let step = &k.timing(Movement::Step).stages;
+        assert_eq!(
+            step.iter().map(|s| k.stage_name(s.0)).collect::<Vec<_>>(),
+            ["contact", "hold", "down", "passing", "up"]
+        );
+        assert_eq!(step[1].0, Stage::Added(0));
+        assert_eq!(k.pose(Family::Tiptoe, Stage::Added(0)).unwrap().get(Ch::Spine), 20.0);
+        // Its pose missing in one family.
+        let mut w = v.clone();
+        w["poses"].as_object_mut().unwrap().remove("stomp.hold");
+        let e = Keyframes::from_json(&w.to_string()).unwrap_err();
+        assert_eq!(e.to_string(), "poses.stomp.hold: missing");
+        // A pose of a stage no timing names (a misspelt one, say).
+        v["poses"]["jump.hodl"] = serde_json::json!({});
+        let e = Keyframes::from_json(&v.to_string()).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("poses.jump.hodl: unknown pose: a pose is \"stand\" or a family (step, "),
+            "{e}"
+        );
     }
 }

@@ -162,7 +162,8 @@ fn meet_point(a: &OrientedBox, pa: DVec2, b: &OrientedBox, pb: DVec2, prior: f64
     }
 }
 
-/// Infers the sketched character: fits, labels, joints and facing.
+/// Infers the sketched character: fits, labels, joints and facing, the link each mark rides on,
+/// and the doubts to tell the user (the facing unclear, a mark that reads two ways).
 pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> {
     let (links, labelling) = labelled_links(sketch, opts)?;
     let joints = joints_of(&links, opts);

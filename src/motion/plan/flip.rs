@@ -3,7 +3,7 @@
 use super::Planner;
 use crate::doodle::{Direction, Kind, Segment};
 use crate::motion::flight::{Blend, Flight, Legs, Spin};
-use crate::motion::keyframes::{Ch, Family, Part, Stage};
+use crate::motion::keyframes::{Ch, Family, Movement, Stage};
 use crate::motion::phase::{Key, Phase};
 use glam::DVec2;
 use std::f64::consts::TAU;
@@ -62,12 +62,12 @@ impl Planner<'_> {
     /// A flip's time (ms) from `t0` over its apex at `tp` to `t1`: in the air, and on the
     /// ground in the stages that may shrink.
     fn flip_air(&self, t0: f64, tp: f64, t1: f64) -> (f64, f64) {
-        let air = |part: Part, d: f64| {
-            let on_ground = self.kf.timing(part).share(&FLIP_GROUND_STAGES);
+        let air = |movement: Movement, d: f64| {
+            let on_ground = self.kf.timing(movement).share(&FLIP_GROUND_STAGES);
             (d * (1.0 - on_ground), d * on_ground)
         };
         let ((a_air, a_ground), (d_air, d_ground)) =
-            (air(Part::FlipAscent, tp - t0), air(Part::FlipDescent, t1 - tp));
+            (air(Movement::FlipAscent, tp - t0), air(Movement::FlipDescent, t1 - tp));
         (a_air + d_air, a_ground + d_ground)
     }
 
@@ -100,9 +100,9 @@ impl Planner<'_> {
         let g = self.geo;
         let flip = matches!(s.kind, Kind::FrontFlip | Kind::BackFlip);
         let (up, down, family) = if flip {
-            (Part::FlipAscent, Part::FlipDescent, Family::Flip)
+            (Movement::FlipAscent, Movement::FlipDescent, Family::Flip)
         } else {
-            (Part::JumpAscent, Part::JumpDescent, Family::Jump)
+            (Movement::JumpAscent, Movement::JumpDescent, Family::Jump)
         };
         // A flip drawn too quick to turn in the air at a speed a body can turn at leaves the
         // ground sooner and meets it later: the ground stages shrink, to a fifth at most.

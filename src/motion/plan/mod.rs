@@ -3,7 +3,7 @@
 
 mod flip;
 
-use super::keyframes::{Ch, Family, Keyframes, Part, Stage, StagePose};
+use super::keyframes::{Ch, Family, Keyframes, Movement, Stage, StagePose};
 use super::phase::{FootPath, Geometry, Key, Phase, MIN_KEY_GAP_MS};
 use crate::doodle::{Direction, Doodle, Kind, Segment, Style};
 use glam::DVec2;
@@ -212,21 +212,21 @@ impl Planner<'_> {
     }
 
     /// Stage boundaries of `part` over `[t0, t1]`.
-    fn stage_bounds(&mut self, part: Part, t0: f64, t1: f64) -> Vec<(Stage, f64, f64)> {
-        self.stage_bounds_scaled(part, t0, t1, &[], 1.0)
+    fn stage_bounds(&mut self, movement: Movement, t0: f64, t1: f64) -> Vec<(Stage, f64, f64)> {
+        self.stage_bounds_scaled(movement, t0, t1, &[], 1.0)
     }
 
     /// Stage boundaries of `part` over `[t0, t1]`, the stages in `scaled` taking `scale` of
     /// their share and the others the rest in proportion.
     fn stage_bounds_scaled(
         &mut self,
-        part: Part,
+        movement: Movement,
         t0: f64,
         t1: f64,
         scaled: &[Stage],
         scale: f64,
     ) -> Vec<(Stage, f64, f64)> {
-        let timing = self.kf.timing(part);
+        let timing = self.kf.timing(movement);
         let shrunk = timing.share(scaled);
         let others = (1.0 - shrunk).max(1e-9);
         let grow = (others + shrunk * (1.0 - scale)) / others;
@@ -245,7 +245,7 @@ impl Planner<'_> {
 
     fn stand(&mut self, t0: f64, t1: f64) {
         // The trailing foot comes forward beside the other.
-        let stages = self.stage_bounds(Part::Stand, t0, t1);
+        let stages = self.stage_bounds(Movement::Stand, t0, t1);
         let gather_end = stages.first().map_or(t1, |s| s.2);
         let front = 1 - self.trailing;
         let mut feet = self.planted();
@@ -270,7 +270,7 @@ impl Planner<'_> {
             Style::Tiptoe => Family::Tiptoe,
             Style::Stomp => Family::Stomp,
         };
-        let stages = self.stage_bounds(Part::Step, t0, t1);
+        let stages = self.stage_bounds(Movement::Step, t0, t1);
         let lift_start = stages.first().map_or(t0, |s| s.2);
         let lift = (0.5 * peak_h).clamp(0.06 * g.leg, 0.3 * g.leg);
         let mut feet = self.planted();

@@ -158,11 +158,11 @@ impl Motion<'_> {
                     }
                     p
                 };
-                // The furthest of eight steps towards the keys that keeps under it (tried from
-                // the furthest down), else none.
+                // The furthest of eight steps towards the keys that keeps under it, else none:
+                // the steps are tried from the whole way down, and the first that holds is it.
                 let (best, best_body) = (1..=8)
                     .rev()
-                    .map(|j| f64::from(j) / 8.0)
+                    .map(|eighths| f64::from(eighths) / 8.0)
                     .find_map(|s| {
                         let b = body(&toward(s));
                         (step(&b, before) <= max_step).then_some((s, Some(b)))
