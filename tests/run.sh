@@ -31,6 +31,7 @@ for component in rustfmt clippy; do
   fi
 done
 have strace || apt_install strace
+have valgrind || apt_install valgrind
 have node || apt_install nodejs npm
 # Debian's Chromium drives the drawing page headless (tests/validator/draw.mjs).
 have chromium || apt_install chromium
@@ -103,6 +104,32 @@ for mm in 0 0.2 10; do
   "$doodle" convert examples/flipper.svg --tolerance "$mm" -o "$out/tolerance/flipper-$mm.glb" > /dev/null
 done
 files=("$out"/glb/*.glb "$out/gltf/walker.gltf" "$out"/engine/*.glb "$out"/tolerance/*.glb)
+
+# The cost of a long doodle, in instructions (valgrind's count is the same however busy the
+# machine is): the walker's doodle drawn once (6 s) and 60 times over (400 s), each converted
+# on one core and only parsed (`doodle inspect`). A second of the long doodle may cost at most
+# 1.2 times a second of the short one. The conversion against its parse is printed: the
+# issue that asked for linear cost also asks for 3 times, which this is far from.
+echo "== the cost of a long doodle: linear in its length"
+cargo build --release --quiet --example repeat
+mkdir -p "$out/cost"
+instructions() { valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 >/dev/null | sed -n 's/.*Collected : //p'; }
+cost=()
+for n in 1 60; do
+  secs=$("$CARGO_TARGET_DIR/release/examples/repeat" examples/walker.json "$n" "$out/cost/x$n.json")
+  convert=$(instructions "$doodle" convert --jobs 1 "$out/cost/x$n.json" -o "$out/cost/x$n.glb")
+  parse=$(instructions "$doodle" inspect "$out/cost/x$n.json")
+  [ -n "$convert" ] && [ -n "$parse" ] || { echo "valgrind gave no count for x$n" >&2; exit 1; }
+  cost+=("$secs $convert $parse")
+done
+awk -v short="${cost[0]}" -v long="${cost[1]}" 'BEGIN {
+  split(short, a, " "); split(long, b, " ")
+  per_a = a[2] / a[1]; per_b = b[2] / b[1]; ratio = per_b / per_a
+  printf "%.0f s: %.1f M instructions a second, %.0f times its parse; %.0f s: %.1f M a second, %.0f times its parse\n",
+    a[1], per_a / 1e6, a[2] / a[3], b[1], per_b / 1e6, b[2] / b[3]
+  printf "a second of the long doodle costs %.2f times a second of the short one (at most 1.2)\n", ratio
+  exit !(ratio <= 1.2)
+}'
 
 # A full disk: the conversion fails with one error line and the old output stays whole,
 # also when the new .bin fits and only its .gltf does not.
