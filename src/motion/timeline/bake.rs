@@ -3,8 +3,8 @@
 
 use super::swing::Swung;
 use super::Motion;
+use crate::motion::clip::{Clip, SegmentSpan};
 use crate::motion::phase::Phase;
-use crate::motion::{Clip, SegmentSpan};
 use crate::rig::Pose;
 
 /// How many of the frame times [`Motion::sample`] hands to one thread at a time: a few

@@ -7,11 +7,11 @@
 //! the upper body swings.
 
 use super::catmull::{Channel, Channels};
+use super::clip::MotionOptions;
 use super::flight::Flight;
 use super::keyframes::Ch;
 use super::phase::{FootPath, Geometry, Phase, MIN_KEY_GAP_MS};
 use super::plan::{plan, Plan};
-use super::MotionOptions;
 use crate::doodle::{Doodle, Segment};
 use crate::rig::{Character, NodeId, Part, Pose, Side};
 use glam::DVec2;
