@@ -77,10 +77,17 @@ pub(super) fn band_fit<const D: usize>(
     };
     let mut cones: Vec<([f64; D], [f64; D])> = Vec::new();
     let mut ahead: Vec<([f64; D], [f64; D])> = Vec::new();
+    // The cones from the best value tried at the end chosen: the next key's own, when it is
+    // chosen there (they are what `cones_from` would give again, from the same key).
+    let mut best_ahead: Vec<([f64; D], [f64; D])> = Vec::new();
+    let mut known = false;
     let mut a = 0;
     while a < n - 1 {
         let va = *values.last().expect("not empty");
-        cones_from(a, &va, &mut cones);
+        if !known {
+            cones_from(a, &va, &mut cones);
+        }
+        known = false;
         // The furthest end whose key holds; the next sample as it is when none does. Of the
         // values the slopes allow there, the one from which the next key reaches furthest
         // (the nearest the sample's of those that reach as far).
@@ -89,6 +96,7 @@ pub(super) fn band_fit<const D: usize>(
             let b = a + 1 + i;
             let dt = t(b) - t(a);
             let mut best: Option<(usize, f64, [f64; D])> = None;
+            known = false;
             for pick in 0..=LOOKAHEAD {
                 let mut vb = [0.0; D];
                 for c in 0..D {
@@ -117,6 +125,8 @@ pub(super) fn band_fit<const D: usize>(
                 let off = (0..D).map(|c| (vb[c] - y[b][c]).abs()).fold(0.0, f64::max);
                 if best.is_none_or(|(r, o, _)| ahead.len() > r || (ahead.len() == r && off < o)) {
                     best = Some((ahead.len(), off, vb));
+                    std::mem::swap(&mut ahead, &mut best_ahead);
+                    known = true;
                 }
             }
             let Some((_, _, vb)) = best else { continue };
@@ -124,6 +134,10 @@ pub(super) fn band_fit<const D: usize>(
                 end = (b, vb);
                 break;
             }
+            known = false;
+        }
+        if known {
+            std::mem::swap(&mut cones, &mut best_ahead);
         }
         at.push(end.0);
         values.push(end.1);
