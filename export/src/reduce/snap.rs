@@ -121,7 +121,14 @@ pub(super) fn snap_toward(q: Quat, parent: &Mat4, translation: Vec3, targets: &[
                         continue;
                     }
                     let omega = turn[0] * d[0] + turn[1] * d[1] + turn[2] * d[2] + turn[3] * d[3];
-                    let miss: f32 = (0..n).map(|t| (off[t] + omega.cross(arm[t])).length()).sum();
+                    // The sum of lengths only grows: past the best so far, this point loses.
+                    let mut miss = 0.0f32;
+                    for t in 0..n {
+                        miss += (off[t] + omega.cross(arm[t])).length();
+                        if miss >= best_miss {
+                            break;
+                        }
+                    }
                     if miss < best_miss {
                         best_miss = miss;
                         best = Some(g);
