@@ -63,10 +63,21 @@ impl Motion<'_> {
             p.angles.iter().zip(&q.angles).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
         };
         let spins = self.spins();
+        // Whether `ms` is in a turn. The turns come in time order, their ends too, so of those
+        // that start by `ms` the last ends latest: a look at it alone, not at every turn,
+        // keeps a long clip of many flips linear.
+        let ordered = spins.windows(2).all(|w| w[0].0 <= w[1].0 && w[0].1 <= w[1].1);
+        let in_turn = |ms: f64| {
+            if !ordered {
+                return spins.iter().any(|&(s, e)| ms >= s - 1e-6 && ms <= e + 1e-6);
+            }
+            let started = spins.partition_point(|&(s, _)| ms >= s - 1e-6);
+            started > 0 && ms <= spins[started - 1].1 + 1e-6
+        };
         let pose = |t: f64| {
             let ms = a + t * 1000.0;
             if let Some((old_times, old)) = reuse {
-                if !spins.iter().any(|&(s, e)| ms >= s - 1e-6 && ms <= e + 1e-6) {
+                if !in_turn(ms) {
                     let i = old_times.partition_point(|x| *x < t);
                     if old_times.get(i) == Some(&t) {
                         return old[i].clone();
