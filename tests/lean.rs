@@ -442,3 +442,51 @@ fn long_doodles_keep_the_bound_across_blocks() {
         }
     }
 }
+
+/// Each block of a long clip keeps its rotation keys in one hemisphere from its own start,
+/// and that can be the other one than where the block before it came to: a knee folded past
+/// a half turn (a fuzzed sketch, at a 5 mm bound) reaches a block's end as the negative of
+/// the next block's start. The blocks meet with no sign flip between neighbouring keys (a
+/// reader that interpolates components would swing the limb round through nothing there),
+/// and the motion stays within the bound.
+#[test]
+fn blocks_meet_in_one_hemisphere() {
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz/reduce-sign-flip-at-block-seam.json");
+    let sketch = from_file(&path, &Options::default()).unwrap();
+    let at = |tolerance| {
+        let opts = ConvertOptions {
+            scene: SceneOptions { tolerance, ..SceneOptions::default() },
+            ..Default::default()
+        };
+        doodle_export::to_glb(&convert(&sketch, &opts).unwrap().scene)
+    };
+    let loose = Tolerance { distance: 0.005, quantize: true };
+    let (lean, full) = (at(loose), at(UNREDUCED));
+    let g = document(&lean);
+    let anim = g.document.animations().next().unwrap();
+    let mut rotations = 0;
+    for c in anim.channels() {
+        if c.target().property() != gltf::animation::Property::Rotation {
+            continue;
+        }
+        let r = c.reader(|_| g.blob.as_deref());
+        let Some(gltf::animation::util::ReadOutputs::Rotations(q)) = r.read_outputs() else {
+            panic!("rotations")
+        };
+        let q: Vec<glam::Quat> = q.into_f32().map(glam::Quat::from_array).collect();
+        if let Some(k) = q.windows(2).position(|w| w[0].dot(w[1]) < 0.0) {
+            panic!(
+                "node {}: keys {k} and {} of {} in opposite hemispheres",
+                c.target().node().index(),
+                k + 1,
+                q.len()
+            );
+        }
+        rotations += 1;
+    }
+    assert!(rotations > 0);
+    let (joint, vertex) = worst_offsets(&Read::new(&lean), &Read::new(&full));
+    assert!(joint <= 0.005_01, "a joint strays {:.3} mm", joint * 1e3);
+    assert!(vertex <= 0.005_05, "a vertex strays {:.3} mm", vertex * 1e3);
+}

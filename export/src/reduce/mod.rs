@@ -153,7 +153,16 @@ fn reduce_within(
             m.quantized &= c.quantized;
             m.times.extend_from_slice(&c.times[1..]);
             match (&mut m.values, c.values) {
-                (Values::Rotation(a), Values::Rotation(b)) => a.extend_from_slice(&b[1..]),
+                (Values::Rotation(a), Values::Rotation(mut b)) => {
+                    // Each block keeps its keys in one hemisphere from its own start, which can
+                    // be the other one than where the last block's keys came to (the same
+                    // turns, negated): then the whole block is negated, exactly the same
+                    // turns, so that no reader interpolating components sees a sign flip.
+                    if a.last().zip(b.first()).is_some_and(|(l, f)| l.dot(*f) < 0.0) {
+                        b.iter_mut().for_each(|q| *q = -*q);
+                    }
+                    a.extend_from_slice(&b[1..]);
+                }
                 (Values::Translation(a), Values::Translation(b)) => a.extend_from_slice(&b[1..]),
                 _ => unreachable!("the blocks' channels come in the same order"),
             }
