@@ -15,6 +15,12 @@ pub const MAX_TIME_MS: f64 = 1e13;
 /// The longest motion doodle, first point to last, pauses included: 10 minutes.
 pub const MAX_DOODLE_MS: f64 = 600_000.0;
 
+/// The largest length an SVG shape may be built from, in its own units: an arc's radius (once
+/// scaled up to reach its end), a `rect`'s, `circle`'s or `ellipse`'s sizes. Far past any
+/// drawing, and small enough that no arc is cut into more than a few hundred cubics: the
+/// cubics grow with the sixth root of the radius, and building them costs their square.
+pub const MAX_SHAPE_LENGTH: f64 = 1e12;
+
 /// One sampled pen position.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Point {

@@ -103,6 +103,44 @@ fn huge_coordinates_and_curves() {
 }
 
 #[test]
+fn arcs_too_wide_to_build() {
+    // One number out of place (a fuzzer's find): an arc of radius 5 to a point 3.4e38 px away,
+    // which SVG scales up to reach it. usvg would cut it into millions of cubics, handing out
+    // each by moving all that are left, for hours.
+    let svg = r##"<svg xmlns="http://www.w3.org/2000/svg"><path stroke="#000" d="M 598.83 178.53 A 5 5 0 1 1 3.4e38 176.49"/></svg>"##;
+    expect_err(
+        "far arc",
+        svg.as_bytes(),
+        "d has an arc 1.700e38 px in radius: over the limit of 1000000000000",
+    );
+    // Arcs 1e11 px in radius, 75 cubics each: 200,000 of them would take gigabytes to build.
+    let arcs: String = (0..200_000)
+        .map(|i| if i % 2 == 0 { "A 1 1 0 1 1 1e11 0 " } else { "A 1 1 0 1 1 -1e11 0 " })
+        .collect();
+    let svg = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\"><path stroke=\"#000\" d=\"M -1e11 0 {arcs}\"/></svg>"
+    );
+    expect_err("many wide arcs", svg.as_bytes(), "d has at least 15000000 points: over the limit of 250000");
+    // A shape's own sizes are lengths its arcs are built from, too.
+    for (tag, attrs, needle) in [
+        ("circle", r#"r="3.4e38""#, r#"r="3.4e38""#),
+        ("ellipse", r#"rx="1e30mm" ry="1""#, r#"rx="1e30mm""#),
+        ("rect", r#"width="3e38" height="3e38" rx="1e38""#, r#"width="3e38""#),
+    ] {
+        let svg = format!("<svg xmlns=\"http://www.w3.org/2000/svg\"><{tag} stroke=\"#000\" {attrs}/></svg>");
+        expect_err(
+            tag,
+            svg.as_bytes(),
+            &format!("<{tag}> (shape element #0, no id): {needle}: over the limit"),
+        );
+    }
+    // Arcs of a drawing's size are built as before.
+    let svg = r##"<svg xmlns="http://www.w3.org/2000/svg"><path stroke="#000" d="M 0 0 A 400000 400000 0 1 1 10 0"/></svg>"##;
+    let sketch = timed("large arc", svg.as_bytes()).unwrap();
+    assert!(sketch.strokes()[0].points().len() > 100);
+}
+
+#[test]
 fn json_nesting_and_types() {
     let deep = format!("{}{}", "[".repeat(100_000), "]".repeat(100_000));
     expect_err("deep json", deep.as_bytes(), "neither XML nor a JSON object");

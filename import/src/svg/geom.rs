@@ -201,6 +201,31 @@ pub fn from_path_data(d: &str) -> Outline {
     b.build()
 }
 
+/// How closely an arc's cubic pieces follow it, px in the element's own units.
+const ARC_TOLERANCE: f64 = 0.01;
+
+/// The arc of an `A` command from `from`, as SVG draws it: radii too small to reach `to` are
+/// scaled up; `None` for zero radii (a straight line).
+#[allow(clippy::too_many_arguments)]
+fn svg_arc(
+    from: DVec2,
+    to: DVec2,
+    rx: f64,
+    ry: f64,
+    rot_deg: f64,
+    large: bool,
+    sweep: bool,
+) -> Option<kurbo::Arc> {
+    kurbo::Arc::from_svg_arc(&kurbo::SvgArc {
+        from: kurbo::Point::new(from.x, from.y),
+        to: kurbo::Point::new(to.x, to.y),
+        radii: kurbo::Vec2::new(rx, ry),
+        x_rotation: rot_deg.to_radians(),
+        large_arc: large,
+        sweep,
+    })
+}
+
 #[allow(clippy::too_many_arguments)]
 fn arc_pieces(
     from: DVec2,
@@ -211,27 +236,90 @@ fn arc_pieces(
     large: bool,
     sweep: bool,
 ) -> Vec<Piece> {
-    let arc = kurbo::SvgArc {
-        from: kurbo::Point::new(from.x, from.y),
-        to: kurbo::Point::new(to.x, to.y),
-        radii: kurbo::Vec2::new(rx, ry),
-        x_rotation: rot_deg.to_radians(),
-        large_arc: large,
-        sweep,
-    };
-    let Some(arc) = kurbo::Arc::from_svg_arc(&arc) else {
+    let Some(arc) = svg_arc(from, to, rx, ry, rot_deg, large, sweep) else {
         // Degenerate radii: SVG draws a straight line.
         return vec![Piece::Line(to)];
     };
     let v = |p: kurbo::Point| DVec2::new(p.x, p.y);
     let mut pieces = Vec::new();
-    arc.to_cubic_beziers(0.01, |a, b, p| pieces.push(Piece::Cubic(v(a), v(b), v(p))));
+    arc.to_cubic_beziers(ARC_TOLERANCE, |a, b, p| pieces.push(Piece::Cubic(v(a), v(b), v(p))));
     match pieces.last_mut() {
         // End exactly where the author said.
         Some(Piece::Cubic(_, _, p)) => *p = to,
         _ => pieces.push(Piece::Line(to)),
     }
     pieces
+}
+
+/// How many cubics kurbo makes of an arc within `tol`: `Arc::append_iter`'s own count (kurbo
+/// 0.13), which grows with the sixth root of the radius. Saturates at `usize::MAX`.
+fn cubic_count(arc: &kurbo::Arc, tol: f64) -> usize {
+    let scaled_err = arc.radii.x.max(arc.radii.y) / tol;
+    let n_err = (1.1163 * scaled_err).powf(1.0 / 6.0).max(3.999_999);
+    let n = (n_err * arc.sweep_angle.abs() * (1.0 / (2.0 * std::f64::consts::PI))).ceil();
+    if n.is_nan() {
+        usize::MAX
+    } else {
+        n as usize
+    }
+}
+
+/// What building a path's `d` would take, read without building anything.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathCost {
+    /// Pieces of its segments, arcs' cubics counted one by one: each flattens to at least one
+    /// point.
+    pub pieces: usize,
+    /// The largest radius of its arcs, once scaled up to reach their ends (NaN if one is NaN).
+    pub widest_arc: f64,
+}
+
+/// The cost of a path's `d`, parsed as [`from_path_data`] and usvg parse it. An arc's cubics
+/// number with the sixth root of its radius, and usvg (through svgtypes) hands out each arc's
+/// cubics by removing the first of them from a list: one number in the thousands of millions
+/// makes an arc that takes hours to build. This finds such arcs first, in time linear in `d`.
+#[must_use]
+pub fn path_cost(d: &str) -> PathCost {
+    let (mut cur, mut start) = (DVec2::ZERO, DVec2::ZERO);
+    let mut cost = PathCost { pieces: 0, widest_arc: 0.0 };
+    for seg in PathParser::from(d) {
+        let Ok(seg) = seg else { break };
+        let to = |abs: bool, x: f64, y: f64| if abs { DVec2::new(x, y) } else { cur + DVec2::new(x, y) };
+        let mut pieces = 1;
+        cur = match seg {
+            PathSegment::MoveTo { abs, x, y } => {
+                pieces = 0;
+                start = to(abs, x, y);
+                start
+            }
+            PathSegment::LineTo { abs, x, y }
+            | PathSegment::CurveTo { abs, x, y, .. }
+            | PathSegment::SmoothCurveTo { abs, x, y, .. }
+            | PathSegment::Quadratic { abs, x, y, .. }
+            | PathSegment::SmoothQuadratic { abs, x, y } => to(abs, x, y),
+            PathSegment::HorizontalLineTo { abs, x } => DVec2::new(if abs { x } else { cur.x + x }, cur.y),
+            PathSegment::VerticalLineTo { abs, y } => DVec2::new(cur.x, if abs { y } else { cur.y + y }),
+            PathSegment::EllipticalArc { abs, rx, ry, x_axis_rotation, large_arc, sweep, x, y } => {
+                let end = to(abs, x, y);
+                if let Some(arc) = svg_arc(cur, end, rx, ry, x_axis_rotation, large_arc, sweep) {
+                    let r = arc.radii.x.max(arc.radii.y);
+                    if r > cost.widest_arc || r.is_nan() {
+                        cost.widest_arc = r;
+                    }
+                    pieces = cubic_count(&arc, ARC_TOLERANCE).max(1);
+                }
+                end
+            }
+            PathSegment::ClosePath { .. } => {
+                // A line back, unless the subpath is closed already: counted as none, so that
+                // the count never passes what is built.
+                pieces = 0;
+                start
+            }
+        };
+        cost.pieces = cost.pieces.saturating_add(pieces);
+    }
+    cost
 }
 
 /// Geometry of a `polyline`/`polygon` `points` list.
@@ -410,5 +498,33 @@ mod tests {
     fn huge_curves_hit_the_limit() {
         let o = from_path_data("M0 0 C 0 1e300 1e300 1e300 1e300 0");
         assert!(flatten(&o, 0.25, 1000, "t").is_err());
+    }
+
+    #[test]
+    fn path_cost_counts_what_building_makes() {
+        for d in [
+            "M0 0 A 10 10 0 0 1 20 0",
+            "M0 0 a 5 5 0 1 1 1e6 0 L 3 3 Z",
+            "M 10 10 h 5 v 5 A 1 2 30 1 0 -400 7 q 1 1 2 2 t 3 3 c 1 1 2 2 3 3 s 4 4 5 5 z m 1 1 l 2 2",
+            "M0 0 A 0 5 0 0 1 20 0",
+        ] {
+            let built: usize = from_path_data(d)
+                .subpaths
+                .iter()
+                .map(|s| s.segments.iter().map(Vec::len).sum::<usize>())
+                .sum();
+            // A close adds a line back where the subpath is open, which the cost leaves out.
+            let closes = d.matches(['z', 'Z']).count();
+            assert_eq!(path_cost(d).pieces + closes, built, "{d}");
+        }
+        // kurbo's own count, which the cost repeats.
+        for r in [1.0, 1e3, 1e6, 1e9] {
+            let arc = svg_arc(DVec2::ZERO, DVec2::new(r, r), r, r, 0.0, true, true).unwrap();
+            let mut n = 0;
+            arc.to_cubic_beziers(ARC_TOLERANCE, |_, _, _| n += 1);
+            assert_eq!(cubic_count(&arc, ARC_TOLERANCE), n, "radius {r}");
+        }
+        let far = path_cost("M 598.83 178.53 A 5 5 0 1 1 3.4e38 176.49");
+        assert!(far.widest_arc > 1e38, "{far:?}");
     }
 }

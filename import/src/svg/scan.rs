@@ -2,9 +2,10 @@
 //! attributes, and give each a unique `id`, so that usvg's paths can be matched back to the
 //! elements they came from. usvg drops `data-*` attributes but keeps ids.
 
+use super::geom;
 use crate::error::ImportError;
 use crate::options::Options;
-use crate::sketch::{Layer, Source};
+use crate::sketch::{Layer, Source, MAX_SHAPE_LENGTH};
 use roxmltree::{Document, Node};
 use std::collections::{HashMap, HashSet};
 use std::ops::Range;
@@ -139,21 +140,51 @@ pub fn scan<'a, 'i>(doc: &'a Document<'i>, text: &str, opts: &Options) -> Result
     Ok(Scan { shapes, by_key, text: apply_edits(text, edits), removed_uses, ground })
 }
 
-/// Refuses geometry that must flatten to more points than a stroke may have, before usvg
-/// spends time on it: every path segment takes at most 7 numbers and gives at least one point.
+/// Refuses geometry that must flatten to more points than a stroke may have, or that is so
+/// large that building its curves would take unbounded time or memory, before usvg spends
+/// time on it: every path segment takes at most 7 numbers and gives at least one point, and an
+/// arc as many cubics as the sixth root of its radius.
 fn check_geometry_size(node: Node, tag: &str, index: usize, opts: &Options) -> Result<(), ImportError> {
-    let (attr, numbers_per_point) = match tag {
-        "path" => ("d", 7),
-        "polyline" | "polygon" => ("points", 2),
-        _ => return Ok(()),
+    let too_many = |attr: &str, points: usize| ImportError::Limit {
+        what: format!("{}: {attr} has at least {points} points", source(tag, index, node)),
+        limit: opts.max_points_per_stroke as u64,
     };
-    let Some(value) = node.attribute(attr) else { return Ok(()) };
-    let min_points = count_numbers(value) / numbers_per_point;
-    if min_points > opts.max_points_per_stroke {
-        return Err(ImportError::Limit {
-            what: format!("{}: {attr} has at least {min_points} points", source(tag, index, node)),
-            limit: opts.max_points_per_stroke as u64,
-        });
+    let too_long = |what: String| ImportError::Limit {
+        what: format!("{}: {what}", source(tag, index, node)),
+        limit: MAX_SHAPE_LENGTH as u64,
+    };
+    match tag {
+        "path" => {
+            let Some(d) = node.attribute("d") else { return Ok(()) };
+            let min_points = count_numbers(d) / 7;
+            if min_points > opts.max_points_per_stroke {
+                return Err(too_many("d", min_points));
+            }
+            let cost = geom::path_cost(d);
+            if cost.widest_arc > MAX_SHAPE_LENGTH || cost.widest_arc.is_nan() {
+                return Err(too_long(format!("d has an arc {:.3e} px in radius", cost.widest_arc)));
+            }
+            if cost.pieces > opts.max_points_per_stroke {
+                return Err(too_many("d", cost.pieces));
+            }
+        }
+        "polyline" | "polygon" => {
+            let Some(points) = node.attribute("points") else { return Ok(()) };
+            let min_points = count_numbers(points) / 2;
+            if min_points > opts.max_points_per_stroke {
+                return Err(too_many("points", min_points));
+            }
+        }
+        "rect" | "circle" | "ellipse" => {
+            for attr in ["width", "height", "r", "rx", "ry"] {
+                let Some(value) = node.attribute(attr) else { continue };
+                let Ok(length) = value.trim().parse::<svgtypes::Length>() else { continue };
+                if length.number.abs() > MAX_SHAPE_LENGTH || length.number.is_nan() {
+                    return Err(too_long(format!("{attr}=\"{value}\"")));
+                }
+            }
+        }
+        _ => {}
     }
     Ok(())
 }
