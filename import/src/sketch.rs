@@ -16,10 +16,10 @@ pub const MAX_TIME_MS: f64 = 1e13;
 pub const MAX_DOODLE_MS: f64 = 600_000.0;
 
 /// The largest length an SVG shape may be built from, in its own units: an arc's radius (once
-/// scaled up to reach its end), a `rect`'s, `circle`'s or `ellipse`'s sizes. Far past any
-/// drawing, and small enough that no arc is cut into more than a few hundred cubics: the
-/// cubics grow with the sixth root of the radius, and building them costs their square.
-pub const MAX_SHAPE_LENGTH: f64 = 1e12;
+/// scaled up to reach its end), a `rect`'s, `circle`'s or `ellipse`'s sizes: a thousand times
+/// the largest coordinate. The cubics of an arc grow with the sixth root of its radius, and
+/// building them costs their square; at 10⁹ a whole circle is 48 cubics.
+pub const MAX_SHAPE_LENGTH: f64 = 1e9;
 
 /// One sampled pen position.
 #[derive(Clone, Copy, Debug, PartialEq)]

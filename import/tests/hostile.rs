@@ -108,19 +108,18 @@ fn arcs_too_wide_to_build() {
     // which SVG scales up to reach it. usvg would cut it into millions of cubics, handing out
     // each by moving all that are left, for hours.
     let svg = r##"<svg xmlns="http://www.w3.org/2000/svg"><path stroke="#000" d="M 598.83 178.53 A 5 5 0 1 1 3.4e38 176.49"/></svg>"##;
-    expect_err(
-        "far arc",
-        svg.as_bytes(),
-        "d has an arc 1.700e38 px in radius: over the limit of 1000000000000",
-    );
-    // Arcs 1e11 px in radius, 75 cubics each: 200,000 of them would take gigabytes to build.
-    let arcs: String = (0..200_000)
-        .map(|i| if i % 2 == 0 { "A 1 1 0 1 1 1e11 0 " } else { "A 1 1 0 1 1 -1e11 0 " })
-        .collect();
+    expect_err("far arc", svg.as_bytes(), "d has an arc 1.700e38 px in radius: over the limit of 1000000000");
+    // Half circles 1e9 px in radius, 35 cubics each: 200,000 of them would take gigabytes to
+    // build, and as many in 40 paths of 5,000 as much.
+    let arc = |i: usize| if i % 2 == 0 { "A 1 1 0 1 1 1e9 0 " } else { "A 1 1 0 1 1 -1e9 0 " };
+    let arcs: String = (0..200_000).map(arc).collect();
     let svg = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\"><path stroke=\"#000\" d=\"M -1e11 0 {arcs}\"/></svg>"
+        "<svg xmlns=\"http://www.w3.org/2000/svg\"><path stroke=\"#000\" d=\"M -1e9 0 {arcs}\"/></svg>"
     );
-    expect_err("many wide arcs", svg.as_bytes(), "d has at least 15000000 points: over the limit of 250000");
+    expect_err("many wide arcs", svg.as_bytes(), "d has at least 7000000 points: over the limit of 250000");
+    let path = format!("<path stroke=\"#000\" d=\"M -1e9 0 {}\"/>", (0..5_000).map(arc).collect::<String>());
+    let svg = format!("<svg xmlns=\"http://www.w3.org/2000/svg\">{}</svg>", path.repeat(40));
+    expect_err("many paths of wide arcs", svg.as_bytes(), "points: over the limit of 2000000");
     // A shape's own sizes are lengths its arcs are built from, too.
     for (tag, attrs, needle) in [
         ("circle", r#"r="3.4e38""#, r#"r="3.4e38""#),
@@ -134,10 +133,36 @@ fn arcs_too_wide_to_build() {
             &format!("<{tag}> (shape element #0, no id): {needle}: over the limit"),
         );
     }
+    // A size in em is one the font size can scale without bound.
+    let svg = r##"<svg xmlns="http://www.w3.org/2000/svg"><g font-size="1e12"><circle stroke="#000" r="1e8em"/></g></svg>"##;
+    expect_err("em", svg.as_bytes(), r#"r="1e8em": a size in em or ex is not read"#);
+    let svg = r##"<svg xmlns="http://www.w3.org/2000/svg"><svg viewBox="0 0 3e38 3e38"><circle stroke="#000" r="50%"/></svg></svg>"##;
+    expect_err(
+        "nested viewport",
+        svg.as_bytes(),
+        r#"<svg> nested at line 1: viewBox="0 0 3e38 3e38": over the limit"#,
+    );
     // Arcs of a drawing's size are built as before.
     let svg = r##"<svg xmlns="http://www.w3.org/2000/svg"><path stroke="#000" d="M 0 0 A 400000 400000 0 1 1 10 0"/></svg>"##;
     let sketch = timed("large arc", svg.as_bytes()).unwrap();
     assert!(sketch.strokes()[0].points().len() > 100);
+}
+
+#[test]
+fn markers_are_not_drawn_at_every_vertex() {
+    // usvg draws a marker's content at every vertex of a path that names it: 100,000
+    // vertices and 20 circles took 4.7 s and 835 MB. A marker is never a stroke.
+    let d: String = (0..100_000).map(|i| format!("L {} {} ", i % 1000, i / 1000)).collect();
+    let marker = format!("<marker id=\"m\">{}</marker>", r##"<circle r="3" stroke="#000"/>"##.repeat(20));
+    let with = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\"><defs>{marker}</defs><path stroke=\"#000\" marker-mid=\"url(#m)\" d=\"M0 0 {d}\"/></svg>"
+    );
+    let without =
+        format!("<svg xmlns=\"http://www.w3.org/2000/svg\"><path stroke=\"#000\" d=\"M0 0 {d}\"/></svg>");
+    let (a, b) =
+        (timed("markers", with.as_bytes()).unwrap(), timed("no markers", without.as_bytes()).unwrap());
+    assert_eq!(a.strokes().len(), 1);
+    assert_eq!(a.strokes()[0].points(), b.strokes()[0].points());
 }
 
 #[test]

@@ -77,6 +77,8 @@ pub fn scan<'a, 'i>(doc: &'a Document<'i>, text: &str, opts: &Options) -> Result
     let mut edits: Vec<(Range<usize>, String)> = Vec::new();
     let mut removed_uses = 0;
     let mut ground = None;
+    // Pieces of every path's `d`, each at least one point once flattened.
+    let mut pieces = 0usize;
 
     // (node, depth, inside a non-rendering container, nearest group layer)
     let mut stack = vec![(doc.root_element(), 1u32, false, None::<Layer>)];
@@ -100,6 +102,15 @@ pub fn scan<'a, 'i>(doc: &'a Document<'i>, text: &str, opts: &Options) -> Result
             if NON_RENDERING.contains(&name) {
                 hidden = true;
             }
+            if name == "marker" {
+                // usvg draws a marker's content again at every vertex of every path that names
+                // it: a few hundred KB make gigabytes. Its shapes are never strokes, so usvg
+                // does not see it (they are still counted, so that shapes keep their numbers).
+                edits.push((node.range(), String::new()));
+            }
+            if name == "svg" && depth > 1 {
+                check_viewport_size(node)?;
+            }
             if name == "g" {
                 let label = node.attribute((INKSCAPE_NS, "label")).and_then(Layer::from_group_name);
                 let by_id = node.attribute("id").and_then(Layer::from_group_name);
@@ -109,7 +120,16 @@ pub fn scan<'a, 'i>(doc: &'a Document<'i>, text: &str, opts: &Options) -> Result
             }
             if let Some(&tag) = SHAPE_TAGS.iter().find(|&&t| t == name) {
                 let index = shapes.len();
-                check_geometry_size(node, tag, index, opts)?;
+                pieces = pieces.saturating_add(check_geometry_size(node, tag, index, opts)?);
+                if pieces > opts.max_points_total {
+                    return Err(ImportError::Limit {
+                        what: format!(
+                            "the paths up to {} make at least {pieces} points",
+                            source(tag, index, node)
+                        ),
+                        limit: opts.max_points_total as u64,
+                    });
+                }
                 let key = match node.attribute_node("id") {
                     Some(attr) if !by_key.contains_key(attr.value()) => attr.value().to_string(),
                     Some(attr) => {
@@ -143,48 +163,85 @@ pub fn scan<'a, 'i>(doc: &'a Document<'i>, text: &str, opts: &Options) -> Result
 /// Refuses geometry that must flatten to more points than a stroke may have, or that is so
 /// large that building its curves would take unbounded time or memory, before usvg spends
 /// time on it: every path segment takes at most 7 numbers and gives at least one point, and an
-/// arc as many cubics as the sixth root of its radius.
-fn check_geometry_size(node: Node, tag: &str, index: usize, opts: &Options) -> Result<(), ImportError> {
+/// arc as many cubics as the sixth root of its radius. Gives the pieces of a path's `d`.
+fn check_geometry_size(node: Node, tag: &str, index: usize, opts: &Options) -> Result<usize, ImportError> {
     let too_many = |attr: &str, points: usize| ImportError::Limit {
         what: format!("{}: {attr} has at least {points} points", source(tag, index, node)),
         limit: opts.max_points_per_stroke as u64,
     };
-    let too_long = |what: String| ImportError::Limit {
-        what: format!("{}: {what}", source(tag, index, node)),
-        limit: MAX_SHAPE_LENGTH as u64,
-    };
     match tag {
         "path" => {
-            let Some(d) = node.attribute("d") else { return Ok(()) };
+            let Some(d) = node.attribute("d") else { return Ok(0) };
             let min_points = count_numbers(d) / 7;
             if min_points > opts.max_points_per_stroke {
                 return Err(too_many("d", min_points));
             }
             let cost = geom::path_cost(d);
             if cost.widest_arc > MAX_SHAPE_LENGTH || cost.widest_arc.is_nan() {
-                return Err(too_long(format!("d has an arc {:.3e} px in radius", cost.widest_arc)));
+                return Err(ImportError::Limit {
+                    what: format!(
+                        "{}: d has an arc {:.3e} px in radius",
+                        source(tag, index, node),
+                        cost.widest_arc
+                    ),
+                    limit: MAX_SHAPE_LENGTH as u64,
+                });
             }
             if cost.pieces > opts.max_points_per_stroke {
                 return Err(too_many("d", cost.pieces));
             }
+            return Ok(cost.pieces);
         }
         "polyline" | "polygon" => {
-            let Some(points) = node.attribute("points") else { return Ok(()) };
+            let Some(points) = node.attribute("points") else { return Ok(0) };
             let min_points = count_numbers(points) / 2;
             if min_points > opts.max_points_per_stroke {
                 return Err(too_many("points", min_points));
             }
         }
-        "rect" | "circle" | "ellipse" => {
-            for attr in ["width", "height", "r", "rx", "ry"] {
-                let Some(value) = node.attribute(attr) else { continue };
-                let Ok(length) = value.trim().parse::<svgtypes::Length>() else { continue };
-                if length.number.abs() > MAX_SHAPE_LENGTH || length.number.is_nan() {
-                    return Err(too_long(format!("{attr}=\"{value}\"")));
-                }
-            }
-        }
+        "rect" | "circle" | "ellipse" => check_sizes(node, &source(tag, index, node).to_string())?,
         _ => {}
+    }
+    Ok(0)
+}
+
+/// A nested `svg`'s viewport, which its content's percentages are of.
+fn check_viewport_size(node: Node) -> Result<(), ImportError> {
+    let place = format!("<svg> nested at line {}", node.document().text_pos_at(node.range().start).row);
+    check_sizes(node, &place)?;
+    let view_box = node.attribute("viewBox").and_then(|v| v.parse::<svgtypes::ViewBox>().ok());
+    if let Some(v) = view_box {
+        if [v.x, v.y, v.w, v.h].iter().any(|n| n.abs() > MAX_SHAPE_LENGTH || n.is_nan()) {
+            return Err(ImportError::Limit {
+                what: format!("{place}: viewBox=\"{}\"", node.attribute("viewBox").unwrap_or_default()),
+                limit: MAX_SHAPE_LENGTH as u64,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The sizes a shape's arcs are built from (`width`, `height`, `r`, `rx`, `ry`): at most
+/// [`MAX_SHAPE_LENGTH`], and not in `em` or `ex`, whose font size can grow without bound
+/// down the tree (and from CSS), out of this pass's sight.
+fn check_sizes(node: Node, place: &str) -> Result<(), ImportError> {
+    for attr in ["width", "height", "r", "rx", "ry"] {
+        let Some(value) = node.attribute(attr) else { continue };
+        let Ok(length) = value.trim().parse::<svgtypes::Length>() else { continue };
+        if length.number.abs() > MAX_SHAPE_LENGTH || length.number.is_nan() {
+            return Err(ImportError::Limit {
+                what: format!("{place}: {attr}=\"{value}\""),
+                limit: MAX_SHAPE_LENGTH as u64,
+            });
+        }
+        if matches!(length.unit, svgtypes::LengthUnit::Em | svgtypes::LengthUnit::Ex) {
+            return Err(ImportError::Element {
+                element: place.to_string(),
+                message: format!(
+                    "{attr}=\"{value}\": a size in em or ex is not read; give it in px or user units"
+                ),
+            });
+        }
     }
     Ok(())
 }
