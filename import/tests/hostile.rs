@@ -133,6 +133,17 @@ fn arcs_too_wide_to_build() {
             &format!("<{tag}> (shape element #0, no id): {needle}: over the limit"),
         );
     }
+    // Circles 1e9 px in radius, 48 cubics each: 480,000 of them (under the XML node limit)
+    // took 4.9 s and 1.5 GB to build, 100,000 1.1 s. The count stops at the 41,667th.
+    let svg = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\">{}</svg>",
+        r##"<circle r="1e9" stroke="#000"/>"##.repeat(100_000)
+    );
+    expect_err(
+        "many wide circles",
+        svg.as_bytes(),
+        "the shapes up to <circle> (shape element #41666, no id) make at least 2000016 points",
+    );
     // A size in em is one the font size can scale without bound.
     let svg = r##"<svg xmlns="http://www.w3.org/2000/svg"><g font-size="1e12"><circle stroke="#000" r="1e8em"/></g></svg>"##;
     expect_err("em", svg.as_bytes(), r#"r="1e8em": a size in em or ex is not read"#);

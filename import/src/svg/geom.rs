@@ -264,6 +264,20 @@ fn cubic_count(arc: &kurbo::Arc, tol: f64) -> usize {
     }
 }
 
+/// How many cubics usvg makes of a quarter of a circle of radius `r` (a circle's, an ellipse's
+/// or a rounded corner's), as it builds them: within 0.1 px.
+#[must_use]
+pub fn quarter_arc_cubics(r: f64) -> usize {
+    let arc = kurbo::Arc {
+        center: kurbo::Point::ORIGIN,
+        radii: kurbo::Vec2::new(r, r),
+        start_angle: 0.0,
+        sweep_angle: std::f64::consts::FRAC_PI_2,
+        x_rotation: 0.0,
+    };
+    cubic_count(&arc, 0.1).max(1)
+}
+
 /// What building a path's `d` would take, read without building anything.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PathCost {

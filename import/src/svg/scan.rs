@@ -77,7 +77,7 @@ pub fn scan<'a, 'i>(doc: &'a Document<'i>, text: &str, opts: &Options) -> Result
     let mut edits: Vec<(Range<usize>, String)> = Vec::new();
     let mut removed_uses = 0;
     let mut ground = None;
-    // Pieces of every path's `d`, each at least one point once flattened.
+    // Pieces of every shape, each at least one point once flattened.
     let mut pieces = 0usize;
 
     // (node, depth, inside a non-rendering container, nearest group layer)
@@ -124,7 +124,7 @@ pub fn scan<'a, 'i>(doc: &'a Document<'i>, text: &str, opts: &Options) -> Result
                 if pieces > opts.max_points_total {
                     return Err(ImportError::Limit {
                         what: format!(
-                            "the paths up to {} make at least {pieces} points",
+                            "the shapes up to {} make at least {pieces} points",
                             source(tag, index, node)
                         ),
                         limit: opts.max_points_total as u64,
@@ -163,7 +163,7 @@ pub fn scan<'a, 'i>(doc: &'a Document<'i>, text: &str, opts: &Options) -> Result
 /// Refuses geometry that must flatten to more points than a stroke may have, or that is so
 /// large that building its curves would take unbounded time or memory, before usvg spends
 /// time on it: every path segment takes at most 7 numbers and gives at least one point, and an
-/// arc as many cubics as the sixth root of its radius. Gives the pieces of a path's `d`.
+/// arc as many cubics as the sixth root of its radius. Gives the pieces the shape is built of.
 fn check_geometry_size(node: Node, tag: &str, index: usize, opts: &Options) -> Result<usize, ImportError> {
     let too_many = |attr: &str, points: usize| ImportError::Limit {
         what: format!("{}: {attr} has at least {points} points", source(tag, index, node)),
@@ -199,10 +199,40 @@ fn check_geometry_size(node: Node, tag: &str, index: usize, opts: &Options) -> R
                 return Err(too_many("points", min_points));
             }
         }
-        "rect" | "circle" | "ellipse" => check_sizes(node, &source(tag, index, node).to_string())?,
+        "rect" | "circle" | "ellipse" => {
+            check_sizes(node, &source(tag, index, node).to_string())?;
+            return Ok(shape_pieces(node, tag));
+        }
         _ => {}
     }
     Ok(0)
+}
+
+/// The pieces usvg builds a `rect`, `circle` or `ellipse` of, at least: its four sides, and
+/// its quarter arcs by the radius where that is in px (else as the smallest arc).
+fn shape_pieces(node: Node, tag: &str) -> usize {
+    let px = |attr: &str| {
+        let length = node.attribute(attr)?.trim().parse::<svgtypes::Length>().ok()?;
+        matches!(length.unit, svgtypes::LengthUnit::None | svgtypes::LengthUnit::Px)
+            .then_some(length.number.abs())
+    };
+    // A radius left out (or `auto`) is the other one.
+    let rx_ry = || match (px("rx"), px("ry")) {
+        (Some(x), Some(y)) => Some(x.max(y)),
+        (x, y) => x.or(y),
+    };
+    let radius = match tag {
+        "circle" => px("r"),
+        "ellipse" => rx_ry(),
+        _ if node.has_attribute("rx") || node.has_attribute("ry") => {
+            // Corners are cut to half the sides.
+            let half = px("width").zip(px("height")).map(|(w, h)| w.min(h) / 2.0);
+            rx_ry().zip(half).map(|(r, half)| r.min(half))
+        }
+        _ => return 4,
+    };
+    let arcs = if tag == "rect" { 4 } else { 0 };
+    arcs + 4 * geom::quarter_arc_cubics(radius.unwrap_or(0.0))
 }
 
 /// A nested `svg`'s viewport, which its content's percentages are of.
