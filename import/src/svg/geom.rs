@@ -191,7 +191,7 @@ pub fn from_path_data(d: &str) -> Outline {
             }
             PathSegment::EllipticalArc { abs: a, rx, ry, x_axis_rotation, large_arc, sweep, x, y } => {
                 let to = abs(a, x, y);
-                b.segment(arc_pieces(cur, to, rx, ry, x_axis_rotation, large_arc, sweep));
+                b.segment(arc_pieces(svg_arc(cur, to, rx, ry, x_axis_rotation, large_arc, sweep), to));
             }
             PathSegment::ClosePath { .. } => b.close(),
         }
@@ -226,17 +226,9 @@ fn svg_arc(
     })
 }
 
-#[allow(clippy::too_many_arguments)]
-fn arc_pieces(
-    from: DVec2,
-    to: DVec2,
-    rx: f64,
-    ry: f64,
-    rot_deg: f64,
-    large: bool,
-    sweep: bool,
-) -> Vec<Piece> {
-    let Some(arc) = svg_arc(from, to, rx, ry, rot_deg, large, sweep) else {
+/// An arc's pieces, ending exactly at `to`.
+fn arc_pieces(arc: Option<kurbo::Arc>, to: DVec2) -> Vec<Piece> {
+    let Some(arc) = arc else {
         // Degenerate radii: SVG draws a straight line.
         return vec![Piece::Line(to)];
     };
