@@ -108,7 +108,7 @@ fn measure(seed: u64) -> (f64, f64, String) {
     let (mut right_unlayered, mut right_layered) = (0, 0);
     let mut why: BTreeMap<&str, usize> = BTreeMap::new();
     let mut by_tag: BTreeMap<String, (usize, usize)> = BTreeMap::new();
-    for _ in 0..FIGURES {
+    for figure in 0..FIGURES {
         let (g, truth) = casual_sketch(&mut rng);
         let layered = to_sketch(&g);
         let verdict = judge(&unlayered(&layered), &truth);
@@ -121,9 +121,8 @@ fn measure(seed: u64) -> (f64, f64, String) {
             }
             // For a look at what went wrong: CASUAL_FAILURES=DIR writes the tuning seed's.
             if let (Some(dir), true) = (std::env::var_os("CASUAL_FAILURES"), seed == TUNING_SEED) {
-                let n = right_unlayered + right_layered + why.values().sum::<usize>();
                 let layers = if verdict.is_none() { "layered-" } else { "" };
-                let name = format!("{n:03}-{layers}{}.json", w.replace(' ', "-"));
+                let name = format!("{figure:03}-{layers}{}.json", w.replace(' ', "-"));
                 let _ = std::fs::create_dir_all(&dir);
                 let mut doc: serde_json::Value =
                     serde_json::from_str(&doodle_gen::write::to_json(&g)).expect("generated JSON");

@@ -314,15 +314,22 @@ pub fn cut(strokes: &[(usize, Vec<DVec2>)], closed: &[bool]) -> Graph {
             if m == k {
                 continue;
             }
+            // The other stroke's way from its end over a reach, not its first step: a pen
+            // lands with a hook.
+            let olen = other.length();
+            let way = meet.min(olen / 3.0);
             let last = other.pts.len() - 1;
-            for (end, next) in
-                [(other.pts[0], other.pts[1.min(last)]), (other.pts[last], other.pts[last.saturating_sub(1)])]
-            {
+            for (end, next, far) in [
+                (other.pts[0], other.at(way), other.pts[last]),
+                (other.pts[last], other.at(olen - way), other.pts[0]),
+            ] {
                 let (d, s) = line.nearest(end);
-                // Not where the two run side by side (an arm hanging along the torso).
+                // Not where the two run side by side (an arm hanging along the torso), unless the
+                // other stroke leaves the line (an arm hanging from the shoulder, close at first).
                 let along = line.at(s + 1.0) - line.at(s - 1.0);
-                let parallel =
-                    along.normalize_or_zero().perp_dot((next - end).normalize_or_zero()).abs() < PARALLEL;
+                let parallel = along.normalize_or_zero().perp_dot((next - end).normalize_or_zero()).abs()
+                    < PARALLEL
+                    && line.nearest(far).0 < meet;
                 if d < meet && s > meet && s < len - meet && !parallel {
                     cuts[k].push((s, 2));
                 }
@@ -337,7 +344,6 @@ pub fn cut(strokes: &[(usize, Vec<DVec2>)], closed: &[bool]) -> Graph {
                     {
                         let s = line.arc[i - 1] + u * (line.arc[i] - line.arc[i - 1]);
                         let t = other.arc[j - 1] + v * (other.arc[j] - other.arc[j - 1]);
-                        let olen = other.length();
                         if s > meet && s < len - meet {
                             cuts[k].push((s, 2));
                         }
