@@ -307,7 +307,10 @@ pub fn cut(strokes: &[(usize, Vec<DVec2>)], closed: &[bool]) -> Graph {
             }
         }
     }
-    // Another stroke's end on this one, away from its ends; crossings.
+    // Another stroke's end on this one, away from its ends; crossings. Where either falls
+    // within `meet` of an end, that end and the other stroke's place are one node however far
+    // apart their points are (two arms crossing the torso just under the neck).
+    let mut ties: Vec<((usize, f64), (usize, f64))> = Vec::new();
     for (k, line) in lines.iter().enumerate() {
         let len = line.length();
         for (m, other) in lines.iter().enumerate() {
@@ -330,8 +333,13 @@ pub fn cut(strokes: &[(usize, Vec<DVec2>)], closed: &[bool]) -> Graph {
                 let parallel = along.normalize_or_zero().perp_dot((next - end).normalize_or_zero()).abs()
                     < PARALLEL
                     && line.nearest(far).0 < meet;
-                if d < meet && s > meet && s < len - meet && !parallel {
-                    cuts[k].push((s, 2));
+                if d < meet && !parallel {
+                    let place = if end == other.pts[0] { 0.0 } else { olen };
+                    if s > meet && s < len - meet {
+                        cuts[k].push((s, 2));
+                    } else {
+                        ties.push(((k, s), (m, place)));
+                    }
                 }
             }
             if m < k {
@@ -344,11 +352,15 @@ pub fn cut(strokes: &[(usize, Vec<DVec2>)], closed: &[bool]) -> Graph {
                     {
                         let s = line.arc[i - 1] + u * (line.arc[i] - line.arc[i - 1]);
                         let t = other.arc[j - 1] + v * (other.arc[j] - other.arc[j - 1]);
-                        if s > meet && s < len - meet {
+                        let (inside_s, inside_t) = (s > meet && s < len - meet, t > meet && t < olen - meet);
+                        if inside_s {
                             cuts[k].push((s, 2));
                         }
-                        if t > meet && t < olen - meet {
+                        if inside_t {
                             cuts[m].push((t, 2));
+                        }
+                        if !inside_s || !inside_t {
+                            ties.push(((k, s), (m, t)));
                         }
                     }
                 }
@@ -379,6 +391,8 @@ pub fn cut(strokes: &[(usize, Vec<DVec2>)], closed: &[bool]) -> Graph {
         }
     };
     let mut pieces = Vec::new();
+    // Per line, its places and their nodes, for the ties.
+    let mut places_of: Vec<Vec<(f64, usize)>> = vec![Vec::new(); lines.len()];
     for (k, line) in lines.iter().enumerate() {
         let len = line.length();
         let reach = (TURN_REACH * size).min(len / 5.0);
@@ -424,10 +438,61 @@ pub fn cut(strokes: &[(usize, Vec<DVec2>)], closed: &[bool]) -> Graph {
                 node_of(end, &mut nodes)
             };
             first_node = Some(b);
+            if from == 0.0 {
+                places_of[k].push((from, a));
+            }
+            if !soft.contains(&to) {
+                places_of[k].push((to, b));
+            }
             pieces.push(Piece { stroke: line.stroke, from, to, points, ends: [a, b] });
         }
     }
-    let nodes = nodes.into_iter().map(|(c, n)| if n == 0 { c } else { c / n as f64 }).collect();
+    // The ties: each place's node (the nearest kept place of its line), joined.
+    let mut parent: Vec<usize> = (0..nodes.len()).collect();
+    let root = |parent: &[usize], mut n: usize| {
+        while parent[n] != n {
+            n = parent[n];
+        }
+        n
+    };
+    for ((k, s), (m, t)) in ties {
+        // The nearest place of the line's that is not a soft cut.
+        let node = |k: usize, s: f64| {
+            places_of[k]
+                .iter()
+                .filter(|p| (p.0 - s).abs() <= 2.0 * meet)
+                .min_by(|a, b| (a.0 - s).abs().total_cmp(&(b.0 - s).abs()))
+                .map(|p| p.1)
+        };
+        if let (Some(a), Some(b)) = (node(k, s), node(m, t)) {
+            let (a, b) = (root(&parent, a), root(&parent, b));
+            // Never the two ends of one piece: the tie would fold it into a loop.
+            let folds = pieces.iter().any(|p| {
+                let (x, y) = (root(&parent, p.ends[0]), root(&parent, p.ends[1]));
+                (x == a && y == b) || (x == b && y == a)
+            });
+            if a != b && !folds {
+                parent[a.max(b)] = a.min(b);
+            }
+        }
+    }
+    // The joined nodes' points together; the nodes renumbered in order.
+    let mut index = vec![usize::MAX; nodes.len()];
+    let mut joined: Vec<(DVec2, usize)> = Vec::new();
+    for (i, &(c, n)) in nodes.iter().enumerate() {
+        let r = root(&parent, i);
+        if index[r] == usize::MAX {
+            index[r] = joined.len();
+            joined.push((DVec2::ZERO, 0));
+        }
+        let j = &mut joined[index[r]];
+        j.0 += c;
+        j.1 += n;
+    }
+    for p in &mut pieces {
+        p.ends = p.ends.map(|e| index[root(&parent, e)]);
+    }
+    let nodes = joined.into_iter().map(|(c, n)| if n == 0 { c } else { c / n as f64 }).collect();
     Graph { pieces, nodes, loops, dots, size }
 }
 
@@ -474,6 +539,20 @@ mod tests {
         assert_eq!(at(DVec2::new(50.0, 40.0)), Some(4));
         // The leg's end on the torso's side: two torso pieces and the leg.
         assert_eq!(at(DVec2::new(50.0, 120.0)), Some(3));
+    }
+
+    #[test]
+    fn an_end_near_a_line_end_joins_that_end_however_far_their_points() {
+        // Arms drawn across the torso just under the neck: the crossing lies within `meet` of
+        // the torso's top (too near it to cut), its point 1.3 `meet` from it.
+        let torso = line(DVec2::new(50.0, 0.0), DVec2::new(50.0, 200.0), 40);
+        let arms = line(DVec2::new(42.0, 10.0), DVec2::new(150.0, 10.0), 40);
+        let g = cut(&[(0, torso), (1, arms)], &[false; 2]);
+        let top = g.pieces.iter().find(|p| p.stroke == 0 && p.from == 0.0).map(|p| p.ends[0]);
+        let arm = g.pieces.iter().find(|p| p.stroke == 1 && p.from == 0.0).map(|p| p.ends[0]);
+        assert!(top.is_some() && top == arm, "{:?}", g.nodes);
+        // A piece is never folded into a loop by it.
+        assert!(g.pieces.iter().all(|p| p.ends[0] != p.ends[1]));
     }
 
     #[test]

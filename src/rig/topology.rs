@@ -7,6 +7,7 @@
 
 use super::fit::OrientedBox;
 use super::pieces::Graph;
+use glam::DVec2;
 
 /// A piece of the graph, and which of its ends (0 or 1) is nearer the torso.
 pub type Oriented = (usize, usize);
@@ -141,8 +142,18 @@ pub fn assemble(g: &Graph, heads: &[(usize, OrientedBox)]) -> Result<Assembly, F
             .iter()
             .map(|p| p.points.iter().filter(|&&q| hb.holds(q)).count() * 10 >= p.points.len() * 6)
             .collect();
-        for (n, &at) in g.nodes.iter().enumerate() {
-            let gap = if hb.holds(at) { 0.0 } else { hb.distance_to_stroke(at) };
+        let gap_of = |at: DVec2| if hb.holds(at) { 0.0 } else { hb.distance_to_stroke(at) };
+        for n in 0..g.nodes.len() {
+            // From the node or the nearest ink end it joins: a node joins ends drawn some way
+            // apart.
+            let mut gap = gap_of(g.nodes[n]);
+            for p in &g.pieces {
+                for (e, at) in [(0, p.points[0]), (1, p.points[p.points.len() - 1])] {
+                    if p.ends[e] == n {
+                        gap = gap.min(gap_of(at));
+                    }
+                }
+            }
             if gap > meet.max(0.5 * radius) {
                 continue;
             }
