@@ -119,9 +119,15 @@ pub fn graph_of(strokes: &[(usize, Vec<DVec2>)]) -> (Graph, Vec<(usize, super::f
 /// How far apart ends may be and still meet, as a share of the figure's size.
 pub const MEET: f64 = 0.06;
 
-/// The sine of the angle under which another stroke's end runs along a line rather than into
-/// it (15°).
-const PARALLEL: f64 = 0.26;
+/// How much farther from a line, in `meet`s, another stroke is a way back from its end than
+/// at its end when the end is a junction on the line (about 12° at two `meet`s back).
+const APPROACH: f64 = 0.4;
+
+/// An end within this many `meet`s of a line touches it...
+const TOUCH: f64 = 0.25;
+
+/// ...and is a junction on it when it comes to it by this much (about 5°).
+const TOUCH_APPROACH: f64 = 0.15;
 
 /// A run longer than this share of the figure's size is cut at its middle as well.
 const SOFT_CUT: f64 = 0.25;
@@ -317,23 +323,19 @@ pub fn cut(strokes: &[(usize, Vec<DVec2>)], closed: &[bool]) -> Graph {
             if m == k {
                 continue;
             }
-            // The other stroke's way from its end over a reach, not its first step: a pen
-            // lands with a hook.
+            // A junction is an end the other stroke comes to the line at: a way back along it,
+            // it is farther from the line than at its end. An arm hanging beside the torso, or
+            // its elbow coming close as it runs down along it, is none; an arm drawn from the
+            // shoulder at a shallow angle is one.
             let olen = other.length();
-            let way = meet.min(olen / 3.0);
+            let back = (2.0 * meet).min(olen / 2.0);
             let last = other.pts.len() - 1;
-            for (end, next, far) in [
-                (other.pts[0], other.at(way), other.pts[last]),
-                (other.pts[last], other.at(olen - way), other.pts[0]),
-            ] {
+            for (end, behind) in [(other.pts[0], other.at(back)), (other.pts[last], other.at(olen - back))] {
                 let (d, s) = line.nearest(end);
-                // Not where the two run side by side (an arm hanging along the torso), unless the
-                // other stroke leaves the line (an arm hanging from the shoulder, close at first).
-                let along = line.at(s + 1.0) - line.at(s - 1.0);
-                let parallel = along.normalize_or_zero().perp_dot((next - end).normalize_or_zero()).abs()
-                    < PARALLEL
-                    && line.nearest(far).0 < meet;
-                if d < meet && !parallel {
+                // An end touching the line needs to come to it less steeply.
+                let rise = if d < TOUCH * meet { TOUCH_APPROACH } else { APPROACH };
+                let comes = line.nearest(behind).0 > d + rise * meet;
+                if d < meet && comes {
                     let place = if end == other.pts[0] { 0.0 } else { olen };
                     if s > meet && s < len - meet {
                         cuts[k].push((s, 2));

@@ -93,6 +93,9 @@ const LEG_SHORT: f64 = 4.0;
 /// it holds.
 const BROKEN: f64 = 0.5;
 
+/// What a pair of limbs' difference in length counts against what they hold.
+const UNEVEN: f64 = 0.25;
+
 /// The most chains (and their beginnings) from one node that are paired up for the limbs.
 const MAX_CHAIN_OPTIONS: usize = 16;
 
@@ -280,7 +283,7 @@ fn read(
             if h < 0.35 {
                 continue;
             }
-            for c in chains(g, n, &mut used.clone(), 2, &[hip]) {
+            for c in chains(g, n, &mut used.clone(), 2, &[hip, neck]) {
                 arms.push((c, h));
             }
         }
@@ -462,7 +465,10 @@ fn chains(g: &Graph, from: usize, used: &mut [bool], most: usize, stops: &[usize
         }
         for j in i + 1..options.len() {
             if apart(&options[i], &options[j]) {
-                let two = score(&[&options[i], &options[j]]);
+                // Two limbs of one figure are about as long: of equal sets, the even one (not a
+                // leg running on through its foot into the other's).
+                let uneven = (len(&options[i]) - len(&options[j])).abs();
+                let two = score(&[&options[i], &options[j]]) - UNEVEN * uneven;
                 if two > best.0 + 1e-9 {
                     best = (two, vec![i, j]);
                 }
