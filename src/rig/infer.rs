@@ -359,6 +359,7 @@ fn pieced(strokes: &[(usize, Vec<DVec2>)]) -> Result<limbs::Limbs, RigError> {
             torso: false,
             arms: 0,
             legs: 0,
+            poor: false,
         };
         return Err(RigError::NotAFigure {
             found: format!(
@@ -371,7 +372,7 @@ fn pieced(strokes: &[(usize, Vec<DVec2>)]) -> Result<limbs::Limbs, RigError> {
             torso: false,
         });
     }
-    let assembly = topology::assemble(&graph, &heads).map_err(|found| {
+    let assembly = topology::assemble(&graph, &heads, topology::MAX_COST).map_err(|found| {
         let others = match found.loops.as_slice() {
             [] => String::new(),
             [l] => format!(", a loop too small or too large for a head (stroke {l})"),
@@ -392,6 +393,10 @@ fn pieced(strokes: &[(usize, Vec<DVec2>)]) -> Result<limbs::Limbs, RigError> {
         };
         let needs = if found.heads.is_empty() {
             needs_all.to_string()
+        } else if found.poor {
+            "its lines joined end to end as one: a torso from the head, the arms from its upper \
+             half, the legs from its bottom end, none of them many times the torso's length"
+                .to_string()
         } else if !found.torso {
             "a torso touching the head, and one arm and one leg at least".to_string()
         } else {
@@ -408,7 +413,11 @@ fn pieced(strokes: &[(usize, Vec<DVec2>)]) -> Result<limbs::Limbs, RigError> {
             found.heads.iter().chain(&found.loops).chain(&found.lines).copied().collect();
         named.sort_unstable();
         RigError::NotAFigure {
-            found: format!("{head}{others} and {}", lines(&found)),
+            found: format!(
+                "{head}{others} and {}{}",
+                lines(&found),
+                if found.poor { " that join as a figure only poorly" } else { "" }
+            ),
             needs,
             strokes: named,
             torso: found.torso,

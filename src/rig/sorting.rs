@@ -100,7 +100,7 @@ fn figure_use(pts: &[Vec<DVec2>], n: usize) -> Option<FigureUse> {
     if graph.pieces.len() > super::infer::MAX_PIECES {
         return None;
     }
-    let a = topology::assemble(&graph, &heads).ok()?;
+    let a = topology::assemble(&graph, &heads, f64::INFINITY).ok()?;
     let linked = |k: usize| a.used[k] && !a.on_face[k];
     let in_figure: Vec<bool> = (0..n)
         .map(|i| i == a.head || graph.pieces.iter().enumerate().any(|(k, p)| p.stroke == i && linked(k)))

@@ -84,6 +84,9 @@ pub struct Found {
     pub arms: usize,
     /// Legs found.
     pub legs: usize,
+    /// A whole figure was read, but too poorly to be one: most of its ink left out, or its
+    /// parts many times their share.
+    pub poor: bool,
 }
 
 /// The cost of a leg per torso length it falls short of half the torso.
@@ -92,6 +95,20 @@ const LEG_SHORT: f64 = 4.0;
 /// How much ink a set of limbs breaks off the strokes it takes pieces of counts against what
 /// it holds.
 const BROKEN: f64 = 0.5;
+
+/// The cost of the poorest reading that is a figure (the casual figures' readings cost up to
+/// about 0.9, the clear ones people drew up to 0.8).
+pub const MAX_COST: f64 = 1.25;
+
+/// The longest arm and leg, in torso lengths, before they cost...
+const ARM_LONG: f64 = 2.2;
+const LEG_LONG: f64 = 3.0;
+
+/// ...this much per torso length they run on.
+const LIMB_LONG: f64 = 0.5;
+
+/// A piece with this share of its length inside the head is a mark on the face.
+const FACE_SHARE: f64 = 0.6;
 
 /// What a pair of limbs' difference in length counts against what they hold.
 const UNEVEN: f64 = 0.25;
@@ -115,8 +132,10 @@ const CHAIN_TURN: f64 = 2.36;
 const HEAD_MIN: f64 = 0.06;
 const HEAD_MAX: f64 = 0.6;
 
-/// Reads the figure. `heads` are the loops with their fitted boxes and points.
-pub fn assemble(g: &Graph, heads: &[(usize, OrientedBox)]) -> Result<Assembly, Found> {
+/// Reads the figure. `heads` are the loops with their fitted boxes and points; a reading
+/// that costs more than `most` is none ([`MAX_COST`] for a figure's skeleton; sorting strokes,
+/// with decorations still among them, takes any).
+pub fn assemble(g: &Graph, heads: &[(usize, OrientedBox)], most: f64) -> Result<Assembly, Found> {
     let size = g.size;
     let meet = super::pieces::MEET * size;
     let big: Vec<&(usize, OrientedBox)> =
@@ -132,6 +151,7 @@ pub fn assemble(g: &Graph, heads: &[(usize, OrientedBox)]) -> Result<Assembly, F
         torso: false,
         arms: 0,
         legs: 0,
+        poor: false,
     };
     let mut best: Vec<Assembly> = Vec::new();
     let mut best_partial = (0usize, f64::INFINITY);
@@ -143,7 +163,16 @@ pub fn assemble(g: &Graph, heads: &[(usize, OrientedBox)]) -> Result<Assembly, F
         let on_face: Vec<bool> = g
             .pieces
             .iter()
-            .map(|p| p.points.iter().filter(|&&q| hb.holds(q)).count() * 10 >= p.points.len() * 6)
+            .map(|p| {
+                // By length, not by points: a pen dwells at a stroke's end.
+                let inside: f64 = p
+                    .points
+                    .windows(2)
+                    .filter(|w| hb.holds(w[0].lerp(w[1], 0.5)))
+                    .map(|w| w[0].distance(w[1]))
+                    .sum();
+                inside >= FACE_SHARE * p.length().max(1e-9)
+            })
             .collect();
         let gap_of = |at: DVec2| if hb.holds(at) { 0.0 } else { hb.distance_to_stroke(at) };
         for n in 0..g.nodes.len() {
@@ -200,10 +229,19 @@ pub fn assemble(g: &Graph, heads: &[(usize, OrientedBox)]) -> Result<Assembly, F
     }
     // The cheapest (the first of equals, in the order tried), and the strokes the cheapest
     // reading of other parts within the margin takes otherwise.
-    let k = (0..best.len())
-        .min_by(|&i, &j| best[i].cost.total_cmp(&best[j].cost).then(i.cmp(&j)))
-        .ok_or(found)?;
+    let Some(k) = (0..best.len()).min_by(|&i, &j| best[i].cost.total_cmp(&best[j].cost).then(i.cmp(&j)))
+    else {
+        return Err(found);
+    };
     let mut chosen = best.swap_remove(k);
+    if chosen.cost > most {
+        found.torso = true;
+        found.arms = chosen.arms.len();
+        found.legs = chosen.legs.len();
+        found.poor = true;
+        return Err(found);
+    }
+
     let mine = chosen.parts(g);
     let rival = best
         .iter()
@@ -338,6 +376,11 @@ fn read(
     // leg is no leg).
     for leg in &legs {
         cost += LEG_SHORT * (0.5 - chain_len(g, leg) / torso_len.max(1e-9)).max(0.0);
+    }
+    // No limb is many times the torso's length (an arm running on down a leg, a torso cut
+    // short at a soft cut).
+    for (limb, most) in kept.iter().map(|a| (a, ARM_LONG)).chain(legs.iter().map(|l| (l, LEG_LONG))) {
+        cost += LIMB_LONG * (chain_len(g, limb) / torso_len.max(1e-9) - most).max(0.0);
     }
     // A torso much shorter than the head is a neck or a mark.
     if torso_len < 0.5 * hb.length() {
