@@ -256,7 +256,22 @@ pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> 
     let seven = (strokes.len() == SKELETON_STROKES).then(|| labelled_links(&strokes, opts));
     let mut rivals = Vec::new();
     let (links, far, loose, unused, labelling) = match seven {
-        Some(Ok((links, labelling))) => (links, Vec::new(), Vec::new(), Vec::new(), Some(labelling)),
+        // Seven strokes the paper's way reads only unclearly (seven strokes drawn any way: a
+        // torso run on into a leg, two arms, the feet apart) that the pieces read cheaply with
+        // every stroke in the figure: as pieces.
+        Some(Ok((links, labelling))) => {
+            let pieces = (!clear(&labelling))
+                .then(|| pieced(&strokes).ok())
+                .flatten()
+                .filter(|l| l.unused.is_empty() && l.cost <= PIECES_CLEAR_COST);
+            match pieces {
+                Some(l) => {
+                    rivals = l.rivals;
+                    (l.near, l.far, l.loose, l.unused, None)
+                }
+                None => (links, Vec::new(), Vec::new(), Vec::new(), Some(labelling)),
+            }
+        }
         // Seven strokes that do not read the paper's way: as pieces, where those use them all
         // or settle what the paper's way found ambiguous.
         Some(Err(e)) => match pieced(&strokes) {
@@ -300,11 +315,18 @@ pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> 
 
 /// Whether seven strokes read clearly as the paper's seven links, one stroke each.
 pub(crate) fn reads_as_seven(strokes: &[(usize, Vec<DVec2>)]) -> bool {
-    labelled_links(strokes, &RigOptions::default()).is_ok_and(|(_, l)| {
-        let margin = l.runner_up.as_ref().map_or(f64::INFINITY, |r| r.1 - l.cost);
-        l.cost <= SEVEN_CLEAR_COST && margin >= SEVEN_CLEAR_MARGIN
-    })
+    labelled_links(strokes, &RigOptions::default()).is_ok_and(|(_, l)| clear(&l))
 }
+
+/// Whether a labelling of seven strokes is clear: cheap and well ahead of any other.
+fn clear(l: &Labelling) -> bool {
+    let margin = l.runner_up.as_ref().map_or(f64::INFINITY, |r| r.1 - l.cost);
+    l.cost <= SEVEN_CLEAR_COST && margin >= SEVEN_CLEAR_MARGIN
+}
+
+/// A reading of pieces this cheap (in figure sizes of ink) is taken over an unclear labelling
+/// of seven strokes.
+const PIECES_CLEAR_COST: f64 = 0.3;
 
 /// A labelling of seven strokes this cheap (in median link lengths: the paper's sketches cost
 /// 0.1 to 0.3), ahead of any other by this much (theirs by 0.8 to 1.1), reads them clearly as

@@ -45,6 +45,8 @@ pub struct Limbs {
     pub unused: Vec<usize>,
     /// Strokes the figure reads two ways: the stroke, the part it was read as, the other.
     pub rivals: Vec<(usize, &'static str, &'static str)>,
+    /// What the reading cost ([`Assembly::cost`]).
+    pub cost: f64,
 }
 
 /// Turns an assembly into links. `points(stroke)` gives a stroke's canvas points.
@@ -159,7 +161,7 @@ pub fn links<'a>(g: &Graph, a: &Assembly, points: impl Fn(usize) -> &'a [DVec2])
             Loose { stroke: r.stroke, points: range, ink }
         })
         .collect();
-    Limbs { near, far, loose, unused, rivals: a.rivals.clone() }
+    Limbs { near, far, loose, unused, rivals: a.rivals.clone(), cost: a.cost }
 }
 
 /// A made foot for a leg whose lower leg is `shin`: from its distal end along `forward`, a
