@@ -17,8 +17,10 @@ use glam::DVec2;
 use motion_doodles::rig::{self, infer, Joint, LinkRole, RigError, RigOptions};
 use std::collections::BTreeMap;
 
-/// The seed the figure reading was tuned on.
+/// The seed the figure reading was tuned on...
 const TUNING_SEED: u64 = 36;
+/// ...and a second one, for failures of kinds the first has too few of.
+const SECOND_TUNING_SEED: u64 = 37;
 /// The seed it is only measured on.
 const EVALUATION_SEED: u64 = 0x5EED_0036;
 /// Figures per seed, each read without layers and with them.
@@ -119,10 +121,10 @@ fn measure(seed: u64) -> (f64, f64, String) {
             if verdict.is_some() {
                 *why.entry(w).or_default() += 1;
             }
-            // For a look at what went wrong: CASUAL_FAILURES=DIR writes the tuning seed's.
-            if let (Some(dir), true) = (std::env::var_os("CASUAL_FAILURES"), seed == TUNING_SEED) {
+            // For a look at what went wrong: CASUAL_FAILURES=DIR writes the tuning seeds'.
+            if let (Some(dir), true) = (std::env::var_os("CASUAL_FAILURES"), seed != EVALUATION_SEED) {
                 let layers = if verdict.is_none() { "layered-" } else { "" };
-                let name = format!("{figure:03}-{layers}{}.json", w.replace(' ', "-"));
+                let name = format!("{seed}-{figure:03}-{layers}{}.json", w.replace(' ', "-"));
                 let _ = std::fs::create_dir_all(&dir);
                 let mut doc: serde_json::Value =
                     serde_json::from_str(&doodle_gen::write::to_json(&g)).expect("generated JSON");
@@ -156,6 +158,13 @@ fn measure(seed: u64) -> (f64, f64, String) {
 fn casual_figures_of_the_tuning_seed_are_read_right() {
     let (unlayered, layered, report) = measure(TUNING_SEED);
     println!("{report}tuning seed: {unlayered:.3} right without layers, {layered:.3} with them");
+    assert!(unlayered >= RIGHT && layered >= RIGHT, "{report}");
+}
+
+#[test]
+fn casual_figures_of_the_second_tuning_seed_are_read_right() {
+    let (unlayered, layered, report) = measure(SECOND_TUNING_SEED);
+    println!("{report}second tuning seed: {unlayered:.3} right without layers, {layered:.3} with them");
     assert!(unlayered >= RIGHT && layered >= RIGHT, "{report}");
 }
 

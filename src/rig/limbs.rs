@@ -101,6 +101,24 @@ pub fn links<'a>(g: &Graph, a: &Assembly, points: impl Fn(usize) -> &'a [DVec2])
         // Oriented from the neck down: the hip is at the far end.
         reversed: !runs[0].reversed,
     };
+    let mut torso_run = torso_run;
+    // The near leg's runs, its foot apart; where the torso runs on into it through a soft cut
+    // (nothing marks the hips), the hips are placed by the body's proportions.
+    let mut leg_runs: Vec<(Vec<Run>, Option<Run>)> = a
+        .legs
+        .iter()
+        .map(|chain| {
+            let runs: Vec<Run> = chain.iter().map(|&o| run_of(o)).collect();
+            let (body, foot) = foot_of(g, chain, &runs);
+            (body.to_vec(), foot)
+        })
+        .collect();
+    let (last, e) = a.torso[a.torso.len() - 1];
+    if g.soft[g.pieces[last].ends[1 - e]] {
+        if let Some((body, _)) = leg_runs.iter_mut().find(|(b, _)| b[0].stroke == torso_run.stroke) {
+            place_soft_hip(&mut torso_run, g.pieces[last].length(), body);
+        }
+    }
     let torso = make(LinkRole::Torso, Side::Near, torso_run);
 
     let mut near = vec![head_link, torso];
@@ -114,10 +132,8 @@ pub fn links<'a>(g: &Graph, a: &Assembly, points: impl Fn(usize) -> &'a [DVec2])
         loose.extend(rest);
     }
     let mut leg_links: Vec<Vec<Link>> = Vec::new();
-    for (chain, &side) in a.legs.iter().zip(&sides) {
-        let runs: Vec<Run> = chain.iter().map(|&o| run_of(o)).collect();
-        let (body, foot) = foot_of(g, chain, &runs);
-        let (upper, lower, rest) = split_two(body);
+    for ((body, foot), &side) in leg_runs.into_iter().zip(&sides) {
+        let (upper, lower, rest) = split_two(&body);
         let mut l = vec![make(LinkRole::UpperLeg, side, upper), make(LinkRole::LowerLeg, side, lower)];
         if let Some(f) = foot {
             l.push(make(LinkRole::Foot, side, f));
@@ -289,6 +305,37 @@ fn foot_of<'r>(g: &Graph, chain: &[Oriented], runs: &'r [Run]) -> (&'r [Run], Op
         (runs, None)
     }
 }
+
+/// Moves the hips between a torso and the leg it runs on into through a soft cut to where
+/// the body's proportions put them: the torso `HIP_SHARE` of the torso and leg together,
+/// within the two pieces either side of the cut (a tenth of them kept each side).
+fn place_soft_hip(torso: &mut Run, last_piece: f64, leg: &mut [Run]) {
+    let torso_len = torso.to - torso.from;
+    let leg_len: f64 = leg.iter().map(|r| r.to - r.from).sum();
+    // Along the stroke from the neck, the hips are at `torso_len`, between the torso's last
+    // piece and the leg's first.
+    let lo = torso_len - 0.9 * last_piece.min(torso_len);
+    let hi = torso_len + 0.9 * (leg[0].to - leg[0].from);
+    let at = (HIP_SHARE * (torso_len + leg_len)).clamp(lo, hi);
+    let shift = at - torso_len;
+    // The torso's proximal end, at the hips, is `to` when it is reversed; the leg's, also at
+    // the hips, likewise.
+    if torso.reversed {
+        torso.to += shift;
+    } else {
+        torso.from -= shift;
+    }
+    let leg0 = &mut leg[0];
+    if leg0.reversed {
+        leg0.to -= shift;
+    } else {
+        leg0.from += shift;
+    }
+}
+
+/// The torso's share of the length from the neck to the ankle (a leg about one and a half
+/// torsos long, as bodies and stick figures have it).
+const HIP_SHARE: f64 = 0.4;
 
 /// A foot is shorter than this share of the rest of its leg.
 const FOOT_SHARE: f64 = 0.55;

@@ -64,6 +64,9 @@ pub struct Graph {
     pub pieces: Vec<Piece>,
     /// Where each node is.
     pub nodes: Vec<DVec2>,
+    /// Per node, whether it is a soft cut's (the middle of a long straight run, which nothing
+    /// else meets).
+    pub soft: Vec<bool>,
     /// The input indices of the closed strokes (loops), not cut.
     pub loops: Vec<usize>,
     /// The input indices of the open strokes too short to be pieces (dots, dashes).
@@ -494,8 +497,9 @@ pub fn cut(strokes: &[(usize, Vec<DVec2>)], closed: &[bool]) -> Graph {
     for p in &mut pieces {
         p.ends = p.ends.map(|e| index[root(&parent, e)]);
     }
+    let soft = joined.iter().map(|j| j.1 == 0).collect();
     let nodes = joined.into_iter().map(|(c, n)| if n == 0 { c } else { c / n as f64 }).collect();
-    Graph { pieces, nodes, loops, dots, size }
+    Graph { pieces, nodes, soft, loops, dots, size }
 }
 
 #[cfg(test)]

@@ -347,45 +347,46 @@ fn read(
     let mut arms_first = used.clone();
     let (arms_b, cost_b) = arms_of(&mut arms_first);
     let legs_b = chains(g, hip, &mut arms_first, 2, &[]);
-    let left = |u: &[bool]| g.pieces.iter().zip(u).filter(|(_, &x)| !x).map(|(p, _)| p.length()).sum::<f64>();
-    let a_whole = !legs_a.is_empty() && !arms_a.is_empty();
-    let b_whole = !legs_b.is_empty() && !arms_b.is_empty();
-    let a_total = cost_a + left(&legs_first) / size;
-    let b_total = cost_b + left(&arms_first) / size;
-    let (legs, kept, arm_cost, taken) = if b_whole && (!a_whole || b_total < a_total) {
-        (legs_b, arms_b, cost_b, arms_first)
-    } else {
-        (legs_a, arms_a, cost_a, legs_first)
-    };
-    used = taken;
-    let mut cost = 2.0 * gap / size + arm_cost;
-    // Ink the reading leaves out.
-    let unused: f64 =
-        g.pieces.iter().enumerate().filter(|(k, _)| !used[*k]).map(|(_, p)| p.length()).sum::<f64>();
-    cost += unused / size;
-    // A leg goes away from the head.
+    // What a reading with these limbs costs.
     let centre = hb.centre;
     let hip_at = g.nodes[hip];
-    for leg in &legs {
-        let tip = g.nodes[end_node(*leg.last().expect("a chain has a piece"))];
-        if tip.distance(centre) < hip_at.distance(centre) {
+    let cost_of = |legs: &[Vec<Oriented>], arms: &[Vec<Oriented>], arm_cost: f64, used: &[bool]| {
+        let mut cost = 2.0 * gap / size + arm_cost;
+        // Ink the reading leaves out.
+        let unused: f64 = g.pieces.iter().zip(used).filter(|(_, &u)| !u).map(|(p, _)| p.length()).sum();
+        cost += unused / size;
+        // A leg goes away from the head.
+        for leg in legs {
+            let tip = g.nodes[end_node(*leg.last().expect("a chain has a piece"))];
+            if tip.distance(centre) < hip_at.distance(centre) {
+                cost += 1.0;
+            }
+        }
+        // A leg is not much shorter than the torso (a foot at the end of a torso drawn on into
+        // a leg is no leg).
+        for leg in legs {
+            cost += LEG_SHORT * (0.5 - chain_len(g, leg) / torso_len.max(1e-9)).max(0.0);
+        }
+        // No limb is many times the torso's length (an arm running on down a leg, a torso cut
+        // short at a soft cut).
+        for (limb, most) in arms.iter().map(|a| (a, ARM_LONG)).chain(legs.iter().map(|l| (l, LEG_LONG))) {
+            cost += LIMB_LONG * (chain_len(g, limb) / torso_len.max(1e-9) - most).max(0.0);
+        }
+        // A torso much shorter than the head is a neck or a mark.
+        if torso_len < 0.5 * hb.length() {
             cost += 1.0;
         }
-    }
-    // A leg is not much shorter than the torso (a foot at the end of a torso drawn on into a
-    // leg is no leg).
-    for leg in &legs {
-        cost += LEG_SHORT * (0.5 - chain_len(g, leg) / torso_len.max(1e-9)).max(0.0);
-    }
-    // No limb is many times the torso's length (an arm running on down a leg, a torso cut
-    // short at a soft cut).
-    for (limb, most) in kept.iter().map(|a| (a, ARM_LONG)).chain(legs.iter().map(|l| (l, LEG_LONG))) {
-        cost += LIMB_LONG * (chain_len(g, limb) / torso_len.max(1e-9) - most).max(0.0);
-    }
-    // A torso much shorter than the head is a neck or a mark.
-    if torso_len < 0.5 * hb.length() {
-        cost += 1.0;
-    }
+        cost
+    };
+    let a_whole = !legs_a.is_empty() && !arms_a.is_empty();
+    let b_whole = !legs_b.is_empty() && !arms_b.is_empty();
+    let a_total = cost_of(&legs_a, &arms_a, cost_a, &legs_first);
+    let b_total = cost_of(&legs_b, &arms_b, cost_b, &arms_first);
+    let (legs, kept, cost, used) = if b_whole && (!a_whole || b_total < a_total) {
+        (legs_b, arms_b, b_total, arms_first)
+    } else {
+        (legs_a, arms_a, a_total, legs_first)
+    };
     let whole = !legs.is_empty() && !kept.is_empty();
     let on_face = on_face.to_vec();
     (
