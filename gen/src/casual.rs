@@ -525,7 +525,9 @@ fn leg_angles(view: View, act: Act, rng: &mut Rng) -> [(f64, f64, f64); 2] {
                 let foot = if act == Act::KneeRaised && i == raised {
                     shin + rng.range(deg(70.0), deg(100.0))
                 } else if feet_down {
-                    rng.range(deg(20.0), deg(45.0))
+                    // Down and out, turned off the shin by enough to see (a foot drawn straight
+                    // on from the shin is no foot anyone can tell).
+                    shin + rng.range(deg(25.0), deg(50.0))
                 } else {
                     rng.range(deg(70.0), deg(100.0))
                 };

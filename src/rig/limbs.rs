@@ -110,7 +110,9 @@ pub fn links<'a>(g: &Graph, a: &Assembly, points: impl Fn(usize) -> &'a [DVec2])
         .map(|chain| {
             let runs: Vec<Run> = chain.iter().map(|&o| run_of(o)).collect();
             let (body, foot) = foot_of(g, chain, &runs);
-            (body.to_vec(), foot)
+            let mut body = body.to_vec();
+            let foot = foot.or_else(|| bent_foot(&mut body, &points));
+            (body, foot)
         })
         .collect();
     let (last, e) = a.torso[a.torso.len() - 1];
@@ -336,6 +338,72 @@ fn place_soft_hip(torso: &mut Run, last_piece: f64, leg: &mut [Run]) {
 /// The torso's share of the length from the neck to the ankle (a leg about one and a half
 /// torsos long, as bodies and stick figures have it).
 const HIP_SHARE: f64 = 0.4;
+
+/// A foot drawn on in the leg's last stroke with a bend gentler than a corner (feet turned down
+/// and out in a front view): the leg's last run is cut where it bends most, by over
+/// `FOOT_BEND`, between `FOOT_NEAR` and `FOOT_FAR` of the leg's length from its end. Returns
+/// the foot, the leg's last run shortened to the bend.
+fn bent_foot<'a>(body: &mut [Run], points: &impl Fn(usize) -> &'a [DVec2]) -> Option<Run> {
+    let leg: f64 = body.iter().map(|r| r.to - r.from).sum();
+    let last = body.last_mut()?;
+    let (ink, _) = ink_run(points(last.stroke), last.from, last.to);
+    if ink.len() < 3 || leg <= 0.0 {
+        return None;
+    }
+    // Arc lengths from the run's distal end (the toe's).
+    let mut pts = ink;
+    if !last.reversed {
+        pts.reverse();
+    }
+    let mut arc = vec![0.0];
+    for w in pts.windows(2) {
+        arc.push(arc[arc.len() - 1] + w[0].distance(w[1]));
+    }
+    let at = |s: f64| {
+        let k = arc.partition_point(|&a| a < s).clamp(1, arc.len() - 1);
+        let f = ((s - arc[k - 1]) / (arc[k] - arc[k - 1]).max(1e-9)).clamp(0.0, 1.0);
+        pts[k - 1].lerp(pts[k], f)
+    };
+    let run_len = arc[arc.len() - 1];
+    let reach = FOOT_REACH * leg;
+    let mut best: Option<(f64, f64)> = None;
+    let steps = 24;
+    for i in 0..=steps {
+        let s = leg * (FOOT_NEAR + (FOOT_FAR - FOOT_NEAR) * i as f64 / steps as f64);
+        if s + reach > run_len {
+            break;
+        }
+        let (toe_side, hip_side) = (at((s - reach).max(0.0)), at(s + reach));
+        let p = at(s);
+        let (a, b) = (p - hip_side, toe_side - p);
+        let turn = a.perp_dot(b).atan2(a.dot(b)).abs();
+        if turn > FOOT_BEND && best.is_none_or(|x| turn > x.1) {
+            best = Some((s, turn));
+        }
+    }
+    let (s, _) = best?;
+    // The cut in the stroke's arc: `s` from the distal end.
+    let foot = if last.reversed {
+        let cut = last.from + s;
+        let foot = Run { from: last.from, to: cut, ..*last };
+        last.from = cut;
+        foot
+    } else {
+        let cut = last.to - s;
+        let foot = Run { from: cut, to: last.to, ..*last };
+        last.to = cut;
+        foot
+    };
+    Some(foot)
+}
+
+/// A bent foot turns off the shin by more than this, radians (18°)...
+const FOOT_BEND: f64 = 0.31;
+/// ...measured this share of the leg's length either side of the bend...
+const FOOT_REACH: f64 = 0.05;
+/// ...between these shares of the leg's length from its end.
+const FOOT_NEAR: f64 = 0.07;
+const FOOT_FAR: f64 = 0.3;
 
 /// A foot is shorter than this share of the rest of its leg.
 const FOOT_SHARE: f64 = 0.55;
