@@ -126,6 +126,9 @@ pub const MEET: f64 = 0.06;
 /// at its end when the end is a junction on the line (about 12° at two `meet`s back).
 const APPROACH: f64 = 0.4;
 
+/// A corner of one stroke this near another (in `meet`s) is on it.
+const CORNER_TOUCH: f64 = 0.35;
+
 /// An end within this many `meet`s of a line touches it...
 const TOUCH: f64 = 0.25;
 
@@ -373,6 +376,27 @@ pub fn cut(strokes: &[(usize, Vec<DVec2>)], closed: &[bool]) -> Graph {
         }
     }
 
+    // A corner of one stroke on another (both arms drawn as one V whose point touches the
+    // torso): a junction of the two.
+    for m in 0..lines.len() {
+        let corners: Vec<f64> = cuts[m].iter().filter(|c| c.1 == 1).map(|c| c.0).collect();
+        for s_m in corners {
+            let at = lines[m].at(s_m);
+            for (k, line) in lines.iter().enumerate() {
+                if k == m {
+                    continue;
+                }
+                let (d, s) = line.nearest(at);
+                if d < CORNER_TOUCH * meet {
+                    let len = line.length();
+                    if s > meet && s < len - meet {
+                        cuts[k].push((s, 2));
+                    }
+                    ties.push(((k, s), (m, s_m)));
+                }
+            }
+        }
+    }
     // Nodes: the sum of their points and how many; a soft cut's node (count 0) is its own.
     let mut nodes: Vec<(DVec2, usize)> = Vec::new();
     let node_of = |p: DVec2, nodes: &mut Vec<(DVec2, usize)>| -> usize {
@@ -559,6 +583,18 @@ mod tests {
         assert!(top.is_some() && top == arm, "{:?}", g.nodes);
         // A piece is never folded into a loop by it.
         assert!(g.pieces.iter().all(|p| p.ends[0] != p.ends[1]));
+    }
+
+    #[test]
+    fn a_corner_touching_a_line_is_a_junction() {
+        // Both arms as one V whose point touches the torso's side without crossing it.
+        let torso = line(DVec2::new(50.0, 0.0), DVec2::new(50.0, 200.0), 40);
+        let mut arms = line(DVec2::new(0.0, 20.0), DVec2::new(49.5, 60.0), 20);
+        arms.extend(line(DVec2::new(49.5, 60.0), DVec2::new(5.0, 110.0), 20).into_iter().skip(1));
+        let g = cut(&[(0, torso), (1, arms)], &[false; 2]);
+        let at = meeting(&g).into_iter().find(|(n, _)| n.distance(DVec2::new(50.0, 60.0)) < 3.0).map(|n| n.1);
+        // Two torso pieces and the two arms meet there.
+        assert_eq!(at, Some(4), "{:?}", meeting(&g));
     }
 
     #[test]
