@@ -175,6 +175,35 @@ fn casual_figures_of_the_evaluation_seed_are_read_right() {
     assert!(unlayered >= RIGHT && layered >= RIGHT, "{unlayered:.3} without layers, {layered:.3} with them");
 }
 
+/// A decoration rides its own link and those joined to it, vertex by vertex: hair reaching
+/// down beside the shoulder rides the head, not the arm that happens to be nearer its tip.
+#[test]
+fn decorations_ride_their_link_and_its_neighbours_only() {
+    use motion_doodles::rig::{NodeId, Part, Side, StrokeKind};
+    let mut rng = Rng::new(SECOND_TUNING_SEED);
+    let mut on_head = 0;
+    for figure in 0..FIGURES {
+        let (g, _) = casual_sketch(&mut rng);
+        let sketch = rig::sorted(unlayered(&to_sketch(&g)));
+        let Ok(rig) = infer(&sketch, &RigOptions::default()) else { continue };
+        let ch = rig::build(&sketch, &rig, &rig::CharacterOptions::default());
+        let limbs: Vec<usize> = [Part::UpperArm, Part::LowerArm, Part::UpperLeg, Part::LowerLeg, Part::Foot]
+            .into_iter()
+            .flat_map(|p| [Side::Near, Side::Far].map(|s| ch.skeleton.index(NodeId::limb(p, s))))
+            .collect();
+        for st in ch.strokes.iter().filter(|s| s.kind == StrokeKind::Annotation(LinkRole::Head)) {
+            on_head += 1;
+            assert!(
+                st.weights.iter().all(|w| w.iter().all(|&(n, x)| x == 0.0 || !limbs.contains(&n))),
+                "figure {figure}: stroke {} on the head rides a limb: {:?}",
+                st.stroke,
+                st.weights
+            );
+        }
+    }
+    assert!(on_head >= 100, "only {on_head} decorations on heads");
+}
+
 /// Text, a scribble, a box, a face with no body: one error that says what was found and
 /// what a figure needs, naming strokes.
 #[test]

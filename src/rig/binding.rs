@@ -157,7 +157,7 @@ pub(super) fn bind(
         let closest = rig.mark(i).unwrap_or_else(|| annotation_link(&pts, &all, &rig.joints).0);
         let roles: Vec<(usize, usize, f64)> = match binding {
             Binding::Rigid => vec![(closest, closest, 0.0); pts.len()],
-            Binding::PerVertex => blend_roles(&pts, &all, blend),
+            Binding::PerVertex => blend_roles(&pts, &all, closest, blend),
         };
         let (rest, mut weights): (Vec<DVec2>, Vec<Influences>) = pts
             .iter()

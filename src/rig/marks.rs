@@ -200,8 +200,18 @@ fn crossing(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> Option<f64> {
 /// For each vertex of an annotation: the link (index in `links`) before and after the nearest change of closest
 /// link along the stroke, and how far (0..1) it has blended into the second, over `blend` px
 /// of arc length either side of the change.
-pub(crate) fn blend_roles(pts: &[DVec2], links: &[Link], blend: f64) -> Vec<(usize, usize, f64)> {
-    let own: Vec<usize> = pts.iter().map(|&p| closest_link(&[p], links)).collect();
+pub(crate) fn blend_roles(
+    pts: &[DVec2],
+    links: &[Link],
+    around: usize,
+    blend: f64,
+) -> Vec<(usize, usize, f64)> {
+    // Only the stroke's own link and those joined to it: a strand of hair that reaches down
+    // beside the shoulder rides the head, not the arm.
+    let near: Vec<usize> =
+        (0..links.len()).filter(|&i| i == around || joined(&links[i], &links[around])).collect();
+    let subset: Vec<Link> = near.iter().map(|&i| links[i].clone()).collect();
+    let own: Vec<usize> = pts.iter().map(|&p| near[closest_link(&[p], &subset)]).collect();
     let arc = super::fit::arc_lengths(pts);
     let changes: Vec<(f64, usize, usize)> = (1..pts.len())
         .filter(|&k| own[k] != own[k - 1])
@@ -226,4 +236,23 @@ pub(crate) fn blend_roles(pts: &[DVec2], links: &[Link], blend: f64) -> Vec<(usi
             _ => (own[k], own[k], 0.0),
         })
         .collect()
+}
+
+/// Whether two links are joined end to end: the head and the torso, the torso and an upper
+/// limb, an upper limb and its lower one, a shin and its foot, each limb on its own side.
+fn joined(a: &Link, b: &Link) -> bool {
+    use LinkRole::{Foot, Head, LowerArm, LowerLeg, Torso, UpperArm, UpperLeg};
+    let body = |l: &Link| matches!(l.role, Head | Torso);
+    let pair = |x: LinkRole, y: LinkRole| {
+        matches!(
+            (x, y),
+            (Head, Torso)
+                | (Torso, UpperArm)
+                | (Torso, UpperLeg)
+                | (UpperArm, LowerArm)
+                | (UpperLeg, LowerLeg)
+                | (LowerLeg, Foot)
+        )
+    };
+    (pair(a.role, b.role) || pair(b.role, a.role)) && (body(a) || body(b) || a.side == b.side)
 }
