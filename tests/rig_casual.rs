@@ -5,8 +5,8 @@
 //!
 //! A figure is right when the head stroke is the head, no decoration is taken for a link, and
 //! the neck, the hip and every drawn ankle lie within 10% of the figure's height of where they
-//! are drawn. The tuning seed is the one the reading was tuned on; the evaluation seed is
-//! only ever run, its summary read.
+//! are drawn. The two tuning seeds are the ones the reading was tuned on; the evaluation seed
+//! is only ever run, its summary read.
 
 use doodle_gen::casual::{casual_sketch, not_figure, CasualTruth, NotFigure, View};
 use doodle_gen::hand::Hand;
@@ -25,10 +25,9 @@ const SECOND_TUNING_SEED: u64 = 37;
 const EVALUATION_SEED: u64 = 0x5EED_0036;
 /// Figures per seed, each read without layers and with them.
 const FIGURES: usize = 300;
-/// The share that must be right. The issue asks for 0.95; the reading reaches about 0.88 on
-/// the tuning seed and 0.82 on the evaluation seed today, and this floor keeps it from sliding
-/// back.
-const RIGHT: f64 = 0.8;
+/// The share that must be right, as the issue asks. The reading reaches about 0.96 on the
+/// tuning seeds and 0.97 on the evaluation seed today.
+const RIGHT: f64 = 0.95;
 
 /// The sketch as a file without layers gives it: the order rule's layers, to be read again.
 fn unlayered(s: &Sketch) -> Sketch {
