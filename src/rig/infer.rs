@@ -272,10 +272,11 @@ pub fn infer(sketch: &Sketch, opts: &RigOptions) -> Result<SketchRig, RigError> 
                 None => (links, Vec::new(), Vec::new(), Vec::new(), Some(labelling)),
             }
         }
-        // Seven strokes that do not read the paper's way: as pieces, where those use them all
-        // or settle what the paper's way found ambiguous.
+        // Seven strokes that do not read the paper's way: as pieces, where those use them all,
+        // settle what the paper's way found ambiguous, or find a figure with two sides (no
+        // figure of the paper's seven links, whose error then says which do not meet).
         Some(Err(e)) => match pieced(&strokes) {
-            Ok(l) if l.unused.is_empty() || matches!(e, RigError::Ambiguous { .. }) => {
+            Ok(l) if l.unused.is_empty() || matches!(e, RigError::Ambiguous { .. }) || !l.far.is_empty() => {
                 rivals = l.rivals;
                 (l.near, l.far, l.loose, l.unused, None)
             }
