@@ -113,6 +113,9 @@ const FACE_SHARE: f64 = 0.6;
 /// What a pair of limbs' difference in length counts against what they hold.
 const UNEVEN: f64 = 0.25;
 
+/// The most times a limb's chains from one piece branch in two.
+const MAX_BRANCHES: usize = 4;
+
 /// The most chains (and their beginnings) from one node that are paired up for the limbs.
 const MAX_CHAIN_OPTIONS: usize = 16;
 
@@ -432,49 +435,60 @@ fn chains(g: &Graph, from: usize, used: &mut [bool], most: usize, stops: &[usize
         if !link_like(g, p) {
             continue;
         }
-        let mut chain = vec![(p, e)];
-        let mut taken = vec![p];
-        let mut seen = vec![from];
-        loop {
+        // The straightest way on at each node, and at a node where two ways are about as
+        // good (two knees drawn side by side meet at one), the second one too, a few times.
+        let mut stack: Vec<(Vec<Oriented>, Vec<usize>)> = vec![(vec![(p, e)], vec![from])];
+        let mut branches = 0;
+        while let Some((chain, mut seen)) = stack.pop() {
             let &(last, le) = chain.last().expect("one at least");
             let lp = &g.pieces[last];
             let at = lp.ends[1 - le];
             if seen.contains(&at) || chain.len() >= MAX_CHAIN_PIECES {
-                break;
+                all.push(chain);
+                continue;
             }
             // Through the hips only along its own stroke (an arm hanging past them), never on
             // down a leg.
             let stop = stops.contains(&at);
             seen.push(at);
             let incoming = -lp.leaving(1 - le, reach);
-            let next = g
+            let mut next: Vec<(bool, f64, usize, usize)> = g
                 .pieces
                 .iter()
                 .enumerate()
-                .filter(|(q, _)| !used[*q] && !taken.contains(q) && link_like(g, *q))
+                .filter(|(q, _)| !used[*q] && chain.iter().all(|c| c.0 != *q) && link_like(g, *q))
                 .filter_map(|(q, qp)| {
                     let qe = qp.end_at(at)?;
                     let out = qp.leaving(qe, reach);
                     let turn = incoming.perp_dot(out).atan2(incoming.dot(out)).abs();
                     // The stroke's own next piece first: a limb drawn in one stroke goes on in
-                    // it, whatever else meets there (two knees side by side).
+                    // it, whatever else meets there.
                     let own = qp.stroke == lp.stroke && (qp.from == lp.to || qp.to == lp.from);
                     (turn < CHAIN_TURN && (own || !stop)).then_some((!own, turn, q, qe))
                 })
-                .min_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)))
-                .map(|(_, turn, q, qe)| (turn, q, qe));
-            let Some((_, q, qe)) = next else { break };
-            chain.push((q, qe));
-            taken.push(q);
+                .collect();
+            next.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+            if next.is_empty() {
+                all.push(chain);
+                continue;
+            }
+            let ways = if !next[0].0 || next.len() < 2 || branches >= MAX_BRANCHES { 1 } else { 2 };
+            branches += ways - 1;
+            for &(_, _, q, qe) in next[..ways].iter().rev() {
+                let mut c = chain.clone();
+                c.push((q, qe));
+                stack.push((c, seen.clone()));
+            }
         }
-        all.push(chain);
     }
     // Every chain and each of its beginnings (a leg whose foot touches the other foot runs on
     // up the other leg): the set of at most `most` that share no piece and hold the most ink.
     let mut options: Vec<Vec<Oriented>> = Vec::new();
     for c in all {
         for k in 1..=c.len() {
-            options.push(c[..k].to_vec());
+            if !options.iter().any(|o| o[..] == c[..k]) {
+                options.push(c[..k].to_vec());
+            }
         }
     }
     let len = |c: &[Oriented]| chain_len(g, c);
