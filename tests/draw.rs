@@ -45,8 +45,12 @@ fn send(port: u16, request: &[u8]) -> (u16, Vec<u8>) {
 }
 
 fn post(port: u16, host: &str, extra: &str, body: &[u8]) -> (u16, serde_json::Value) {
+    post_to(port, "/convert", host, extra, body)
+}
+
+fn post_to(port: u16, path: &str, host: &str, extra: &str, body: &[u8]) -> (u16, serde_json::Value) {
     let mut req = format!(
-        "POST /convert HTTP/1.1\r\nHost: {host}\r\nContent-Type: application/json\r\n{extra}Content-Length: {}\r\n\r\n",
+        "POST {path} HTTP/1.1\r\nHost: {host}\r\nContent-Type: application/json\r\n{extra}Content-Length: {}\r\n\r\n",
         body.len()
     )
     .into_bytes();
@@ -60,6 +64,64 @@ fn folder(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
+}
+
+/// At each pen-up the page asks `/rig` what the strokes so far read as: the walker's skeleton
+/// is read whole once its seven links are drawn; before that the answer says what is missing,
+/// naming the strokes, or reads what there is; nothing is written.
+#[test]
+fn the_rig_of_the_strokes_so_far_is_read_at_each_pen_up() {
+    let out = folder("rig");
+    let server = start(&out);
+    let port = server.port;
+    let host = format!("127.0.0.1:{port}");
+    let walker: serde_json::Value = serde_json::from_slice(
+        &std::fs::read(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/walker.json")).unwrap(),
+    )
+    .unwrap();
+    let strokes = walker["strokes"].as_array().unwrap();
+    let skeleton = strokes.iter().filter(|s| s["layer"] == "skeleton").count();
+    for n in 1..=skeleton {
+        let mut doc = walker.clone();
+        doc["strokes"] = serde_json::Value::Array(strokes[..n].to_vec());
+        let (status, r) = post_to(
+            port,
+            "/rig",
+            &host,
+            &format!("Origin: http://{host}\r\n"),
+            &serde_json::to_vec(&doc).unwrap(),
+        );
+        if n < skeleton {
+            // Some links drawn: what is missing, naming the strokes, or a first reading of them.
+            if status == 422 {
+                let msg = r["error"]["message"].as_str().unwrap();
+                assert!(
+                    msg.contains("stroke") && !r["error"]["strokes"].as_array().unwrap().is_empty(),
+                    "{msg}"
+                );
+            } else {
+                assert_eq!(status, 200, "{n} strokes: {r}");
+            }
+            if n == 1 {
+                assert_eq!(status, 422, "one stroke is no figure: {r}");
+            }
+        } else {
+            assert_eq!(status, 200, "{r}");
+            let labels: Vec<&str> =
+                r["links"].as_array().unwrap().iter().map(|l| l["label"].as_str().unwrap()).collect();
+            for want in ["head", "torso", "upper_arm", "lower_arm", "upper_leg", "lower_leg", "foot"] {
+                assert!(labels.contains(&want), "{labels:?}");
+            }
+            assert!(r["joints"]["hip"].is_array() && r["facing"].is_string(), "{r}");
+            assert_eq!(r["layers"].as_array().unwrap().len(), n);
+        }
+    }
+    assert_eq!(std::fs::read_dir(&out).unwrap().count(), 0, "the rig writes nothing");
+    // The same checks as every request.
+    let (status, _) = post_to(port, "/rig", &host, "Origin: http://evil.example\r\n", b"{}");
+    assert_eq!(status, 403);
+    let (status, _) = send(port, format!("GET /rig HTTP/1.1\r\nHost: {host}\r\n\r\n").as_bytes());
+    assert_eq!(status, 405);
 }
 
 #[test]

@@ -1,7 +1,8 @@
 // The drawing page in a real browser: Debian's Chromium, headless, driven by playwright-core
 // with real pointer events (through the DevTools protocol, a pen with pressure for some
 // strokes). It draws the walker of examples/walker.json stroke by stroke at its own pace,
-// sets the ground, saves the stroke log and the SVG, converts against `doodle draw`, and
+// sets the ground, checks the rig read live at each pen-up (bones and labels on the page, the
+// live region's words), saves the stroke log and the SVG, converts against `doodle draw`, and
 // checks what comes back; then a rig error, marked on its stroke; then the page opened as a
 // file.
 //
@@ -94,6 +95,14 @@ try {
     await stroke(pts, pen);
     await new Promise((r) => setTimeout(r, 60));
   }
+  // The live rig: read at each pen-up, the skeleton's bones and labels drawn once its links
+  // are, and said in the live region.
+  const live = () => page.evaluate(() => document.querySelector("#live").textContent);
+  await page.waitForFunction(() => document.querySelector("#live").textContent.startsWith("rig: "), null, { timeout: 5000 }).catch(() => {});
+  const said = await live();
+  check(/^rig: head, torso, .*foot.*; facing (right|left)/.test(said), `the live region states the rig: ${said.slice(0, 120)}`);
+  const rigLabels = await page.evaluate(() => (state.rig ? state.rig.links.map((l) => l.label) : []));
+  check(["head", "torso", "upper_arm", "lower_arm", "upper_leg", "lower_leg", "foot"].every((l) => rigLabels.includes(l)), `the page holds the rig's seven links (${rigLabels})`);
   await page.screenshot({ path: join(out, "draw-page.png") });
   // A stray stroke on the foreground, by its button, then undone with Z.
   const count = () => page.evaluate(() => state.strokes.length);
@@ -164,6 +173,12 @@ try {
   await page.click("#clear");
   await page.keyboard.press("1");
   const sk = walker.strokes.filter((s) => s.layer === "skeleton");
+  // One link is no figure yet: the live region says what is missing, naming strokes.
+  await stroke(sk[0].points, false);
+  await page.waitForFunction(() => document.querySelector("#live").textContent.startsWith("no rig yet"), null, { timeout: 5000 }).catch(() => {});
+  const first = await live();
+  check(/^no rig yet: found .*stroke/.test(first) && (await page.evaluate(() => state.rig === null)), `after one stroke the live region says what is missing: ${first.slice(0, 120)}`);
+  await page.click("#clear");
   for (const [i, s] of sk.entries()) {
     // The third link drawn as a dot.
     const pts = i === 2 ? [s.points[0], [s.points[0][0] + 0.5, s.points[0][1], s.points[0][2] + 30]] : s.points;

@@ -5,7 +5,9 @@
 //! `POST /convert` takes a stroke log (at most the importer's file size limit), converts it as
 //! `doodle convert` does and answers with the names of the `.glb`, the preview sheet and the
 //! log it wrote into the output folder, or with the error and the strokes it names;
-//! `GET /out/NAME` serves those files. It listens on 127.0.0.1 only, answers only peers on
+//! `POST /rig` takes the strokes drawn so far and answers with the rig they read as (the
+//! report of `doodle rig --json`, with the layers as read) or the error naming its strokes,
+//! for the page to show at each pen-up; `GET /out/NAME` serves the files. It listens on 127.0.0.1 only, answers only peers on
 //! loopback whose `Host` (and `Origin`, when sent) is this server, so that a web page elsewhere
 //! cannot reach it through the browser, and writes only into its output folder, under names it
 //! chooses (`drawing-0001.glb`, …), never over a file that is there.
@@ -14,6 +16,7 @@ use crate::out::Failure;
 use doodle_import as import;
 use motion_doodles::pipeline::{convert, ConvertOptions};
 use motion_doodles::preview::{sheet, PreviewOptions};
+use motion_doodles::rig;
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::{TcpListener, TcpStream};
 use std::path::{Path, PathBuf};
@@ -161,36 +164,72 @@ impl Server {
                 headers: vec![("Cache-Control".into(), "no-store".into())],
             },
             ("POST", "/convert") => self.convert(request, body),
+            ("POST", "/rig") => self.rig(request, body),
             ("GET", p) if p.starts_with("/out/") => self.file(&p["/out/".len()..]),
-            (_, "/" | "/convert") => Answer::error(405, "method", "not a method this path takes"),
+            (_, "/" | "/convert" | "/rig") => Answer::error(405, "method", "not a method this path takes"),
             _ => Answer::error(404, "not_found", "no such page"),
         }
     }
 
-    fn convert(&self, request: &Request, body: &mut impl Read) -> Answer {
+    /// The stroke log of a request, read whole and imported, or the answer that says why not.
+    fn sketch_of(
+        &self,
+        request: &Request,
+        body: &mut impl Read,
+    ) -> Result<(Vec<u8>, import::Sketch), Answer> {
         let Some(length) = request.header("content-length") else {
-            return Answer::error(411, "length", "the request has no Content-Length");
+            return Err(Answer::error(411, "length", "the request has no Content-Length"));
         };
         let Ok(length) = length.trim().parse::<u64>() else {
-            return Answer::error(400, "length", "Content-Length is not a number");
+            return Err(Answer::error(400, "length", "Content-Length is not a number"));
         };
         if length > self.limits.max_file_bytes {
-            return Answer::error(
+            return Err(Answer::error(
                 413,
                 "too_large",
                 format!(
                     "the drawing is {length} bytes, over the limit of {} bytes",
                     self.limits.max_file_bytes
                 ),
-            );
+            ));
         }
         let mut bytes = Vec::with_capacity(length as usize);
         if body.take(length).read_to_end(&mut bytes).is_err() || bytes.len() as u64 != length {
-            return Answer::error(400, "truncated", "the drawing did not arrive whole");
+            return Err(Answer::error(400, "truncated", "the drawing did not arrive whole"));
         }
-        let sketch = match import::from_bytes(&bytes, &self.limits) {
-            Ok(s) => s,
-            Err(e) => return Answer::error(422, e.code(), format!("the drawing: {e}")),
+        match import::from_bytes(&bytes, &self.limits) {
+            Ok(s) => Ok((bytes, s)),
+            Err(e) => Err(Answer::error(422, e.code(), format!("the drawing: {e}"))),
+        }
+    }
+
+    /// The rig the strokes drawn so far read as (`doodle rig --json`'s report), or the error
+    /// that says what is missing, naming its strokes: what the page shows at each pen-up.
+    fn rig(&self, request: &Request, body: &mut impl Read) -> Answer {
+        let sketch = match self.sketch_of(request, body) {
+            Ok((_, s)) => motion_doodles::rig::sorted(s),
+            Err(a) => return a,
+        };
+        match rig::infer(&sketch, &rig::RigOptions::default()) {
+            Ok(r) => {
+                let character = rig::build(&sketch, &r, &rig::CharacterOptions::default());
+                let report = motion_doodles::report::RigReport::new(&r, &character);
+                let mut doc = serde_json::to_value(&report).unwrap_or_default();
+                // The layers as read (a log without them is sorted from its strokes).
+                doc["layers"] = sketch.strokes().iter().map(|s| s.layer.as_str()).collect();
+                Answer::json(200, &doc)
+            }
+            Err(e) => Answer::json(
+                422,
+                &serde_json::json!({ "error": { "code": "rig", "message": e.to_string(), "strokes": e.strokes() } }),
+            ),
+        }
+    }
+
+    fn convert(&self, request: &Request, body: &mut impl Read) -> Answer {
+        let (bytes, sketch) = match self.sketch_of(request, body) {
+            Ok(x) => x,
+            Err(a) => return a,
         };
         let done = match convert(&sketch, &ConvertOptions::default()) {
             Ok(d) => d,
