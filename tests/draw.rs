@@ -114,6 +114,14 @@ fn the_rig_of_the_strokes_so_far_is_read_at_each_pen_up() {
             }
             assert!(r["joints"]["hip"].is_array() && r["facing"].is_string(), "{r}");
             assert_eq!(r["layers"].as_array().unwrap().len(), n);
+            // The guides: the walk height over the ground, the longest step a leg's length.
+            let g = &r["guides"];
+            let (ground, walk, step) = (
+                g["ground_y"].as_f64().unwrap(),
+                g["walk_height_y"].as_f64().unwrap(),
+                g["max_step"].as_f64().unwrap(),
+            );
+            assert!(walk < ground && step > ground - walk, "{g}");
         }
     }
     assert_eq!(std::fs::read_dir(&out).unwrap().count(), 0, "the rig writes nothing");

@@ -103,6 +103,9 @@ try {
   check(/^rig: head, torso, .*foot.*; facing (right|left)/.test(said), `the live region states the rig: ${said.slice(0, 120)}`);
   const rigLabels = await page.evaluate(() => (state.rig ? state.rig.links.map((l) => l.label) : []));
   check(["head", "torso", "upper_arm", "lower_arm", "upper_leg", "lower_leg", "foot"].every((l) => rigLabels.includes(l)), `the page holds the rig's seven links (${rigLabels})`);
+  const guides = await page.evaluate(() => state.rig && state.rig.guides);
+  check(guides && Math.abs(guides.ground_y - 480) < 1 && guides.walk_height_y < guides.ground_y && guides.max_step > 0 && /steps end below \d+ px above the ground, longest step \d+ px/.test(said),
+    `the guides: the ground, the walk height and the longest step (${JSON.stringify(guides)})`);
   await page.screenshot({ path: join(out, "draw-page.png") });
   // A stray stroke on the foreground, by its button, then undone with Z.
   const count = () => page.evaluate(() => state.strokes.length);

@@ -6,8 +6,8 @@
 //! `doodle convert` does and answers with the names of the `.glb`, the preview sheet and the
 //! log it wrote into the output folder, or with the error and the strokes it names;
 //! `POST /rig` takes the strokes drawn so far and answers with the rig they read as (the
-//! report of `doodle rig --json`, with the layers as read) or the error naming its strokes,
-//! for the page to show at each pen-up; `GET /out/NAME` serves the files. It listens on 127.0.0.1 only, answers only peers on
+//! report of `doodle rig --json`, with the layers as read and the doodle's guides for this
+//! character) or the error naming its strokes, for the page to show at each pen-up; `GET /out/NAME` serves the files. It listens on 127.0.0.1 only, answers only peers on
 //! loopback whose `Host` (and `Origin`, when sent) is this server, so that a web page elsewhere
 //! cannot reach it through the browser, and writes only into its output folder, under names it
 //! chooses (`drawing-0001.glb`, …), never over a file that is there.
@@ -217,6 +217,18 @@ impl Server {
                 let mut doc = serde_json::to_value(&report).unwrap_or_default();
                 // The layers as read (a log without them is sorted from its strokes).
                 doc["layers"] = sketch.strokes().iter().map(|s| s.layer.as_str()).collect();
+                // The doodle's guides for this character: the ground, the walk height (lower
+                // arcs are steps, higher ones jumps) and the longest step, in canvas px.
+                let path = motion_doodles::doodle::pen_path(&sketch);
+                let world = motion_doodles::world::World::new(&sketch, &r, &path);
+                let p = motion_doodles::doodle::Thresholds::default()
+                    .params(character.leg_length, world.ground_y);
+                doc["guides"] = serde_json::json!({
+                    "ground_y": motion_doodles::report::round3(p.ground_y),
+                    "walk_height_y": motion_doodles::report::round3(p.ground_y - p.h_walk),
+                    "max_step": motion_doodles::report::round3(p.max_step),
+                    "start_x": motion_doodles::report::round3(world.start_x),
+                });
                 Answer::json(200, &doc)
             }
             Err(e) => Answer::json(
