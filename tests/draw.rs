@@ -68,7 +68,8 @@ fn folder(name: &str) -> PathBuf {
 
 /// At each pen-up the page asks `/rig` what the strokes so far read as: the walker's skeleton
 /// is read whole once its seven links are drawn; before that the answer says what is missing,
-/// naming the strokes, or reads what there is; nothing is written.
+/// naming the strokes, or reads what there is. While the doodle is drawn, `/motion` reads what
+/// there is of it. Nothing is written.
 #[test]
 fn the_rig_of_the_strokes_so_far_is_read_at_each_pen_up() {
     let out = folder("rig");
@@ -124,7 +125,26 @@ fn the_rig_of_the_strokes_so_far_is_read_at_each_pen_up() {
             assert!(walk < ground && step > ground - walk, "{g}");
         }
     }
-    assert_eq!(std::fs::read_dir(&out).unwrap().count(), 0, "the rig writes nothing");
+    // The doodle while it is drawn: half its points, then all of them.
+    let motion = strokes.iter().position(|s| s["layer"] == "motion").unwrap();
+    let mut read = Vec::new();
+    for share in [2, 1] {
+        let mut doc = walker.clone();
+        let pts = strokes[motion]["points"].as_array().unwrap();
+        doc["strokes"][motion]["points"] = serde_json::Value::Array(pts[..pts.len() / share].to_vec());
+        let (status, m) = post_to(port, "/motion", &host, "", &serde_json::to_vec(&doc).unwrap());
+        assert_eq!(status, 200, "{m}");
+        let (n, committed) =
+            (m["segments"].as_array().unwrap().len(), m["committed"].as_u64().unwrap() as usize);
+        assert!(
+            committed <= n && m["walk_height_y"].as_f64().unwrap() < m["ground_y"].as_f64().unwrap(),
+            "{m}"
+        );
+        read.push((n, committed));
+    }
+    // Half the doodle has some of its segments, the first committed; the whole has all eight.
+    assert!(read[0].0 >= 2 && read[0].1 >= 1 && read[0].0 < read[1].0 && read[1].0 == 8, "{read:?}");
+    assert_eq!(std::fs::read_dir(&out).unwrap().count(), 0, "the rig and the reading write nothing");
     // The same checks as every request.
     let (status, _) = post_to(port, "/rig", &host, "Origin: http://evil.example\r\n", b"{}");
     assert_eq!(status, 403);

@@ -2,7 +2,7 @@
 // with real pointer events (through the DevTools protocol, a pen with pressure for some
 // strokes). It draws the walker of examples/walker.json stroke by stroke at its own pace,
 // sets the ground, checks the rig read live at each pen-up (bones and labels on the page, the
-// live region's words), saves the stroke log and the SVG, converts against `doodle draw`, and
+// live region's words), the doodle labelled while it is drawn, saves the stroke log and the SVG, converts against `doodle draw`, and
 // checks what comes back; then a rig error, marked on its stroke; then the page opened as a
 // file.
 //
@@ -88,13 +88,36 @@ try {
   await stroke([[300, 470, 0], [500, 476, 40], [700, 480, 80]], false);
   await page.keyboard.press("1");
   // The walker, stroke by stroke; the annotations with a pen whose pressure rises.
+  let midDoodle = [];
   for (const s of walker.strokes) {
     await page.keyboard.press(keys[s.layer]);
     const pen = s.layer === "annotation";
     const pts = s.points.map((p, k) => (pen ? [p[0], p[1], p[2], 0.2 + (0.7 * k) / s.points.length] : p));
+    // While the doodle is drawn, what the page reads of it, every 50 ms.
+    let polling = s.layer === "motion";
+    const poll = (async () => {
+      while (polling) {
+        midDoodle.push(await page.evaluate(() => [state.active !== null, state.motion ? state.motion.committed : 0, document.querySelector("#live").textContent]));
+        await new Promise((r) => setTimeout(r, 50));
+      }
+    })();
     await stroke(pts, pen);
+    polling = false;
+    await poll;
     await new Promise((r) => setTimeout(r, 60));
   }
+  const whileDown = midDoodle.filter(([down]) => down);
+  const committedWhileDown = Math.max(0, ...whileDown.map(([, c]) => c));
+  check(committedWhileDown >= 3 && whileDown.some(([, c, t]) => c >= 3 && /doodle: (\w+ )?step forward, (\w+ )?step forward, (\w+ )?step forward/.test(t)),
+    `the doodle is labelled while it is drawn (${committedWhileDown} segments committed with the pen still down)`);
+  await page.waitForFunction(() => state.motion && state.motion.committed === state.motion.segments.length && !document.querySelector("#live").textContent.includes("being drawn"), null, { timeout: 5000 }).catch(() => {});
+  const doodleWords = await page.evaluate(() => document.querySelector("#live").textContent.split(" · ").pop());
+  // As `doodle motion` reads the walker, in the page's words.
+  const segs = JSON.parse(execFileSync(doodle, ["motion", "--json", walkerPath])).segments;
+  const wordsOf = (g) => (g.style === "tiptoe" ? "tiptoe " : g.style === "stomp" ? "stomping " : "") + g.kind.replace(/_/g, " ") +
+    (g.rotations > 1 ? ` ×${g.rotations}` : g.kind.endsWith("flip") ? " ×1" : "") + (g.kind === "stand" ? "" : " " + g.direction.replace("_", " "));
+  const wantWords = "doodle: " + segs.map(wordsOf).join(", ");
+  check(doodleWords === wantWords, `after pen-up the status line reads the doodle as doodle motion does: ${doodleWords}`);
   // The live rig: read at each pen-up, the skeleton's bones and labels drawn once its links
   // are, and said in the live region.
   const live = () => page.evaluate(() => document.querySelector("#live").textContent);

@@ -7,7 +7,9 @@
 //! log it wrote into the output folder, or with the error and the strokes it names;
 //! `POST /rig` takes the strokes drawn so far and answers with the rig they read as (the
 //! report of `doodle rig --json`, with the layers as read and the doodle's guides for this
-//! character) or the error naming its strokes, for the page to show at each pen-up; `GET /out/NAME` serves the files. It listens on 127.0.0.1 only, answers only peers on
+//! character) or the error naming its strokes, for the page to show at each pen-up;
+//! `POST /motion` answers with the doodle drawn so far as the online reader has it, for the
+//! page to label while the pen moves; `GET /out/NAME` serves the files. It listens on 127.0.0.1 only, answers only peers on
 //! loopback whose `Host` (and `Origin`, when sent) is this server, so that a web page elsewhere
 //! cannot reach it through the browser, and writes only into its output folder, under names it
 //! chooses (`drawing-0001.glb`, …), never over a file that is there.
@@ -165,8 +167,11 @@ impl Server {
             },
             ("POST", "/convert") => self.convert(request, body),
             ("POST", "/rig") => self.rig(request, body),
+            ("POST", "/motion") => self.motion(request, body),
             ("GET", p) if p.starts_with("/out/") => self.file(&p["/out/".len()..]),
-            (_, "/" | "/convert" | "/rig") => Answer::error(405, "method", "not a method this path takes"),
+            (_, "/" | "/convert" | "/rig" | "/motion") => {
+                Answer::error(405, "method", "not a method this path takes")
+            }
             _ => Answer::error(404, "not_found", "no such page"),
         }
     }
@@ -236,6 +241,41 @@ impl Server {
                 &serde_json::json!({ "error": { "code": "rig", "message": e.to_string(), "strokes": e.strokes() } }),
             ),
         }
+    }
+
+    /// The doodle drawn so far, read by the online segmenter as the pen moves: the segments
+    /// it has committed, then what the rest reads as were the pen lifted now (`committed` says
+    /// how many are final), as `doodle motion --json` reports them.
+    fn motion(&self, request: &Request, body: &mut impl Read) -> Answer {
+        use motion_doodles::doodle;
+        let sketch = match self.sketch_of(request, body) {
+            Ok((_, s)) => motion_doodles::rig::sorted(s),
+            Err(a) => return a,
+        };
+        let r = match rig::infer(&sketch, &rig::RigOptions::default()) {
+            Ok(r) => r,
+            Err(e) => {
+                return Answer::json(
+                    422,
+                    &serde_json::json!({ "error": { "code": "rig", "message": e.to_string(), "strokes": e.strokes() } }),
+                )
+            }
+        };
+        let character = rig::build(&sketch, &r, &rig::CharacterOptions::default());
+        let path = doodle::pen_path(&sketch);
+        let world = motion_doodles::world::World::new(&sketch, &r, &path);
+        let params = doodle::Thresholds::default().params(character.leg_length, world.ground_y);
+        let mut reader = doodle::Segmenter::new(params.clone());
+        let mut segments = Vec::new();
+        for &(p, t) in &path {
+            segments.extend(reader.push(p, t));
+        }
+        let committed = segments.len();
+        segments.extend(reader.finish());
+        let report = motion_doodles::report::MotionReport::new(&doodle::Doodle { params, segments });
+        let mut doc = serde_json::to_value(&report).unwrap_or_default();
+        doc["committed"] = committed.into();
+        Answer::json(200, &doc)
     }
 
     fn convert(&self, request: &Request, body: &mut impl Read) -> Answer {
