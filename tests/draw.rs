@@ -144,7 +144,32 @@ fn the_rig_of_the_strokes_so_far_is_read_at_each_pen_up() {
     }
     // Half the doodle has some of its segments, the first committed; the whole has all eight.
     assert!(read[0].0 >= 2 && read[0].1 >= 1 && read[0].0 < read[1].0 && read[1].0 == 8, "{read:?}");
-    assert_eq!(std::fs::read_dir(&out).unwrap().count(), 0, "the rig and the reading write nothing");
+    // The motion to play: every frame the character's strokes, in canvas px.
+    let (status, play) = post_to(port, "/play", &host, "", &serde_json::to_vec(&walker).unwrap());
+    assert_eq!(status, 200);
+    let (frames, looks) = (play["frames"].as_array().unwrap(), play["strokes"].as_array().unwrap());
+    let duration = play["duration"].as_f64().unwrap();
+    assert_eq!(frames.len(), (duration * play["fps"].as_f64().unwrap()).floor() as usize + 1);
+    assert!(frames.iter().all(|f| f.as_array().unwrap().len() == looks.len()));
+    assert_eq!(play["segments"].as_array().unwrap().len(), 8);
+    // The figure moves: its first stroke's first point, at the start and at the end.
+    let x = |f: &serde_json::Value| f[0][0].as_f64().unwrap();
+    assert!(
+        (x(&frames[0]) - x(&frames[frames.len() - 1])).abs() > 100.0,
+        "{} {}",
+        x(&frames[0]),
+        x(&frames[frames.len() - 1])
+    );
+    let mut still = walker.clone();
+    still["strokes"] =
+        serde_json::Value::Array(strokes.iter().filter(|s| s["layer"] != "motion").cloned().collect());
+    let (status, e) = post_to(port, "/play", &host, "", &serde_json::to_vec(&still).unwrap());
+    assert_eq!((status, e["error"]["code"].as_str()), (422, Some("no_motion")), "{e}");
+    assert_eq!(
+        std::fs::read_dir(&out).unwrap().count(),
+        0,
+        "the rig, the reading and the playback write nothing"
+    );
     // The same checks as every request.
     let (status, _) = post_to(port, "/rig", &host, "Origin: http://evil.example\r\n", b"{}");
     assert_eq!(status, 403);

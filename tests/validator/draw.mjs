@@ -2,7 +2,8 @@
 // with real pointer events (through the DevTools protocol, a pen with pressure for some
 // strokes). It draws the walker of examples/walker.json stroke by stroke at its own pace,
 // sets the ground, checks the rig read live at each pen-up (bones and labels on the page, the
-// live region's words), the doodle labelled while it is drawn, saves the stroke log and the SVG, converts against `doodle draw`, and
+// live region's words), the doodle labelled while it is drawn, the character played on the
+// page (scrubbed, paused, sped up), saves the stroke log and the SVG, converts against `doodle draw`, and
 // checks what comes back; then a rig error, marked on its stroke; then the page opened as a
 // file.
 //
@@ -58,7 +59,7 @@ try {
 
   // Canvas px to page px.
   const at = async () => {
-    const box = await page.locator("canvas").boundingBox();
+    const box = await page.locator("#canvas").boundingBox();
     return ([x, y]) => [box.x + (x * box.width) / 1000, box.y + (y * box.height) / 600];
   };
   // One stroke with real pointer events at the pace of its points (times in ms from its start).
@@ -111,7 +112,7 @@ try {
   check(committedWhileDown >= 3 && whileDown.some(([, c, t]) => c >= 3 && /doodle: (\w+ )?step forward, (\w+ )?step forward, (\w+ )?step forward/.test(t)),
     `the doodle is labelled while it is drawn (${committedWhileDown} segments committed with the pen still down)`);
   await page.waitForFunction(() => state.motion && state.motion.committed === state.motion.segments.length && !document.querySelector("#live").textContent.includes("being drawn"), null, { timeout: 5000 }).catch(() => {});
-  const doodleWords = await page.evaluate(() => document.querySelector("#live").textContent.split(" · ").pop());
+  const doodleWords = await page.evaluate(() => document.querySelector("#live").textContent.split(" · ").find((w) => w.startsWith("doodle: ")) || "");
   // As `doodle motion` reads the walker, in the page's words.
   const segs = JSON.parse(execFileSync(doodle, ["motion", "--json", walkerPath])).segments;
   const wordsOf = (g) => (g.style === "tiptoe" ? "tiptoe " : g.style === "stomp" ? "stomping " : "") + g.kind.replace(/_/g, " ") +
@@ -129,6 +130,35 @@ try {
   const guides = await page.evaluate(() => state.rig && state.rig.guides);
   check(guides && Math.abs(guides.ground_y - 480) < 1 && guides.walk_height_y < guides.ground_y && guides.max_step > 0 && /steps end below \d+ px above the ground, longest step \d+ px/.test(said),
     `the guides: the ground, the walk height and the longest step (${JSON.stringify(guides)})`);
+  // Playback: within moments of the doodle's pen-up the character moves on the page.
+  const upAt = performance.now();
+  await page.waitForFunction(() => state.showPlay && state.playing, null, { timeout: 5000 }).catch(() => {});
+  const playing = await page.evaluate(() => state.showPlay && state.playing);
+  check(playing, `the character plays on the page after the doodle (${Math.round(performance.now() - upAt)} ms after the last check)`);
+  const shotA = await page.locator("#canvas").screenshot();
+  await new Promise((r) => setTimeout(r, 400));
+  const shotB = await page.locator("#canvas").screenshot();
+  check(!shotA.equals(shotB), "successive screenshots of the playing canvas differ");
+  // The figure's box travels the doodle's way: its middle at the start and halfway.
+  const travel = await page.evaluate(() => {
+    const p = state.play;
+    const mid = (f) => { let lo = Infinity, hi = -Infinity; f.forEach((pts, j) => { if (p.strokes[j].far) return; for (let n = 0; n < pts.length; n += 2) { lo = Math.min(lo, pts[n]); hi = Math.max(hi, pts[n]); } }); return (lo + hi) / 2; };
+    const m = state.motion.segments.filter((g) => g.landing);
+    return [mid(p.frames[0]), mid(p.frames[Math.floor(p.frames.length / 2)]), m[0].takeoff[0], m[Math.floor(m.length / 2)].landing[0]];
+  });
+  check(Math.sign(travel[1] - travel[0]) === Math.sign(travel[3] - travel[2]) && Math.abs(travel[1] - travel[0]) > 50, `the figure travels the doodle's way (${travel.map(Math.round)})`);
+  // Scrub, Space, speed; the status line says the playback.
+  await page.$eval("#scrub", (el) => { el.value = "500"; el.dispatchEvent(new Event("input")); });
+  const scrubbed = await page.evaluate(() => [state.playing, state.t, document.querySelector("#clock").textContent, document.querySelector("#live").textContent]);
+  check(!scrubbed[0] && Math.abs(scrubbed[1] - 0.5) < 1e-6 && /^0\.50 \//.test(scrubbed[2]) && /paused at 0\.5 s/.test(scrubbed[3]), `the bar scrubs and pauses (${scrubbed[2]})`);
+  await page.evaluate(() => document.activeElement && document.activeElement.blur());
+  await page.keyboard.press(" ");
+  await page.selectOption("#speed", "2");
+  await page.evaluate(() => document.activeElement && document.activeElement.blur());
+  const resumed = await page.evaluate(() => [state.playing, state.speed, document.querySelector("#live").textContent]);
+  check(resumed[0] && resumed[1] === 2 && /playing at 2×/.test(resumed[2]), `Space plays again, at the speed chosen (${resumed[2].split(" · ").pop()})`);
+  await page.screenshot({ path: join(out, "draw-playing.png") });
+  await page.keyboard.press("Escape");
   await page.screenshot({ path: join(out, "draw-page.png") });
   // A stray stroke on the foreground, by its button, then undone with Z.
   const count = () => page.evaluate(() => state.strokes.length);
@@ -223,7 +253,7 @@ try {
   await filePage.goto("file://" + join(out, "page.html"));
   check(await filePage.locator("#convert").isHidden(), "opened as a file, the page has no Convert button");
   const fileCdp = await context.newCDPSession(filePage);
-  const box = await filePage.locator("canvas").boundingBox();
+  const box = await filePage.locator("#canvas").boundingBox();
   const px = (x, y) => ({ x: box.x + (x * box.width) / 1000, y: box.y + (y * box.height) / 600 });
   await fileCdp.send("Input.dispatchMouseEvent", { type: "mousePressed", ...px(100, 100), button: "left", buttons: 1, clickCount: 1 });
   for (let k = 1; k <= 10; k++) {

@@ -9,7 +9,8 @@
 //! report of `doodle rig --json`, with the layers as read and the doodle's guides for this
 //! character) or the error naming its strokes, for the page to show at each pen-up;
 //! `POST /motion` answers with the doodle drawn so far as the online reader has it, for the
-//! page to label while the pen moves; `GET /out/NAME` serves the files. It listens on 127.0.0.1 only, answers only peers on
+//! page to label while the pen moves; `POST /play` with the motion's frames, the character's
+//! own strokes posed in canvas px, for the page to play once the doodle is drawn; `GET /out/NAME` serves the files. It listens on 127.0.0.1 only, answers only peers on
 //! loopback whose `Host` (and `Origin`, when sent) is this server, so that a web page elsewhere
 //! cannot reach it through the browser, and writes only into its output folder, under names it
 //! chooses (`drawing-0001.glb`, …), never over a file that is there.
@@ -28,6 +29,13 @@ use std::time::Duration;
 
 /// The page, also usable opened as a file.
 pub const PAGE: &str = include_str!("draw/page.html");
+
+/// Frames a second the page plays the motion at.
+const PLAY_FPS: f64 = 30.0;
+
+/// The most frames one answer holds (two minutes at `PLAY_FPS`); a longer clip plays its
+/// start.
+const MAX_PLAY_FRAMES: usize = 3600;
 
 /// The longest request head (request line and headers), bytes.
 const MAX_HEAD: usize = 16 * 1024;
@@ -168,8 +176,9 @@ impl Server {
             ("POST", "/convert") => self.convert(request, body),
             ("POST", "/rig") => self.rig(request, body),
             ("POST", "/motion") => self.motion(request, body),
+            ("POST", "/play") => self.play(request, body),
             ("GET", p) if p.starts_with("/out/") => self.file(&p["/out/".len()..]),
-            (_, "/" | "/convert" | "/rig" | "/motion") => {
+            (_, "/" | "/convert" | "/rig" | "/motion" | "/play") => {
                 Answer::error(405, "method", "not a method this path takes")
             }
             _ => Answer::error(404, "not_found", "no such page"),
@@ -276,6 +285,74 @@ impl Server {
         let mut doc = serde_json::to_value(&report).unwrap_or_default();
         doc["committed"] = committed.into();
         Answer::json(200, &doc)
+    }
+
+    /// The motion to play on the page: the clip converted as `doodle convert` would, sampled
+    /// at [`PLAY_FPS`], each frame the character's strokes posed (bound as in the export) in
+    /// canvas px, a tenth of a px; the strokes' look; the segments' times in the clip. Nothing
+    /// is written.
+    fn play(&self, request: &Request, body: &mut impl Read) -> Answer {
+        let sketch = match self.sketch_of(request, body) {
+            Ok((_, s)) => s,
+            Err(a) => return a,
+        };
+        let done = match convert(&sketch, &ConvertOptions::default()) {
+            Ok(d) => d,
+            Err(e) => {
+                let strokes = named_strokes(&e);
+                return Answer::json(
+                    422,
+                    &serde_json::json!({ "error": { "code": e.code(), "message": e.to_string(), "strokes": strokes } }),
+                );
+            }
+        };
+        let Some(clip) = done.clip.as_ref().filter(|c| !c.times.is_empty()) else {
+            return Answer::error(422, "no_motion", "there is no motion doodle to play");
+        };
+        let duration = clip.times[clip.times.len() - 1];
+        let count = ((duration * PLAY_FPS).floor() as usize + 1).min(MAX_PLAY_FRAMES);
+        let tenth = |x: f64| (x * 10.0).round() / 10.0;
+        let frames: Vec<Vec<Vec<f64>>> = (0..count)
+            .map(|k| {
+                let t = k as f64 / PLAY_FPS;
+                let i = clip.times.partition_point(|&x| x < t).min(clip.times.len() - 1);
+                done.character
+                    .posed_strokes(&clip.poses[i])
+                    .iter()
+                    .map(|pts| {
+                        pts.iter()
+                            .flat_map(|&p| {
+                                let c = done.world.to_canvas(p);
+                                [tenth(c.x), tenth(c.y)]
+                            })
+                            .collect()
+                    })
+                    .collect()
+            })
+            .collect();
+        let strokes: Vec<serde_json::Value> = done
+            .character
+            .strokes
+            .iter()
+            .map(|s| {
+                serde_json::json!({
+                    "stroke": s.stroke, "color": s.color.to_string(), "width": s.width,
+                    "far": s.side == rig::Side::Far, "closed": s.closed,
+                })
+            })
+            .collect();
+        let segments: Vec<serde_json::Value> = clip
+            .segments
+            .iter()
+            .map(|g| serde_json::json!({ "kind": g.kind.as_str(), "start": g.start, "end": g.end }))
+            .collect();
+        Answer::json(
+            200,
+            &serde_json::json!({
+                "fps": PLAY_FPS, "duration": duration, "ground_y": done.world.ground_y,
+                "strokes": strokes, "frames": frames, "segments": segments,
+            }),
+        )
     }
 
     fn convert(&self, request: &Request, body: &mut impl Read) -> Answer {
