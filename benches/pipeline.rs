@@ -1,6 +1,6 @@
 //! What a conversion costs against parsing its input: `cargo bench --bench pipeline` (the
 //! walker's stages, then doodles from 6 s to 400 s long: `cargo bench --bench pipeline -- "walker x"`
-//! runs only those).
+//! runs only those; `-- pen-up` the work behind the drawing page's doodle pen-up).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use motion_doodles::doodle::{pen_path, read};
@@ -108,9 +108,38 @@ fn lengths(c: &mut Criterion) {
     }
 }
 
+/// The work behind the doodle's pen-up on the drawing page: the reading it labels (parse,
+/// rig, doodle) and the motion it plays (parse, convert, the frames at 30 fps), on the walker
+/// and on a doodle about a minute long.
+fn pen_up(c: &mut Criterion) {
+    let opts = Options::default();
+    let conv = ConvertOptions::default();
+    for times in [1, 9] {
+        let (bytes, seconds) = walker_times(times);
+        let name = format!("pen-up, walker x{times} ({seconds:.0} s doodle)");
+        c.bench_function(&format!("{name}: parse, rig, read the doodle"), |b| {
+            b.iter(|| {
+                let sketch = motion_doodles::rig::sorted(from_bytes(black_box(&bytes), &opts).unwrap());
+                let rig = infer(&sketch, &conv.rig).unwrap();
+                let ch = build(&sketch, &rig, &conv.character);
+                let path = pen_path(&sketch);
+                let world = motion_doodles::world::World::new(&sketch, &rig, &path);
+                read(&path, conv.thresholds.params(ch.leg_length, world.ground_y))
+            })
+        });
+        c.bench_function(&format!("{name}: parse, convert, frames to play"), |b| {
+            b.iter(|| {
+                let sketch = from_bytes(black_box(&bytes), &opts).unwrap();
+                let done = convert(&sketch, &conv).unwrap();
+                motion_doodles::preview::play_frames(&done, 30.0, 3600)
+            })
+        });
+    }
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(10);
-    targets = bench, lengths
+    targets = bench, lengths, pen_up
 }
 criterion_main!(benches);

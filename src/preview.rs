@@ -423,6 +423,29 @@ pub fn frame(sketch: &Sketch, conv: &Converted, t: f64, width: u32, view: (DVec2
     pic
 }
 
+/// The clip played at `fps` for a page: each frame the character's strokes posed (bound as the
+/// export binds them) in canvas px of the drawing, the nearest baked pose to each frame's time;
+/// at most `most` frames (a longer clip gives its start).
+#[must_use]
+pub fn play_frames(conv: &Converted, fps: f64, most: usize) -> Vec<Vec<Vec<DVec2>>> {
+    let Some(clip) = conv.clip.as_ref().filter(|c| !c.times.is_empty() && fps > 0.0) else {
+        return Vec::new();
+    };
+    let duration = clip.times[clip.times.len() - 1];
+    let count = ((duration * fps).floor() as usize + 1).min(most);
+    (0..count)
+        .map(|k| {
+            let t = k as f64 / fps;
+            let i = clip.times.partition_point(|&x| x < t).min(clip.times.len() - 1);
+            conv.character
+                .posed_strokes(&clip.poses[i])
+                .into_iter()
+                .map(|pts| pts.into_iter().map(|p| conv.world.to_canvas(p)).collect())
+                .collect()
+        })
+        .collect()
+}
+
 /// The view that frames every frame of the clip (canvas px).
 #[must_use]
 pub fn frame_view(conv: &Converted) -> (DVec2, DVec2) {

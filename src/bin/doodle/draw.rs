@@ -310,26 +310,16 @@ impl Server {
             return Answer::error(422, "no_motion", "there is no motion doodle to play");
         };
         let duration = clip.times[clip.times.len() - 1];
-        let count = ((duration * PLAY_FPS).floor() as usize + 1).min(MAX_PLAY_FRAMES);
         let tenth = |x: f64| (x * 10.0).round() / 10.0;
-        let frames: Vec<Vec<Vec<f64>>> = (0..count)
-            .map(|k| {
-                let t = k as f64 / PLAY_FPS;
-                let i = clip.times.partition_point(|&x| x < t).min(clip.times.len() - 1);
-                done.character
-                    .posed_strokes(&clip.poses[i])
-                    .iter()
-                    .map(|pts| {
-                        pts.iter()
-                            .flat_map(|&p| {
-                                let c = done.world.to_canvas(p);
-                                [tenth(c.x), tenth(c.y)]
-                            })
-                            .collect()
-                    })
-                    .collect()
-            })
-            .collect();
+        let frames: Vec<Vec<Vec<f64>>> =
+            motion_doodles::preview::play_frames(&done, PLAY_FPS, MAX_PLAY_FRAMES)
+                .into_iter()
+                .map(|f| {
+                    f.into_iter()
+                        .map(|pts| pts.into_iter().flat_map(|c| [tenth(c.x), tenth(c.y)]).collect())
+                        .collect()
+                })
+                .collect();
         let strokes: Vec<serde_json::Value> = done
             .character
             .strokes
