@@ -46,6 +46,11 @@ cargo fmt --all -- --check
 echo "== cargo clippy -D warnings (and no compiler warnings)"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
 
+# The fuzz targets build against today's API (they run with `cargo fuzz`, README); checked on
+# the stable toolchain, with their own target folder under target/.
+echo "== the fuzz targets build"
+cargo check --quiet --manifest-path fuzz/Cargo.toml --bins --target-dir target/fuzz-check
+
 # The copy has a fixed place per checkout, so that its builds stay incremental (file times are
 # kept) and its own target folder is reused; the lock keeps two runs out of each other's way.
 suite="${TMPDIR:-/tmp}/motion-doodles-suite-$(printf '%s' "$repo" | sha1sum | cut -c1-12)"

@@ -18,7 +18,7 @@ fuzz_target!(|data: &[u8]| {
     let opts = PreviewOptions { width: 256, every_ms: 250.0, labels: false };
     let (pic, _) = sheet(&sketch, &done, &opts);
     pic.to_png().expect("the sheet encodes");
-    let view = frame_view(&sketch, &done);
+    let view = frame_view(&done);
     let end = done.clip.as_ref().map_or(0.0, motion_doodles::motion::Clip::duration);
     frame(&sketch, &done, end / 2.0, 128, view).to_png().expect("a frame encodes");
 });
