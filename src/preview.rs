@@ -435,10 +435,8 @@ pub fn play_frames(conv: &Converted, fps: f64, most: usize) -> Vec<Vec<Vec<DVec2
     let count = ((duration * fps).floor() as usize + 1).min(most);
     (0..count)
         .map(|k| {
-            let t = k as f64 / fps;
-            let i = clip.times.partition_point(|&x| x < t).min(clip.times.len() - 1);
             conv.character
-                .posed_strokes(&clip.poses[i])
+                .posed_strokes(&pose_at(conv, k as f64 / fps))
                 .into_iter()
                 .map(|pts| pts.into_iter().map(|p| conv.world.to_canvas(p)).collect())
                 .collect()

@@ -118,11 +118,20 @@ pub struct Doodle {
 /// Reads a whole doodle (a loop over the online segmenter).
 #[must_use]
 pub fn read(path: &[(DVec2, f64)], params: Params) -> Doodle {
+    read_so_far(path, params).0
+}
+
+/// Reads a doodle still being drawn: all its segments, the pen taken as lifted at the end,
+/// and how many of them the online segmenter had committed before that (the rest may still
+/// change as the pen moves on).
+#[must_use]
+pub fn read_so_far(path: &[(DVec2, f64)], params: Params) -> (Doodle, usize) {
     let mut seg = Segmenter::new(params.clone());
     let mut segments = Vec::new();
     for &(p, t) in path {
         segments.extend(seg.push(p, t));
     }
+    let committed = segments.len();
     segments.extend(seg.finish());
-    Doodle { params, segments }
+    (Doodle { params, segments }, committed)
 }

@@ -17,9 +17,12 @@
 
 use crate::out::Failure;
 use doodle_import as import;
+use motion_doodles::doodle;
 use motion_doodles::pipeline::{convert, ConvertOptions};
 use motion_doodles::preview::{sheet, PreviewOptions};
+use motion_doodles::report::round3;
 use motion_doodles::rig;
+use motion_doodles::world::World;
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::{TcpListener, TcpStream};
 use std::path::{Path, PathBuf};
@@ -45,6 +48,19 @@ const MAX_CONNECTIONS: usize = 8;
 
 /// How long a peer may take to send its request, or to read the answer.
 const TIMEOUT: Duration = Duration::from_secs(30);
+
+/// The figure the strokes drawn so far read as, for the live answers.
+struct Figure {
+    sketch: import::Sketch,
+    rig: rig::SketchRig,
+    character: rig::Character,
+    /// The doodle's pen path (empty before one is drawn).
+    path: Vec<(glam::DVec2, f64)>,
+    /// Where the doodle starts (the hips before one is drawn), canvas x.
+    start_x: f64,
+    /// The doodle's thresholds for this character and ground.
+    params: doodle::Params,
+}
 
 /// The server's state: where outputs go and the next number to try.
 struct Server {
@@ -217,72 +233,58 @@ impl Server {
         }
     }
 
+    /// The figure the strokes drawn so far read as, and the doodle's thresholds for it; or
+    /// the answer that says why not (the rig's error, naming its strokes).
+    fn figure_of(&self, request: &Request, body: &mut impl Read) -> Result<Figure, Answer> {
+        let (_, sketch) = self.sketch_of(request, body)?;
+        let sketch = rig::sorted(sketch);
+        let r = rig::infer(&sketch, &rig::RigOptions::default()).map_err(|e| {
+            Answer::json(
+                422,
+                &serde_json::json!({ "error": { "code": "rig", "message": e.to_string(), "strokes": e.strokes() } }),
+            )
+        })?;
+        let character = rig::build(&sketch, &r, &rig::CharacterOptions::default());
+        let path = doodle::pen_path(&sketch);
+        let world = World::new(&sketch, &r, &path);
+        let params = doodle::Thresholds::default().params(character.leg_length, world.ground_y);
+        Ok(Figure { sketch, rig: r, character, path, start_x: world.start_x, params })
+    }
+
     /// The rig the strokes drawn so far read as (`doodle rig --json`'s report), or the error
     /// that says what is missing, naming its strokes: what the page shows at each pen-up.
     fn rig(&self, request: &Request, body: &mut impl Read) -> Answer {
-        let sketch = match self.sketch_of(request, body) {
-            Ok((_, s)) => motion_doodles::rig::sorted(s),
+        let f = match self.figure_of(request, body) {
+            Ok(f) => f,
             Err(a) => return a,
         };
-        match rig::infer(&sketch, &rig::RigOptions::default()) {
-            Ok(r) => {
-                let character = rig::build(&sketch, &r, &rig::CharacterOptions::default());
-                let report = motion_doodles::report::RigReport::new(&r, &character);
-                let mut doc = serde_json::to_value(&report).unwrap_or_default();
-                // The layers as read (a log without them is sorted from its strokes).
-                doc["layers"] = sketch.strokes().iter().map(|s| s.layer.as_str()).collect();
-                // The doodle's guides for this character: the ground, the walk height (lower
-                // arcs are steps, higher ones jumps) and the longest step, in canvas px.
-                let path = motion_doodles::doodle::pen_path(&sketch);
-                let world = motion_doodles::world::World::new(&sketch, &r, &path);
-                let p = motion_doodles::doodle::Thresholds::default()
-                    .params(character.leg_length, world.ground_y);
-                doc["guides"] = serde_json::json!({
-                    "ground_y": motion_doodles::report::round3(p.ground_y),
-                    "walk_height_y": motion_doodles::report::round3(p.ground_y - p.h_walk),
-                    "max_step": motion_doodles::report::round3(p.max_step),
-                    "start_x": motion_doodles::report::round3(world.start_x),
-                });
-                Answer::json(200, &doc)
-            }
-            Err(e) => Answer::json(
-                422,
-                &serde_json::json!({ "error": { "code": "rig", "message": e.to_string(), "strokes": e.strokes() } }),
-            ),
-        }
+        let report = motion_doodles::report::RigReport::new(&f.rig, &f.character);
+        let mut doc = serde_json::to_value(&report).unwrap_or_default();
+        // The layers as read (a log without them is sorted from its strokes).
+        doc["layers"] = f.sketch.strokes().iter().map(|s| s.layer.as_str()).collect();
+        // The doodle's guides for this character: the ground, the walk height (lower arcs are
+        // steps, higher ones jumps) and the longest step, in canvas px.
+        let p = &f.params;
+        doc["guides"] = serde_json::json!({
+            "ground_y": round3(p.ground_y),
+            "walk_height_y": round3(p.ground_y - p.h_walk),
+            "max_step": round3(p.max_step),
+            "start_x": round3(f.start_x),
+        });
+        Answer::json(200, &doc)
     }
 
     /// The doodle drawn so far, read by the online segmenter as the pen moves: the segments
     /// it has committed, then what the rest reads as were the pen lifted now (`committed` says
     /// how many are final), as `doodle motion --json` reports them.
     fn motion(&self, request: &Request, body: &mut impl Read) -> Answer {
-        use motion_doodles::doodle;
-        let sketch = match self.sketch_of(request, body) {
-            Ok((_, s)) => motion_doodles::rig::sorted(s),
+        let f = match self.figure_of(request, body) {
+            Ok(f) => f,
             Err(a) => return a,
         };
-        let r = match rig::infer(&sketch, &rig::RigOptions::default()) {
-            Ok(r) => r,
-            Err(e) => {
-                return Answer::json(
-                    422,
-                    &serde_json::json!({ "error": { "code": "rig", "message": e.to_string(), "strokes": e.strokes() } }),
-                )
-            }
-        };
-        let character = rig::build(&sketch, &r, &rig::CharacterOptions::default());
-        let path = doodle::pen_path(&sketch);
-        let world = motion_doodles::world::World::new(&sketch, &r, &path);
-        let params = doodle::Thresholds::default().params(character.leg_length, world.ground_y);
-        let mut reader = doodle::Segmenter::new(params.clone());
-        let mut segments = Vec::new();
-        for &(p, t) in &path {
-            segments.extend(reader.push(p, t));
-        }
-        let committed = segments.len();
-        segments.extend(reader.finish());
-        let report = motion_doodles::report::MotionReport::new(&doodle::Doodle { params, segments });
-        let mut doc = serde_json::to_value(&report).unwrap_or_default();
+        let (read, committed) = doodle::read_so_far(&f.path, f.params);
+        let mut doc =
+            serde_json::to_value(motion_doodles::report::MotionReport::new(&read)).unwrap_or_default();
         doc["committed"] = committed.into();
         Answer::json(200, &doc)
     }
@@ -298,13 +300,7 @@ impl Server {
         };
         let done = match convert(&sketch, &ConvertOptions::default()) {
             Ok(d) => d,
-            Err(e) => {
-                let strokes = named_strokes(&e);
-                return Answer::json(
-                    422,
-                    &serde_json::json!({ "error": { "code": e.code(), "message": e.to_string(), "strokes": strokes } }),
-                );
-            }
+            Err(e) => return failed(&e),
         };
         let Some(clip) = done.clip.as_ref().filter(|c| !c.times.is_empty()) else {
             return Answer::error(422, "no_motion", "there is no motion doodle to play");
@@ -352,13 +348,7 @@ impl Server {
         };
         let done = match convert(&sketch, &ConvertOptions::default()) {
             Ok(d) => d,
-            Err(e) => {
-                let strokes = named_strokes(&e);
-                return Answer::json(
-                    422,
-                    &serde_json::json!({ "error": { "code": e.code(), "message": e.to_string(), "strokes": strokes } }),
-                );
-            }
+            Err(e) => return failed(&e),
         };
         let glb = doodle_export::to_glb(&done.scene);
         let (pic, _) = sheet(&sketch, &done, &PreviewOptions { width: 1600, every_ms: 250.0, labels: true });
@@ -431,6 +421,14 @@ impl Server {
 }
 
 /// The strokes (input indices) a conversion error names, for the page to mark.
+/// A conversion's error as the page shows it: its message and the strokes it names.
+fn failed(e: &motion_doodles::error::Error) -> Answer {
+    Answer::json(
+        422,
+        &serde_json::json!({ "error": { "code": e.code(), "message": e.to_string(), "strokes": named_strokes(e) } }),
+    )
+}
+
 fn named_strokes(e: &motion_doodles::error::Error) -> Vec<usize> {
     match e {
         motion_doodles::error::Error::Rig(r) => r.strokes(),
