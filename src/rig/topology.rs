@@ -120,7 +120,7 @@ const MAX_BRANCHES: usize = 4;
 const MAX_CHAIN_OPTIONS: usize = 16;
 
 /// The most readings a figure's search tries.
-const MAX_READINGS: usize = 2000;
+const MAX_READINGS: usize = 1000;
 
 /// The most pieces a limb is read from.
 const MAX_CHAIN_PIECES: usize = 6;
@@ -211,10 +211,6 @@ pub fn assemble(g: &Graph, heads: &[(usize, OrientedBox)], most: f64) -> Result<
                     let Some(q) = next else { break };
                     if budget == 0 {
                         break;
-                    }
-                    budget -= 1;
-                    if budget == 0 {
-                        continue;
                     }
                     budget -= 1;
                     let reading = read(g, head, hb, n, gap, &torso, &on_face);
