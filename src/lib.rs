@@ -9,6 +9,8 @@ pub mod addon;
 mod approx;
 pub mod check;
 pub mod doodle;
+#[cfg(feature = "draw")]
+pub mod draw;
 pub mod error;
 pub mod motion;
 pub mod pipeline;

@@ -33,15 +33,36 @@ fn start(out: &Path) -> Server {
     Server { child, port: port.unwrap_or_else(|| panic!("no URL in {line:?}")) }
 }
 
-/// Sends raw request bytes; returns the status and the body.
+/// Sends raw request bytes; returns the status and the body (as long as its
+/// `Content-Length` says: the server keeps the connection open for the next request).
 fn send(port: u16, request: &[u8]) -> (u16, Vec<u8>) {
     let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
+    s.set_read_timeout(Some(std::time::Duration::from_secs(60))).unwrap();
     s.write_all(request).unwrap();
-    let mut answer = Vec::new();
-    let _ = s.read_to_end(&mut answer);
-    let head_end = answer.windows(4).position(|w| w == b"\r\n\r\n").expect("a whole answer");
-    let status = String::from_utf8_lossy(&answer[9..12]).parse().unwrap();
-    (status, answer[head_end + 4..].to_vec())
+    answer(&mut BufReader::new(s))
+}
+
+/// Reads one answer: its status and body.
+fn answer(reader: &mut impl BufRead) -> (u16, Vec<u8>) {
+    let mut head = Vec::new();
+    while !head.ends_with(b"\r\n\r\n") {
+        let mut line = Vec::new();
+        if reader.read_until(b'\n', &mut line).unwrap_or(0) == 0 {
+            panic!("the answer ended in its head: {:?}", String::from_utf8_lossy(&head));
+        }
+        head.extend(line);
+    }
+    let head = String::from_utf8_lossy(&head).into_owned();
+    let status = head[9..12].parse().unwrap();
+    let length: usize = head
+        .lines()
+        .find_map(|l| {
+            l.to_ascii_lowercase().strip_prefix("content-length:").map(|v| v.trim().parse().unwrap())
+        })
+        .unwrap_or_else(|| panic!("no length in {head}"));
+    let mut body = vec![0; length];
+    reader.read_exact(&mut body).unwrap();
+    (status, body)
 }
 
 fn post(port: u16, host: &str, extra: &str, body: &[u8]) -> (u16, serde_json::Value) {
@@ -273,5 +294,91 @@ fn the_page_saves_as_a_file() {
     assert!(status.success());
     let html = std::fs::read_to_string(&page).unwrap();
     assert!(html.starts_with("<!DOCTYPE html>") && html.contains("motion-doodles.strokes"));
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// No peer holds the page back: with many idle connections open, one sending its head a byte
+/// a second and one sending its body a byte a second, the page still loads at once, and a
+/// conversion on another connection does not hold up the rig; a kept-alive connection takes
+/// a second request; the idle and trickling ones are closed by the head deadline (10 s).
+#[test]
+fn idle_and_trickling_peers_do_not_hold_the_page_back() {
+    use std::time::{Duration, Instant};
+    let out = folder("idle");
+    let server = start(&out);
+    let port = server.port;
+    let host = format!("127.0.0.1:{port}");
+    let idle: Vec<TcpStream> = (0..40).map(|_| TcpStream::connect(("127.0.0.1", port)).unwrap()).collect();
+    let trickle = |prefix: String| {
+        std::thread::spawn(move || {
+            let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
+            s.write_all(prefix.as_bytes()).unwrap();
+            let begun = Instant::now();
+            // Until the server closes it (a write fails) or a minute passes.
+            while begun.elapsed() < Duration::from_secs(60) {
+                if s.write_all(b"x").and_then(|()| s.flush()).is_err() {
+                    break;
+                }
+                std::thread::sleep(Duration::from_millis(500));
+                let mut byte = [0; 1];
+                s.set_read_timeout(Some(Duration::from_millis(10))).unwrap();
+                if s.read(&mut byte).is_ok() {
+                    break;
+                }
+            }
+            begun.elapsed()
+        })
+    };
+    let head = trickle(format!("GET / HTTP/1.1\r\nHost: {host}\r\nX-Slow: "));
+    let body = trickle(format!("POST /rig HTTP/1.1\r\nHost: {host}\r\nContent-Length: 5000\r\n\r\n"));
+    std::thread::sleep(Duration::from_millis(300));
+    let begun = Instant::now();
+    let (status, page) = send(port, format!("GET / HTTP/1.1\r\nHost: {host}\r\n\r\n").as_bytes());
+    assert_eq!(status, 200);
+    assert!(String::from_utf8_lossy(&page).contains("<canvas id=\"canvas\""));
+    assert!(begun.elapsed() < Duration::from_secs(2), "the page took {:?}", begun.elapsed());
+
+    // Two requests on one kept-alive connection.
+    let walker =
+        std::fs::read(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/walker.json")).unwrap();
+    let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
+    let mut reader = BufReader::new(s.try_clone().unwrap());
+    for _ in 0..2 {
+        let req = format!("POST /rig HTTP/1.1\r\nHost: {host}\r\nContent-Length: {}\r\n\r\n", walker.len());
+        s.write_all(req.as_bytes()).unwrap();
+        s.write_all(&walker).unwrap();
+        let (status, body) = answer(&mut reader);
+        assert_eq!(status, 200, "{}", String::from_utf8_lossy(&body));
+    }
+
+    // Conversions at once do not wait on each other's reading: the rig answers while four
+    // conversions are under way.
+    let converting: Vec<_> = (0..4)
+        .map(|_| {
+            let (walker, host) = (walker.clone(), host.clone());
+            std::thread::spawn(move || post(port, &host, "", &walker).0)
+        })
+        .collect();
+    let begun = Instant::now();
+    assert_eq!(post_to(port, "/rig", &host, "", &walker).0, 200);
+    let rig_took = begun.elapsed();
+    for c in converting {
+        assert_eq!(c.join().unwrap(), 200);
+    }
+    assert!(rig_took < Duration::from_secs(5), "the rig took {rig_took:?}");
+
+    // The slow senders are cut off by the head deadline (the body's own deadline is longer:
+    // it gets its answer, 408, when that passes).
+    let head_took = head.join().unwrap();
+    assert!(head_took >= Duration::from_secs(9) && head_took < Duration::from_secs(20), "{head_took:?}");
+    let body_took = body.join().unwrap();
+    assert!(body_took >= Duration::from_secs(25) && body_took < Duration::from_secs(45), "{body_took:?}");
+    // The idle ones are closed too.
+    for mut c in idle {
+        c.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+        let mut byte = [0; 1];
+        assert!(matches!(c.read(&mut byte), Ok(0)), "an idle connection is still open");
+    }
+    drop(server);
     let _ = std::fs::remove_dir_all(&out);
 }
