@@ -52,9 +52,9 @@ fn bench(c: &mut Criterion) {
         let path = pen_path(&sketch);
         let params = conv.thresholds.params(ch.leg_length, done.world.ground_y);
         c.bench_function(&format!("{name}: doodle reading"), |b| {
-            b.iter(|| read(black_box(&path), params.clone()))
+            b.iter(|| read(black_box(&path), params.clone(), &[]))
         });
-        let d = read(&path, params.clone());
+        let d = read(&path, params.clone(), &[]);
         c.bench_function(&format!("{name}: motion planning"), |b| {
             b.iter(|| Motion::new(ch, black_box(&d), done.world.start_x, &conv.motion))
         });
@@ -124,7 +124,7 @@ fn pen_up(c: &mut Criterion) {
                 let ch = build(&sketch, &rig, &conv.character);
                 let path = pen_path(&sketch);
                 let world = motion_doodles::world::World::new(&sketch, &rig, &path);
-                read(&path, conv.thresholds.params(ch.leg_length, world.ground_y))
+                read(&path, conv.thresholds.params(ch.leg_length, world.ground_y), sketch.modes())
             })
         });
         c.bench_function(&format!("{name}: parse, convert, frames to play"), |b| {

@@ -78,7 +78,7 @@ pub fn convert(sketch: &Sketch, opts: &ConvertOptions) -> Result<Converted, Erro
     let fps = if opts.fps > 0.0 { opts.fps } else { DEFAULT_FPS };
     let mut warnings = Vec::new();
     let (doodle, clip) = if sketch.layer(Layer::Motion).next().is_some() && !path.is_empty() {
-        let d = doodle::read(&path, opts.thresholds.params(character.leg_length, ground_y));
+        let d = doodle::read(&path, opts.thresholds.params(character.leg_length, ground_y), sketch.modes());
         let passed =
             d.segments.iter().enumerate().find_map(|(k, s)| {
                 SegmentLimit::of(s, character.leg_length, ground_y).map(|past| (k, s, past))

@@ -322,6 +322,9 @@ pub struct SegmentReport {
     /// Present and true when the drawn peak was too low for an airborne motion and was raised.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub raised: bool,
+    /// `step` or `jump` when the mode key said what the arc reads as (absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mode_key: Option<&'static str>,
     /// Why it was labelled so (absent for stands).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub why: Option<WhyReport>,
@@ -366,6 +369,7 @@ impl MotionReport {
                     peak: pt(s.peak),
                     landing: pt(s.landing),
                     raised: s.raised,
+                    mode_key: s.mode.map(doodle_import::ArcMode::as_str),
                     why: s.reading.map(|r| WhyReport {
                         peak_fraction: r.peak_fraction.map(round3),
                         peak_height: round3(r.peak_height),
@@ -409,6 +413,9 @@ impl MotionReport {
             }
             if s.raised {
                 out.push_str("  (peak raised to clear the ground)");
+            }
+            if let Some(m) = s.mode_key {
+                let _ = write!(out, "  (a {m} by the mode key)");
             }
             out.push('\n');
         }

@@ -98,7 +98,7 @@ fn generated_doodles_read_as_scripted() {
         // Half the cases have no explicit ground: the lowest point of the doodle is the ground.
         let ground =
             if rng.chance(0.5) { GROUND } else { pts.iter().map(|p| p.0.y).fold(f64::MIN, f64::max) };
-        let got = read(&pts, params(ground)).segments;
+        let got = read(&pts, params(ground), &[]).segments;
         let ok = got.len() == d.expected.len() && got.iter().zip(&d.expected).all(|(g, w)| same(g, w));
         if ok {
             exact += 1;
@@ -158,7 +158,7 @@ fn figure_13_of_the_paper() {
     ];
     let mut rng = Rng::new(13);
     let d = draw(&script, &mut rng, false);
-    let got = read(&d.samples, params(GROUND)).segments;
+    let got = read(&d.samples, params(GROUND), &[]).segments;
     let want = [
         "step/normal/forward/0",
         "step/normal/forward/0",
@@ -184,7 +184,7 @@ fn online_and_batch_agree_and_segments_come_out_early() {
         let script = random_script(4 + rng.below(4), &mut rng);
         let d = draw(&script, &mut rng, true);
         let p = params(GROUND);
-        let batch = read(&d.samples, p.clone()).segments;
+        let batch = read(&d.samples, p.clone(), &[]).segments;
         let mut seg = Segmenter::new(p);
         let mut online: Vec<(Segment, f64)> = Vec::new();
         for &(q, t) in &d.samples {
@@ -214,7 +214,7 @@ fn online_and_batch_agree_and_segments_come_out_early() {
 fn airborne_segments_carry_their_parabolas() {
     let mut rng = Rng::new(5);
     let d = draw(&[Action::Jump(Travel::Forward), Action::Stand], &mut rng, false);
-    let got = read(&d.samples, params(GROUND)).segments;
+    let got = read(&d.samples, params(GROUND), &[]).segments;
     let jump = &got[0];
     let (up, down) = jump.flight.expect("a jump flies");
     let peak_t = jump.peak_ms.unwrap();
@@ -242,7 +242,7 @@ fn long_low_arc_is_a_jump_with_its_peak_raised() {
             )
         })
         .collect();
-    let got = read(&pts, params(GROUND)).segments;
+    let got = read(&pts, params(GROUND), &[]).segments;
     assert_eq!(got.len(), 1);
     assert_eq!(got[0].kind.as_str(), "jump");
     assert!(got[0].raised);
@@ -263,7 +263,7 @@ fn the_shared_sample_reads_as_expected() {
         let ch = build(&sketch, &rig, &CharacterOptions::default());
         let path = motion_doodles::doodle::pen_path(&sketch);
         let g = motion_doodles::doodle::ground_y(&sketch, &path, 0.0);
-        let mut got = read(&path, Thresholds::default().params(ch.leg_length, g)).segments;
+        let mut got = read(&path, Thresholds::default().params(ch.leg_length, g), &[]).segments;
         // Leading and trailing stands aside.
         while got.first().is_some_and(|s| s.kind.as_str() == "stand") {
             got.remove(0);
@@ -294,7 +294,7 @@ fn a_doodle_minutes_long() {
     let script = random_script(300, &mut rng);
     let d = draw(&script, &mut rng, true);
     let minutes = d.samples.last().unwrap().1 / 60_000.0;
-    let got = read(&d.samples, params(GROUND)).segments;
+    let got = read(&d.samples, params(GROUND), &[]).segments;
     let right = got.iter().zip(&d.expected).take_while(|(g, w)| same(g, w)).count();
     println!(
         "{:.1} minutes, {} points: {} of {} segments read in order",
@@ -348,7 +348,7 @@ fn early_peaked_broad_topped_steps_are_tiptoes() {
             x += len;
             t += dur + 40.0;
         }
-        let got = read(&pts, p.clone()).segments;
+        let got = read(&pts, p.clone(), &[]).segments;
         for s in &got {
             let r = s.reading.expect("a step has its reading");
             let frac = r.peak_fraction.expect("a step travels");
@@ -457,7 +457,7 @@ fn varied_figures(seed: u64, n: usize) -> Figures {
         if std::env::var("DOODLE_ONLY").is_ok_and(|c| c != case.to_string()) {
             continue;
         }
-        let got = read(&pts, params(ground)).segments;
+        let got = read(&pts, params(ground), &[]).segments;
         let right = matched(&got, &d.expected);
         let hits = right.iter().filter(|&&r| r).count();
         f.segments += d.expected.len();
@@ -573,4 +573,56 @@ fn varied_doodles_read_as_scripted_on_the_evaluation_seed() {
     let f = varied_figures(707_070, 1000);
     report_figures("evaluation seed 707070", &f);
     assert_figures("evaluation seed 707070", &f);
+}
+
+/// The mode key (`modes` in the stroke log): the first arc taking off after a press reads as
+/// it says, whatever its height — a low arc a jump with its peak as drawn, a high one a step —
+/// a flip stays a flip, arcs it does not name read as drawn, and `convert` follows it. Bad
+/// presses are refused with their JSON path.
+#[test]
+fn the_mode_key_makes_the_next_arc_a_step_or_a_jump() {
+    use motion_doodles::import::{from_bytes, Options};
+    use motion_doodles::pipeline::{convert, ConvertOptions};
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let plain = std::fs::read(dir.join("examples/walker.json")).unwrap();
+    let keyed = std::fs::read(dir.join("tests/data/walker-mode-key.json")).unwrap();
+    let kinds = |bytes: &[u8]| -> Vec<(String, Option<&'static str>, bool)> {
+        let sketch = from_bytes(bytes, &Options::default()).unwrap();
+        let done = convert(&sketch, &ConvertOptions::default()).unwrap();
+        done.doodle
+            .unwrap()
+            .segments
+            .iter()
+            .map(|s| (s.kind.as_str().to_string(), s.mode.map(|m| m.as_str()), s.raised))
+            .collect()
+    };
+    let (a, b) = (kinds(&plain), kinds(&keyed));
+    let names = |v: &[(String, Option<&str>, bool)]| v.iter().map(|x| x.0.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&a), ["step", "step", "step", "stand", "jump", "stand", "front_flip", "step"], "{a:?}");
+    assert_eq!(names(&b), ["jump", "step", "step", "stand", "step", "stand", "front_flip", "jump"], "{b:?}");
+    // Pressed: the first, fifth, seventh and eighth arcs; a low jump keeps its peak.
+    let keyed_ones: Vec<Option<&str>> = b.iter().map(|x| x.1).collect();
+    assert_eq!(keyed_ones, [Some("jump"), None, None, None, Some("step"), None, Some("jump"), Some("jump")]);
+    assert!(!b[0].2 && !b[7].2, "a jump the key asked for is not raised: {b:?}");
+    // The same sketch without the key converts as before.
+    let mut doc: serde_json::Value = serde_json::from_slice(&keyed).unwrap();
+    doc["modes"] = serde_json::json!([]);
+    assert_eq!(kinds(&serde_json::to_vec(&doc).unwrap()), a);
+    // A press after the last arc does nothing.
+    doc["modes"] = serde_json::json!([{ "t": 1e9, "read": "jump" }]);
+    assert_eq!(kinds(&serde_json::to_vec(&doc).unwrap()), a);
+    // What is refused, and where.
+    for (modes, want) in [
+        (
+            serde_json::json!([{ "t": 5, "read": "hop" }]),
+            "modes[0].read: \"hop\" is not \"step\" or \"jump\"",
+        ),
+        (serde_json::json!([{ "read": "step" }]), "modes[0].t: missing"),
+        (serde_json::json!([{ "t": 5, "read": "step" }, { "t": 1e15, "read": "step" }]), "modes[1].t"),
+        (serde_json::json!({ "t": 5 }), "modes: expected an array"),
+    ] {
+        doc["modes"] = modes;
+        let e = from_bytes(&serde_json::to_vec(&doc).unwrap(), &Options::default()).unwrap_err().to_string();
+        assert!(e.contains(want), "{e}");
+    }
 }

@@ -72,7 +72,9 @@ fn example_doodles_read_as_they_were_scripted() {
         let rig = infer(&s, &RigOptions::default()).unwrap();
         let ch = build(&s, &rig, &CharacterOptions::default());
         let path = pen_path(&s);
-        let got = read(&path, Thresholds::default().params(ch.leg_length, ground_y(&s, &path, 0.0))).segments;
+        let got =
+            read(&path, Thresholds::default().params(ch.leg_length, ground_y(&s, &path, 0.0)), s.modes())
+                .segments;
         let kinds: Vec<&str> = got.iter().map(|x| x.kind.as_str()).collect();
         assert_eq!(kinds.join(" "), want, "{name}");
     }

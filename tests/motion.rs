@@ -223,7 +223,7 @@ fn measure(ch: &Character, rng: &mut Rng, f: &mut Figures) {
         variety: false,
     };
     let d = doodle(&script, &spec, &Hand::default(), rng);
-    let drawn = read(&d.samples, Thresholds::default().params(ch.leg_length, GROUND));
+    let drawn = read(&d.samples, Thresholds::default().params(ch.leg_length, GROUND), &[]);
     let m = Motion::new(ch, &drawn, d.samples[0].0.x, &MotionOptions::default());
     // The segments at the times the motion gives them (later than drawn after a flip drawn
     // quicker than a body turns).
@@ -505,13 +505,16 @@ fn motion_quality_on_every_example() {
         "flipper.svg",
         "flipper.quickdraw.ndjson",
         "stomper.json",
+        // The walker with the mode key pressed: a low jump, a high step, a flip kept, a
+        // stomp made a low leap.
+        "../tests/data/walker-mode-key.json",
     ] {
         let sketch = from_file(&dir.join(name), &Options::default()).unwrap();
         let rig = infer(&sketch, &RigOptions::default()).unwrap();
         let ch = build(&sketch, &rig, &CharacterOptions::default());
         let path = pen_path(&sketch);
         let g = ground_y(&sketch, &path, 0.0);
-        let drawn = read(&path, Thresholds::default().params(ch.leg_length, g));
+        let drawn = read(&path, Thresholds::default().params(ch.leg_length, g), sketch.modes());
         let m = Motion::new(&ch, &drawn, path[0].0.x, &MotionOptions::default());
         let read = Doodle { params: drawn.params.clone(), segments: m.segments().cloned().collect() };
         let metres = 1.75 / ch.height;

@@ -5,7 +5,10 @@ use crate::error::ImportError;
 use crate::jpath::JPath;
 use crate::layers;
 use crate::options::Options;
-use crate::sketch::{Color, Format, Layer, LayerSource, Point, Sketch, Source, Stroke, StrokeStyle, Timing};
+use crate::sketch::{
+    ArcMode, Color, Format, Layer, LayerSource, ModeKey, Point, Sketch, Source, Stroke, StrokeStyle, Timing,
+    MAX_MODE_KEYS, MAX_TIME_MS,
+};
 use glam::DVec2;
 use serde_json::Value;
 
@@ -221,7 +224,40 @@ fn stroke_log(v: &Value, opts: &Options) -> Result<Sketch, ImportError> {
             .map_err(|error| ImportError::Stroke { stroke: source, error })?;
         strokes.push(stroke);
     }
-    Ok(Sketch::with_source(Format::Json, canvas, ground_y, strokes, vec![], layer_source)?)
+    let modes = modes(obj, &root)?;
+    Ok(Sketch::with_source(Format::Json, canvas, ground_y, strokes, vec![], layer_source)?
+        .with_modes(modes)?)
+}
+
+/// The mode key's presses: `"modes": [{"t": ms, "read": "step" | "jump"}, …]`.
+fn modes(obj: &serde_json::Map<String, Value>, root: &JPath<'_>) -> Result<Vec<ModeKey>, ImportError> {
+    let pm = root.key("modes");
+    let list = match obj.get("modes") {
+        None | Some(Value::Null) => return Ok(Vec::new()),
+        Some(v) => pm.array(v)?,
+    };
+    if list.len() > MAX_MODE_KEYS {
+        return Err(pm.error(format!("{} mode key presses, over the limit of {MAX_MODE_KEYS}", list.len())));
+    }
+    list.iter()
+        .enumerate()
+        .map(|(i, m)| {
+            let pi = pm.index(i);
+            let o = pi.object(m)?;
+            let pt = pi.key("t");
+            let t = pt.number(o.get("t").ok_or_else(|| pt.error("missing"))?)?;
+            if t.abs() > MAX_TIME_MS {
+                return Err(pt.error(format!("{t:e} is not a time in ms within {MAX_TIME_MS:e}")));
+            }
+            let pr = pi.key("read");
+            let read = match pr.string(o.get("read").ok_or_else(|| pr.error("missing"))?)? {
+                "step" => ArcMode::Step,
+                "jump" => ArcMode::Jump,
+                other => return Err(pr.error(format!("\"{other}\" is not \"step\" or \"jump\""))),
+            };
+            Ok(ModeKey { t, read })
+        })
+        .collect()
 }
 
 fn quick_draw(v: &Value, opts: &Options, mut warnings: Vec<String>) -> Result<Sketch, ImportError> {

@@ -24,8 +24,9 @@ pub use error::{FileError, ImportError};
 pub use layers::{order_rule, SKELETON_STROKES};
 pub use options::Options;
 pub use sketch::{
-    Color, Format, InvalidSketch, InvalidStroke, Layer, LayerSource, Point, Sketch, Source, Stroke,
-    StrokeStyle, Timing, MAX_COORDINATE_PX, MAX_DOODLE_MS, MAX_SHAPE_LENGTH, MAX_TIME_MS,
+    ArcMode, Color, Format, InvalidSketch, InvalidStroke, Layer, LayerSource, ModeKey, Point, Sketch, Source,
+    Stroke, StrokeStyle, Timing, MAX_COORDINATE_PX, MAX_DOODLE_MS, MAX_MODE_KEYS, MAX_SHAPE_LENGTH,
+    MAX_TIME_MS,
 };
 
 use std::io::Read;

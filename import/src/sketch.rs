@@ -466,6 +466,40 @@ pub struct Sketch {
     strokes: Vec<Stroke>,
     warnings: Vec<String>,
     layers: LayerSource,
+    modes: Vec<ModeKey>,
+}
+
+/// The most mode key presses a sketch may hold.
+pub const MAX_MODE_KEYS: usize = 10_000;
+
+/// How the mode key says the next arc of the doodle reads, whatever its height and length.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ArcMode {
+    /// A walking step, however high or long the arc (high steps).
+    Step,
+    /// A jump (or a leap, from a walk), however low the arc (low jumps).
+    Jump,
+}
+
+impl ArcMode {
+    /// `"step"` or `"jump"`, as the stroke log writes it.
+    #[must_use]
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ArcMode::Step => "step",
+            ArcMode::Jump => "jump",
+        }
+    }
+}
+
+/// One press of the mode key: from time `t` (ms, on the strokes' clock) the next arc that
+/// takes off reads as `read`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModeKey {
+    /// When the key was pressed, ms.
+    pub t: f64,
+    /// What the next arc reads as.
+    pub read: ArcMode,
 }
 
 /// Why a sketch was refused by [`Sketch::new`].
@@ -485,6 +519,17 @@ pub enum InvalidSketch {
     /// The ground is not finite.
     #[error("ground_y {0:e} is not a number of px within {MAX_COORDINATE_PX:e} of the origin")]
     Ground(f64),
+    /// A mode key press is out of range.
+    #[error("modes[{index}]: t {t:e} is not a time in ms within {MAX_TIME_MS:e} of the origin")]
+    ModeTime {
+        /// Its place in the list.
+        index: usize,
+        /// Its time.
+        t: f64,
+    },
+    /// More mode key presses than [`MAX_MODE_KEYS`].
+    #[error("{0} mode key presses, over the limit of {MAX_MODE_KEYS}")]
+    ModeCount(usize),
     /// The motion doodle's time span is out of range.
     #[error(
         "the motion doodle ({first}) lasts {ms:.0} ms from its first point to its last; a doodle \
@@ -538,7 +583,7 @@ impl Sketch {
                 });
             }
         }
-        Ok(Self { format, canvas, ground_y, strokes, warnings, layers: LayerSource::File })
+        Ok(Self { format, canvas, ground_y, strokes, warnings, layers: LayerSource::File, modes: Vec::new() })
     }
 
     /// [`Sketch::new`] for layers that came from `source`. Where the order rule gave them, a
@@ -566,6 +611,28 @@ impl Sketch {
         Ok(Self::new(format, canvas, ground_y, strokes, warnings)?.with_layer_source(source))
     }
 
+    /// The same sketch with the mode key's presses (in time order after this), checked: each
+    /// time finite and within [`MAX_TIME_MS`], at most [`MAX_MODE_KEYS`] of them.
+    pub fn with_modes(mut self, mut modes: Vec<ModeKey>) -> Result<Self, InvalidSketch> {
+        if modes.len() > MAX_MODE_KEYS {
+            return Err(InvalidSketch::ModeCount(modes.len()));
+        }
+        if let Some((index, m)) =
+            modes.iter().enumerate().find(|(_, m)| !(m.t.is_finite() && m.t.abs() <= MAX_TIME_MS))
+        {
+            return Err(InvalidSketch::ModeTime { index, t: m.t });
+        }
+        modes.sort_by(|a, b| a.t.total_cmp(&b.t));
+        self.modes = modes;
+        Ok(self)
+    }
+
+    /// The mode key's presses, in time order.
+    #[must_use]
+    pub fn modes(&self) -> &[ModeKey] {
+        &self.modes
+    }
+
     /// The same sketch, its layers said to come from `source`.
     #[must_use]
     pub fn with_layer_source(mut self, source: LayerSource) -> Self {
@@ -588,8 +655,9 @@ impl Sketch {
             .zip(layers.iter().chain(std::iter::repeat(&Layer::Annotation)))
             .map(|(s, &layer)| Stroke { layer, ..s.clone() })
             .collect();
-        Ok(Sketch::new(self.format, self.canvas, self.ground_y, strokes, self.warnings.clone())?
-            .with_layer_source(source))
+        Sketch::new(self.format, self.canvas, self.ground_y, strokes, self.warnings.clone())?
+            .with_layer_source(source)
+            .with_modes(self.modes.clone())
     }
 
     /// The input format.

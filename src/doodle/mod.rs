@@ -8,7 +8,7 @@ mod segment;
 pub use online::Segmenter;
 pub use segment::{Direction, HalfParabola, Kind, Reading, Segment, Style};
 
-use doodle_import::{Layer, Sketch};
+use doodle_import::{Layer, ModeKey, Sketch};
 use glam::DVec2;
 
 /// The thresholds of `docs/formats.md` §4, as fractions of the leg length.
@@ -117,16 +117,17 @@ pub struct Doodle {
 
 /// Reads a whole doodle (a loop over the online segmenter).
 #[must_use]
-pub fn read(path: &[(DVec2, f64)], params: Params) -> Doodle {
-    read_so_far(path, params).0
+pub fn read(path: &[(DVec2, f64)], params: Params, modes: &[ModeKey]) -> Doodle {
+    read_so_far(path, params, modes).0
 }
 
 /// Reads a doodle still being drawn: all its segments, the pen taken as lifted at the end,
 /// and how many of them the online segmenter had committed before that (the rest may still
-/// change as the pen moves on).
+/// change as the pen moves on). The mode key's presses (`Sketch::modes`) decide the arcs they
+/// name.
 #[must_use]
-pub fn read_so_far(path: &[(DVec2, f64)], params: Params) -> (Doodle, usize) {
-    let mut seg = Segmenter::new(params.clone());
+pub fn read_so_far(path: &[(DVec2, f64)], params: Params, modes: &[ModeKey]) -> (Doodle, usize) {
+    let mut seg = Segmenter::new(params.clone()).with_modes(modes);
     let mut segments = Vec::new();
     for &(p, t) in path {
         segments.extend(seg.push(p, t));

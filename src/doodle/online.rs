@@ -4,6 +4,7 @@
 
 use super::segment::{Direction, HalfParabola, Kind, Reading, Segment, Style};
 use super::Params;
+use doodle_import::{ArcMode, ModeKey};
 use glam::DVec2;
 use std::f64::consts::TAU;
 
@@ -52,6 +53,9 @@ pub struct Segmenter {
     last_end: f64,
     /// Floors of the latest footfalls, for the typical contact height.
     floors: std::collections::VecDeque<f64>,
+    /// The mode key's presses in time order, and how many arcs have taken up.
+    modes: Vec<ModeKey>,
+    modes_used: usize,
     out: Vec<Segment>,
 }
 
@@ -110,8 +114,31 @@ impl Segmenter {
             after_stand: false,
             last_end: f64::NEG_INFINITY,
             floors: std::collections::VecDeque::new(),
+            modes: Vec::new(),
+            modes_used: 0,
             out: Vec::new(),
         }
+    }
+
+    /// The same segmenter with the mode key's presses (`docs/formats.md` §2): the first arc
+    /// that takes off at or after a press reads as the press says (the latest press before
+    /// it, if several), whatever its height and length.
+    #[must_use]
+    pub fn with_modes(mut self, modes: &[ModeKey]) -> Self {
+        self.modes = modes.to_vec();
+        self.modes.sort_by(|a, b| a.t.total_cmp(&b.t));
+        self.modes_used = 0;
+        self
+    }
+
+    /// The mode key's word for an arc taking off at `t`: the latest press not taken up before.
+    fn mode_at(&mut self, t: f64) -> Option<ArcMode> {
+        let mut mode = None;
+        while let Some(m) = self.modes.get(self.modes_used).filter(|m| m.t <= t) {
+            mode = Some(m.read);
+            self.modes_used += 1;
+        }
+        mode
     }
 
     fn to_frame(&self, canvas: DVec2) -> DVec2 {
@@ -214,6 +241,7 @@ impl Segmenter {
             landing: None,
             flight: None,
             raised: false,
+            mode: None,
             reading: None,
         });
         self.standing = false;
@@ -559,6 +587,7 @@ impl Segmenter {
         (height, arc_in_place): (f64, bool),
         turning: f64,
     ) -> Segment {
+        let mode = self.mode_at(takeoff.t);
         let p = &self.p;
         // Travel from the smoothed ends, so a trembling hand does not make an up-and-down move;
         // an up-and-down without loops is in place too if its own rise and fall are, whatever
@@ -590,20 +619,36 @@ impl Segmenter {
         let reading = Reading { peak_fraction, peak_height: peak_h, travel: dx, loop_turns: turns };
         // Loops below the walk height are a hand's hairpin, not a somersault.
         let extra = if peak.pos.y < p.h_walk { 0 } else { extra };
-        let (kind, style) = if extra != 0 {
-            (if extra > 0 { Kind::FrontFlip } else { Kind::BackFlip }, Style::Normal)
-        } else if direction == Direction::InPlace {
-            (if peak_h < p.h_walk { Kind::StompInPlace } else { Kind::Jump }, Style::Normal)
-        } else if peak_h < p.h_walk && dx.abs() <= p.max_step {
-            let f = peak_fraction.unwrap_or(0.5);
-            let style = if f < p.tiptoe_below {
+        let step_style = |f: Option<f64>| {
+            let f = f.unwrap_or(0.5);
+            if f < p.tiptoe_below {
                 Style::Tiptoe
             } else if f > p.stomp_above {
                 Style::Stomp
             } else {
                 Style::Normal
-            };
-            (Kind::Step, style)
+            }
+        };
+        let (kind, style) = if mode == Some(ArcMode::Step) {
+            // High steps: a step whatever its height, length or loops.
+            if direction == Direction::InPlace {
+                (Kind::StompInPlace, Style::Normal)
+            } else {
+                (Kind::Step, step_style(peak_fraction))
+            }
+        } else if mode == Some(ArcMode::Jump) && extra == 0 {
+            // Low jumps: a jump whatever its height and length (a flip stays a flip).
+            if direction == Direction::InPlace || self.feet_together {
+                (Kind::Jump, Style::Normal)
+            } else {
+                (Kind::Leap, Style::Normal)
+            }
+        } else if extra != 0 {
+            (if extra > 0 { Kind::FrontFlip } else { Kind::BackFlip }, Style::Normal)
+        } else if direction == Direction::InPlace {
+            (if peak_h < p.h_walk { Kind::StompInPlace } else { Kind::Jump }, Style::Normal)
+        } else if peak_h < p.h_walk && dx.abs() <= p.max_step {
+            (Kind::Step, step_style(peak_fraction))
         } else if self.feet_together {
             (Kind::Jump, Style::Normal)
         } else {
@@ -612,7 +657,8 @@ impl Segmenter {
         self.feet_together = !matches!(kind, Kind::Step | Kind::Leap);
         let mut peak_f = peak.pos;
         let mut raised = false;
-        if kind.is_airborne() && kind != Kind::StompInPlace && peak_f.y < p.h_walk {
+        // A jump the mode key asked for keeps its low peak.
+        if kind.is_airborne() && kind != Kind::StompInPlace && peak_f.y < p.h_walk && mode.is_none() {
             peak_f.y = p.h_walk;
             raised = true;
         }
@@ -634,7 +680,11 @@ impl Segmenter {
             kind,
             style,
             direction,
-            rotations: extra.unsigned_abs(),
+            rotations: if matches!(kind, Kind::FrontFlip | Kind::BackFlip) {
+                extra.unsigned_abs()
+            } else {
+                0
+            },
             start_ms: takeoff.t,
             end_ms: landing.t,
             takeoff: Some(self.to_canvas(takeoff.pos)),
@@ -643,6 +693,7 @@ impl Segmenter {
             landing: Some(self.to_canvas(landing.pos)),
             flight,
             raised,
+            mode,
             reading: Some(reading),
         }
     }

@@ -145,6 +145,8 @@ pub struct Segment {
     /// The drawn peak was too low for an airborne motion and was raised to the lowest feasible
     /// height.
     pub raised: bool,
+    /// The mode key said what this arc reads as (`step` or `jump`), not its height and length.
+    pub mode: Option<doodle_import::ArcMode>,
     /// What the label was decided from (none for a stand).
     pub reading: Option<Reading>,
 }

@@ -197,7 +197,7 @@ impl Site {
             Ok(f) => f,
             Err(a) => return a,
         };
-        let (read, committed) = doodle::read_so_far(&f.path, f.params);
+        let (read, committed) = doodle::read_so_far(&f.path, f.params, f.sketch.modes());
         let mut doc = serde_json::to_value(crate::report::MotionReport::new(&read)).unwrap_or_default();
         doc["committed"] = committed.into();
         Answer::json(200, &doc)

@@ -51,7 +51,7 @@ pub(super) fn motion_command(
     let character = rig::build(&sketch, &rig, &CharacterOptions::default());
     let path = doodle::pen_path(&sketch);
     let world = motion_doodles::world::World::new(&sketch, &rig, &path);
-    let read = doodle::read(&path, thresholds.params(character.leg_length, world.ground_y));
+    let read = doodle::read(&path, thresholds.params(character.leg_length, world.ground_y), sketch.modes());
     let report = MotionReport::new(&read);
     if json {
         say!("{}", serde_json::to_string_pretty(&report).expect("reports serialize"));
