@@ -165,22 +165,39 @@ fn the_rig_of_the_strokes_so_far_is_read_at_each_pen_up() {
     }
     // Half the doodle has some of its segments, the first committed; the whole has all eight.
     assert!(read[0].0 >= 2 && read[0].1 >= 1 && read[0].0 < read[1].0 && read[1].0 == 8, "{read:?}");
-    // The motion to play: every frame the character's strokes, in canvas px.
-    let (status, play) = post_to(port, "/play", &host, "", &serde_json::to_vec(&walker).unwrap());
+    // The motion to play: every frame the character's strokes, in canvas px, as the library
+    // poses them: a JSON head, then the frames' points as f32 pairs.
+    let body = serde_json::to_vec(&walker).unwrap();
+    let mut req =
+        format!("POST /play HTTP/1.1\r\nHost: {host}\r\nContent-Length: {}\r\n\r\n", body.len()).into_bytes();
+    req.extend_from_slice(&body);
+    let (status, bin) = send(port, &req);
     assert_eq!(status, 200);
-    let (frames, looks) = (play["frames"].as_array().unwrap(), play["strokes"].as_array().unwrap());
+    let n = u32::from_le_bytes(bin[..4].try_into().unwrap()) as usize;
+    let play: serde_json::Value = serde_json::from_slice(&bin[4..4 + n]).unwrap();
+    let coords: Vec<f32> = bin[(4 + n).next_multiple_of(4)..]
+        .chunks(4)
+        .map(|c| f32::from_le_bytes(c.try_into().unwrap()))
+        .collect();
+    let looks = play["strokes"].as_array().unwrap();
+    let counts: Vec<usize> = looks.iter().map(|l| l["points"].as_u64().unwrap() as usize).collect();
+    let per: usize = 2 * counts.iter().sum::<usize>();
+    let count = play["frames"].as_u64().unwrap() as usize;
     let duration = play["duration"].as_f64().unwrap();
-    assert_eq!(frames.len(), (duration * play["fps"].as_f64().unwrap()).floor() as usize + 1);
-    assert!(frames.iter().all(|f| f.as_array().unwrap().len() == looks.len()));
+    assert_eq!(count, (duration * play["fps"].as_f64().unwrap()).floor() as usize + 1);
+    assert_eq!(coords.len(), count * per, "every frame holds every stroke's points");
     assert_eq!(play["segments"].as_array().unwrap().len(), 8);
+    let sketch = motion_doodles::import::from_bytes(&body, &Default::default()).unwrap();
+    let done = motion_doodles::pipeline::convert(&sketch, &Default::default()).unwrap();
+    let want = motion_doodles::preview::play_frames(&done, 30.0, 3600);
+    assert_eq!(want.len(), count);
+    for k in [0, count / 2, count - 1] {
+        let flat: Vec<f32> = want[k].iter().flatten().flat_map(|p| [p.x as f32, p.y as f32]).collect();
+        assert_eq!(&coords[k * per..(k + 1) * per], &flat[..], "frame {k}");
+    }
     // The figure moves: its first stroke's first point, at the start and at the end.
-    let x = |f: &serde_json::Value| f[0][0].as_f64().unwrap();
-    assert!(
-        (x(&frames[0]) - x(&frames[frames.len() - 1])).abs() > 100.0,
-        "{} {}",
-        x(&frames[0]),
-        x(&frames[frames.len() - 1])
-    );
+    let x = |k: usize| coords[k * per];
+    assert!((x(0) - x(count - 1)).abs() > 100.0, "{} {}", x(0), x(count - 1));
     let mut still = walker.clone();
     still["strokes"] =
         serde_json::Value::Array(strokes.iter().filter(|s| s["layer"] != "motion").cloned().collect());

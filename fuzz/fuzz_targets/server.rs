@@ -36,7 +36,8 @@ fuzz_target!(|data: &[u8]| {
         answer
     });
     if !answer.is_empty() {
-        assert!(answer.starts_with(b"HTTP/1.1 "), "not an HTTP answer: {:?}", String::from_utf8_lossy(&answer[..answer.len().min(80)]));
+        // HTTP/1.1, or 1.0 to a 1.0 request.
+        assert!(answer.starts_with(b"HTTP/1.1 ") || answer.starts_with(b"HTTP/1.0 "), "not an HTTP answer: {:?}", String::from_utf8_lossy(&answer[..answer.len().min(80)]));
     }
     if let Ok(listed) = std::fs::read_dir(&out) {
         for entry in listed.flatten() {

@@ -205,8 +205,13 @@ impl Site {
 
     /// The motion to play on the page: the clip converted as `doodle convert` would, sampled
     /// at [`PLAY_FPS`], each frame the character's strokes posed (bound as in the export) in
-    /// canvas px, a tenth of a px; the strokes' look; the segments' times in the clip. Nothing
-    /// is written.
+    /// canvas px. Nothing is written. The answer is `application/octet-stream`: a `u32` (little
+    /// endian) byte length, that many bytes of JSON (`fps`, `duration` s, `ground_y`, `frames`
+    /// (the count), `strokes` (each one's look and `points`, its count of points), `segments`
+    /// (their kinds and times in the clip)), zeros to a multiple of 4 bytes, then every
+    /// frame's points as `f32` x, y pairs (little endian), frame by frame, stroke by stroke.
+    /// Binary, because the walker's frames as JSON were a megabyte to build and parse at each
+    /// pen-up.
     fn play(&self, body: &[u8]) -> Answer {
         let sketch = match self.sketch_of(body) {
             Ok(s) => s,
@@ -220,23 +225,17 @@ impl Site {
             return Answer::error(422, "no_motion", "there is no motion doodle to play");
         };
         let duration = clip.times[clip.times.len() - 1];
-        let tenth = |x: f64| (x * 10.0).round() / 10.0;
-        let frames: Vec<Vec<Vec<f64>>> = crate::preview::play_frames(&done, PLAY_FPS, MAX_PLAY_FRAMES)
-            .into_iter()
-            .map(|f| {
-                f.into_iter()
-                    .map(|pts| pts.into_iter().flat_map(|c| [tenth(c.x), tenth(c.y)]).collect())
-                    .collect()
-            })
-            .collect();
+        let frames = crate::preview::play_frames(&done, PLAY_FPS, MAX_PLAY_FRAMES);
+        let counts: Vec<usize> = frames.first().map(|f| f.iter().map(Vec::len).collect()).unwrap_or_default();
         let strokes: Vec<serde_json::Value> = done
             .character
             .strokes
             .iter()
-            .map(|s| {
+            .zip(counts.iter().chain(std::iter::repeat(&0)))
+            .map(|(s, n)| {
                 serde_json::json!({
                     "stroke": s.stroke, "color": s.color.to_string(), "width": s.width,
-                    "far": s.side == rig::Side::Far, "closed": s.closed,
+                    "far": s.side == rig::Side::Far, "closed": s.closed, "points": n,
                 })
             })
             .collect();
@@ -245,13 +244,29 @@ impl Site {
             .iter()
             .map(|g| serde_json::json!({ "kind": g.kind.as_str(), "start": g.start, "end": g.end }))
             .collect();
-        Answer::json(
-            200,
-            &serde_json::json!({
-                "fps": PLAY_FPS, "duration": duration, "ground_y": done.world.ground_y,
-                "strokes": strokes, "frames": frames, "segments": segments,
-            }),
-        )
+        let head = serde_json::to_vec(&serde_json::json!({
+            "fps": PLAY_FPS, "duration": duration, "ground_y": done.world.ground_y,
+            "frames": frames.len(), "strokes": strokes, "segments": segments,
+        }))
+        .unwrap_or_default();
+        let points: usize = counts.iter().sum();
+        let mut out = Vec::with_capacity(8 + head.len() + 8 * points * frames.len());
+        out.extend_from_slice(&u32::try_from(head.len()).unwrap_or(u32::MAX).to_le_bytes());
+        out.extend_from_slice(&head);
+        out.resize(out.len().next_multiple_of(4), 0);
+        for frame in &frames {
+            for (pts, &n) in frame.iter().zip(&counts) {
+                // Every frame holds each stroke's points in the same count.
+                for p in pts.iter().take(n) {
+                    out.extend_from_slice(&(p.x as f32).to_le_bytes());
+                    out.extend_from_slice(&(p.y as f32).to_le_bytes());
+                }
+                for _ in pts.len()..n {
+                    out.extend_from_slice(&[0; 8]);
+                }
+            }
+        }
+        Answer { status: 200, kind: "application/octet-stream", body: out, headers: Vec::new() }
     }
 
     fn convert(&self, bytes: &[u8]) -> Answer {

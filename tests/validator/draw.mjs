@@ -14,6 +14,7 @@
 import { chromium } from "playwright-core";
 import { spawn, execFileSync } from "node:child_process";
 import { readFileSync, writeFileSync, mkdirSync } from "node:fs";
+import { connect } from "node:net";
 import { join, resolve } from "node:path";
 
 const [doodle, walkerPath, out] = process.argv.slice(2).map((p) => resolve(p));
@@ -133,8 +134,8 @@ try {
   // Playback: within moments of the doodle's pen-up the character moves on the page.
   const upAt = performance.now();
   await page.waitForFunction(() => state.showPlay && state.playing, null, { timeout: 5000 }).catch(() => {});
-  const playing = await page.evaluate(() => state.showPlay && state.playing);
-  check(playing, `the character plays on the page after the doodle (${Math.round(performance.now() - upAt)} ms after the last check)`);
+  const [playing, lag] = await page.evaluate(() => [state.showPlay && state.playing, state.playingAt - state.penUpAt]);
+  check(playing && lag < 200, `the character plays on the page ${Math.round(lag)} ms after the doodle's pen-up (${Math.round(performance.now() - upAt)} ms after the last check)`);
   const shotA = await page.locator("#canvas").screenshot();
   await new Promise((r) => setTimeout(r, 400));
   const shotB = await page.locator("#canvas").screenshot();
@@ -157,7 +158,20 @@ try {
   await page.evaluate(() => document.activeElement && document.activeElement.blur());
   const resumed = await page.evaluate(() => [state.playing, state.speed, document.querySelector("#live").textContent]);
   check(resumed[0] && resumed[1] === 2 && /playing at 2×/.test(resumed[2]), `Space plays again, at the speed chosen (${resumed[2].split(" · ").pop()})`);
+  // [ and ] step the speed down and up; ← and → a frame back and on, paused.
+  await page.keyboard.press("[");
+  const slower = await page.evaluate(() => state.speed);
+  await page.keyboard.press("]");
+  await page.keyboard.press("]");
+  const faster = await page.evaluate(() => state.speed);
+  check(slower === 1.5 && faster === 2, `[ and ] change the speed (${slower}×, then ${faster}×)`);
   await page.screenshot({ path: join(out, "draw-playing.png") });
+  await page.keyboard.press(" ");
+  const t0 = await page.evaluate(() => state.t);
+  await page.keyboard.press("ArrowRight");
+  await page.keyboard.press("ArrowRight");
+  const stepped = await page.evaluate(() => [state.t, state.playing, state.play.fps]);
+  check(!stepped[1] && Math.abs(stepped[0] - (Math.round(t0 * stepped[2]) + 2) / stepped[2]) < 1e-6, `→ steps a frame on, paused (${t0.toFixed(3)} s to ${stepped[0].toFixed(3)} s)`);
   await page.keyboard.press("Escape");
   await page.screenshot({ path: join(out, "draw-page.png") });
   // A stray stroke on the foreground, by its button, then undone with Z.
@@ -224,6 +238,75 @@ try {
   check(shown[1].startsWith(`${want.split(" ").length} segments: ${want.split(" ").join(", ")}`), `the page lists the segments: ${shown[1]}`);
   check(readFileSync(join(out, "converted.glb")).subarray(0, 4).toString() === "glTF", "the download is a .glb");
   await page.screenshot({ path: join(out, "draw-converted.png") });
+
+  // The mode key: pressed twice before the doodle (as drawn → step → jump), the first low arc
+  // reads as a jump; pressed once (step) just before the high jump's arc, that reads as a
+  // high step. The button and the live region say the pending press, and the key is back
+  // to "as drawn" once the reader has used it.
+  await page.click("#clear");
+  for (const s of walker.strokes.filter((s) => s.layer !== "motion")) {
+    await page.keyboard.press(keys[s.layer]);
+    await stroke(s.points, false);
+  }
+  await page.keyboard.press("m");
+  await page.click("#mode");
+  const pending = await page.evaluate(() => [document.querySelector("#mode").textContent, document.querySelector("#mode").getAttribute("aria-pressed"), document.querySelector("#live").textContent]);
+  check(/^Next arc: jump/.test(pending[0]) && pending[1] === "true" && /next arc: jump \(mode key\)/.test(pending[2]), `M and the button set the next arc (${pending[0].replace(/M$/, "")}; ${pending[2].split(" · ").filter((w) => w.startsWith("next")).join("")})`);
+  await page.keyboard.press("3");
+  const doodleStroke = walker.strokes.find((s) => s.layer === "motion");
+  const d0 = doodleStroke.points[0][2];
+  const jumpArc = segs.find((g) => g.kind === "jump");
+  let buttonMid = "";
+  const pressing = (async () => {
+    // Once the first arc is read, the key is back to "as drawn"; then M, before the jump.
+    await sleepUntil(performance.now() + (jumpArc.start_ms - 300 - d0));
+    buttonMid = await page.evaluate(() => document.querySelector("#mode").textContent);
+    await page.keyboard.press("m");
+  })();
+  await stroke(doodleStroke.points, false);
+  await pressing;
+  await page.waitForFunction(() => state.motion && state.motion.committed === state.motion.segments.length && !state.nextMode, null, { timeout: 5000 }).catch(() => {});
+  const keyed = await page.evaluate(() => [strokeLog().modes, state.motion.segments.map((g) => [g.kind, g.mode_key || null]), document.querySelector("#live").textContent]);
+  check(/^Next arc: as drawn/.test(buttonMid), `once the first arc is read the key is back to as drawn (${buttonMid.replace(/M$/, "")})`);
+  check(keyed[0].length === 2 && keyed[0][0].read === "jump" && keyed[0][1].read === "step", `the presses are in the stroke log (${JSON.stringify(keyed[0])})`);
+  const keyedKinds = keyed[1].map(([k, m]) => k + (m ? `(${m})` : "")).join(" ");
+  check(keyedKinds === "jump(jump) step step stand step(step) stand front_flip step", `the doodle reads by the key: ${keyedKinds}`);
+  check(/doodle: jump forward \(mode key\), .*, step forward \(mode key\), /.test(keyed[2]), `the live region says which arcs the key made: ${keyed[2].split(" · ").find((w) => w.startsWith("doodle")).slice(0, 160)}`);
+  writeFileSync(join(out, "mode-key.json"), JSON.stringify(await page.evaluate(() => strokeLog())));
+  const converted = JSON.parse(execFileSync(doodle, ["motion", "--json", join(out, "mode-key.json")])).segments.map((g) => g.kind + (g.mode_key ? `(${g.mode_key})` : "")).join(" ");
+  check(converted === keyedKinds, `doodle motion reads the saved log as the page did: ${converted}`);
+  await page.screenshot({ path: join(out, "draw-mode-key.png") });
+
+  // Idle and trickling connections from any local program do not hold a second page back.
+  const port = Number(new URL(url).port);
+  const sockets = [];
+  for (let k = 0; k < 20; k++) sockets.push(connect(port, "127.0.0.1"));
+  const trickle = (head) => {
+    const c = connect(port, "127.0.0.1", () => c.write(head));
+    const timer = setInterval(() => c.write("x"), 500);
+    c.on("close", () => clearInterval(timer));
+    c.on("error", () => clearInterval(timer));
+    sockets.push(c);
+    return timer;
+  };
+  const timers = [trickle(`GET / HTTP/1.1\r\nHost: 127.0.0.1:${port}\r\nX-Slow: `), trickle(`POST /rig HTTP/1.1\r\nHost: 127.0.0.1:${port}\r\nContent-Length: 100000\r\n\r\n`)];
+  await new Promise((r) => setTimeout(r, 300));
+  const second = await context.newPage();
+  const openedAt = performance.now();
+  await second.goto(url);
+  const secondCdp = await context.newCDPSession(second);
+  const sbox = await second.locator("#canvas").boundingBox();
+  const spx = ([x, y]) => ({ x: sbox.x + (x * sbox.width) / 1000, y: sbox.y + (y * sbox.height) / 600 });
+  const first0 = walker.strokes[0].points;
+  await secondCdp.send("Input.dispatchMouseEvent", { type: "mousePressed", ...spx(first0[0]), button: "left", buttons: 1, clickCount: 1 });
+  for (const p of first0.slice(1)) await secondCdp.send("Input.dispatchMouseEvent", { type: "mouseMoved", ...spx(p), button: "left", buttons: 1 });
+  await secondCdp.send("Input.dispatchMouseEvent", { type: "mouseReleased", ...spx(first0[first0.length - 1]), button: "left", buttons: 0, clickCount: 1 });
+  const answered = await second.waitForFunction(() => document.querySelector("#live").textContent.length > 0, null, { timeout: 3000 }).then(() => true, () => false);
+  const took = Math.round(performance.now() - openedAt);
+  check(answered && took < 3000, `with 20 idle and 2 trickling connections open, a second page loads and reads its first stroke (${took} ms)`);
+  timers.forEach(clearInterval);
+  sockets.forEach((c) => c.destroy());
+  await second.close();
 
   // A rig error: the message on the page, and the stroke it names marked.
   await page.click("#clear");
