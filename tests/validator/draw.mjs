@@ -275,6 +275,9 @@ try {
   writeFileSync(join(out, "mode-key.json"), JSON.stringify(await page.evaluate(() => strokeLog())));
   const converted = JSON.parse(execFileSync(doodle, ["motion", "--json", join(out, "mode-key.json")])).segments.map((g) => g.kind + (g.mode_key ? `(${g.mode_key})` : "")).join(" ");
   check(converted === keyedKinds, `doodle motion reads the saved log as the page did: ${converted}`);
+  // The drawing, its arcs labelled, not the playback.
+  await page.waitForFunction(() => state.showPlay, null, { timeout: 5000 }).catch(() => {});
+  await page.keyboard.press("Escape");
   await page.screenshot({ path: join(out, "draw-mode-key.png") });
 
   // Idle and trickling connections from any local program do not hold a second page back.
