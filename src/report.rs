@@ -211,8 +211,8 @@ impl RigReport {
         let mut joints = serde_json::Map::new();
         for (j, p) in rig.joints.iter() {
             if two(j) {
-                joints.insert(format!("{j}.R"), at(p));
-                joints.insert(format!("{j}.L"), at(rig.far_joints[j]));
+                joints.insert(doodle_export::names::sided(j.as_str(), true), at(p));
+                joints.insert(doodle_export::names::sided(j.as_str(), false), at(rig.far_joints[j]));
             } else {
                 joints.insert(j.as_str().to_string(), at(p));
             }
@@ -222,7 +222,7 @@ impl RigReport {
             .iter()
             .chain(&rig.far)
             .filter(|l| l.made)
-            .map(|l| if far_leg { format!("{}.{}", l.role, side_name(l.side)) } else { l.role.to_string() })
+            .map(|l| if far_leg { format!("{}_{}", l.role, side_name(l.side)) } else { l.role.to_string() })
             .collect();
         let loose = rig.loose.iter().map(|l| LooseReport { stroke: l.stroke, points: l.points }).collect();
         let mut annotations: Vec<AnnotationReport> = Vec::new();

@@ -159,7 +159,7 @@ pub fn build(ch: &Character, clip: Option<&Clip>, world: &World, opts: &SceneOpt
         };
         ribbons.push(Ribbon { material: materials.get(s.color, s.side == Side::Far), depth, stroke });
     }
-    let skinned = Some(MeshNode { name: "body".to_string(), ribbons, tolerance });
+    let skinned = Some(MeshNode { name: doodle_export::names::BODY.to_string(), ribbons, tolerance });
 
     // World layers: static meshes in the canvas plane.
     let mut statics = Vec::new();
@@ -373,7 +373,7 @@ fn animation(ch: &Character, clip: &Clip, frame: &Frame, joints: &[Joint], tol: 
         })
         .collect();
     Animation {
-        name: "doodle".to_string(),
+        name: doodle_export::names::ANIMATION.to_string(),
         times,
         keep,
         tolerance: tol,

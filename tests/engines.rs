@@ -120,11 +120,27 @@ fn clips_are_cut_per_segment_on_whole_frames_and_pose_as_the_doodle_does() {
                 "{name}: {clip_name} lasts {}",
                 clip.duration
             );
+            // The clip starts at the origin: the whole animation's travel at its start is
+            // `origin`, and the travel carrier (`hips`, or `root`) starts there at Z = 0.
+            let origin = glam::Vec3::from_slice(
+                &extras["origin"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|v| v.as_f64().unwrap() as f32)
+                    .collect::<Vec<_>>(),
+            );
+            let carrier = whole.joints()[0].0;
+            assert!(
+                clip.world_at(0.0)[carrier].w_axis.z.abs() < 1e-5,
+                "{name}: {clip_name} starts {} m down the track",
+                clip.world_at(0.0)[carrier].w_axis.z
+            );
             for f in 0..=((end - start) * 60.0).round() as usize {
                 let t = f as f32 / 60.0;
                 let (wc, ww) = (clip.world_at(t), whole.world_at(start + t));
                 for (j, _) in whole.joints() {
-                    worst = worst.max(wc[j].w_axis.truncate().distance(ww[j].w_axis.truncate()));
+                    worst = worst.max((wc[j].w_axis.truncate() + origin).distance(ww[j].w_axis.truncate()));
                 }
             }
         }

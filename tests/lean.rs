@@ -53,12 +53,12 @@ fn keys(glb: &[u8]) -> usize {
 /// The largest distance of any skin joint and of any skinned vertex between two files'
 /// motions, read at 120 Hz over the second's length: every frame of 60 fps and halfway between.
 fn worst_offsets(a: &Read, b: &Read) -> (f32, f32) {
-    worst_offsets_from(a, b, 0.0)
+    worst_offsets_from(a, b, 0.0, glam::Vec3::ZERO)
 }
 
 /// [`worst_offsets`] of `a` from `b` read `start` seconds later, over as much of `a` as `b`
 /// covers (a clip against the stretch of the whole motion it was cut from).
-fn worst_offsets_from(a: &Read, b: &Read, start: f32) -> (f32, f32) {
+fn worst_offsets_from(a: &Read, b: &Read, start: f32, origin: glam::Vec3) -> (f32, f32) {
     let length = a.duration.min(b.duration - start);
     let steps = (length * 120.0).ceil() as usize;
     let (mut joint, mut vertex) = (0.0f32, 0.0f32);
@@ -66,10 +66,10 @@ fn worst_offsets_from(a: &Read, b: &Read, start: f32) -> (f32, f32) {
         let t = (k as f32 / 120.0).min(length);
         let (wa, wb) = (a.world_at(t), b.world_at(start + t));
         for (j, _) in b.joints() {
-            joint = joint.max(wa[j].w_axis.truncate().distance(wb[j].w_axis.truncate()));
+            joint = joint.max((wa[j].w_axis.truncate() + origin).distance(wb[j].w_axis.truncate()));
         }
         for (p, q) in a.skinned(&wa).iter().zip(b.skinned(&wb)) {
-            vertex = vertex.max(p.distance(q));
+            vertex = vertex.max((*p + origin).distance(q));
         }
     }
     (joint, vertex)
@@ -157,6 +157,10 @@ fn clips_keep_the_bound_against_the_unreduced_motion() {
         for (i, a) in doc.document.animations().enumerate().skip(1) {
             let extras: serde_json::Value = serde_json::from_str(a.extras().as_ref().unwrap().get()).unwrap();
             let start = extras["start"].as_f64().unwrap() as f32;
+            // A clip starts at the origin; `origin` is where that is on the whole track.
+            let origin: Vec<f32> =
+                extras["origin"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap() as f32).collect();
+            let origin = glam::Vec3::from_slice(&origin);
             for normalizing in [false, true] {
                 let read = |b: &[u8], i| {
                     let r = Read::animation(b, i);
@@ -166,7 +170,7 @@ fn clips_keep_the_bound_against_the_unreduced_motion() {
                         r
                     }
                 };
-                let (worst, _) = worst_offsets_from(&read(&lean, i), &read(&full, 0), start);
+                let (worst, _) = worst_offsets_from(&read(&lean, i), &read(&full, 0), start, origin);
                 assert!(
                     worst <= 0.000_5,
                     "{name} {:?} (normalizing: {normalizing}): a joint strays {:.3} mm",

@@ -12,26 +12,7 @@ use std::path::Path;
 /// root `hips` is a child of the character's node, [`crate::write::ARMATURE`].
 #[must_use]
 pub fn contract_hierarchy() -> Vec<(String, Option<String>)> {
-    let mut out: Vec<(String, Option<String>)> = vec![
-        ("hips".into(), Some(crate::write::ARMATURE.into())),
-        ("spine".into(), Some("hips".into())),
-        ("chest".into(), Some("spine".into())),
-        ("neck".into(), Some("chest".into())),
-        ("head".into(), Some("neck".into())),
-        ("head_end".into(), Some("head".into())),
-    ];
-    for s in [".R", ".L"] {
-        let n = |b: &str| format!("{b}{s}");
-        out.push((n("upper_arm"), Some("chest".into())));
-        out.push((n("lower_arm"), Some(n("upper_arm"))));
-        out.push((n("hand"), Some(n("lower_arm"))));
-        out.push((n("upper_leg"), Some("hips".into())));
-        out.push((n("lower_leg"), Some(n("upper_leg"))));
-        out.push((n("foot"), Some(n("lower_leg"))));
-        out.push((n("toes"), Some(n("foot"))));
-        out.push((n("toes_end"), Some(n("toes"))));
-    }
-    out
+    crate::names::joints()
 }
 
 /// What a file holds and what is wrong with it.
@@ -246,7 +227,7 @@ pub fn check(loaded: &Loaded) -> Report {
             ));
         }
     }
-    let Some(body) = by_name.get("body") else {
+    let Some(body) = by_name.get(crate::names::BODY) else {
         r.problems.push("nodes: no mesh node named body".into());
         return r;
     };
@@ -320,7 +301,7 @@ pub fn check(loaded: &Loaded) -> Report {
     }
     if let Some(anim) = doc.animations().next() {
         r.animation = anim.name().map(str::to_string);
-        if r.animation.as_deref() != Some("doodle") {
+        if r.animation.as_deref() != Some(crate::names::ANIMATION) {
             r.problems.push(format!("animations[0]: named {:?}, expected \"doodle\"", r.animation));
         }
         for (ci, ch) in anim.channels().enumerate() {

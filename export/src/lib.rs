@@ -10,6 +10,7 @@ pub mod check;
 pub mod cores;
 mod error;
 pub mod files;
+pub mod names;
 pub mod preview;
 pub mod reduce;
 pub mod ribbon;

@@ -5,13 +5,12 @@
 use crate::ribbon::{tessellate, PlaneStroke};
 use glam::{Mat4, Quat, Vec3};
 
-/// The name of the root-motion joint (see [`Scene::with_root_motion`]).
-pub const ROOT: &str = "root";
+pub use crate::names::ROOT;
 
 /// A joint node.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Joint {
-    /// Node name (the contract's, e.g. `upper_arm.R`).
+    /// Node name (the contract's, e.g. `upper_arm_R`).
     pub name: String,
     /// Index of the parent joint; none for the root.
     pub parent: Option<usize>,

@@ -1,6 +1,7 @@
 # Imports a glTF in headless Blender and prints what an animator would see, as one JSON line
 # prefixed "DOODLE-CHECK ": the armature's bones, the action, its frame range, and the world
-# head position of every bone at the given times (seconds). Arguments after "--": the file,
+# head position of every bone at the given times (seconds), and the name each bone's mirror
+# has by Blender's own rule. Arguments after "--": the file,
 # the frame rate, then the times.
 import json
 import sys
@@ -27,6 +28,9 @@ out = {"version": bpy.app.version_string, "bones": [], "action": None, "frame_ra
        "poses": []}
 if arm is not None:
     out["bones"] = [b.name for b in arm.data.bones]
+    # Blender's own mirroring: the name each bone flips to (X-Mirror, Symmetrize, pose paste
+    # flipped use it).
+    out["flipped"] = {b.name: bpy.utils.flip_name(b.name) for b in arm.data.bones}
     ad = arm.animation_data
     act = ad.action if ad and ad.action else (bpy.data.actions[0] if bpy.data.actions else None)
     if act is not None:

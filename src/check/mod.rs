@@ -113,6 +113,21 @@ pub fn run(path: &Path, blender: Option<&Blender>) -> Result<(Report, Option<Ble
             report.problems.push(format!("blender: no bone named {name}"));
         }
     }
+    // Each side's bone mirrors to the other side's by Blender's rule, and the middle ones to
+    // themselves.
+    for (name, _) in doodle_export::check::contract_hierarchy() {
+        let Some(flipped) = v["flipped"].get(&name).and_then(|f| f.as_str()) else { continue };
+        let want = [
+            (doodle_export::names::NEAR, doodle_export::names::FAR),
+            (doodle_export::names::FAR, doodle_export::names::NEAR),
+        ]
+        .iter()
+        .find_map(|(a, b)| name.strip_suffix(a).map(|base| format!("{base}{b}")))
+        .unwrap_or_else(|| name.clone());
+        if flipped != want {
+            report.problems.push(format!("blender: {name} mirrors to {flipped}, not {want}"));
+        }
+    }
     if report.animation.is_some() {
         match &b.action {
             None => report.problems.push("blender: no action".into()),

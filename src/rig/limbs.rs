@@ -1,7 +1,7 @@
 //! From a figure read off the ink's graph ([`super::topology`]) to links: the torso's run, each
 //! arm split at its elbow and each leg at its knee (a corner where there is one, else the
 //! middle), a foot where the leg's last piece turns off it short, and the sides: the longer arm
-//! and the longer leg are the near side (`.R`), the other of each the far side (`.L`).
+//! and the longer leg are the near side (`_R`), the other of each the far side (`_L`).
 
 use super::fit::{fit, OrientedBox};
 use super::link::{Link, LinkRole};

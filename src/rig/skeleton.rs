@@ -15,19 +15,19 @@ pub type Influences = [(usize, f64); 2];
 /// The side of a limb.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Side {
-    /// The drawn side, toward the viewer: suffix `.R`.
+    /// The drawn side, toward the viewer: suffix `_R`.
     Near,
-    /// The duplicated far side: suffix `.L`.
+    /// The duplicated far side: suffix `_L`.
     Far,
 }
 
 impl Side {
-    /// `.R` or `.L`.
+    /// `_R` or `_L` ([`doodle_export::names`]).
     #[must_use]
     pub fn suffix(self) -> &'static str {
         match self {
-            Side::Near => ".R",
-            Side::Far => ".L",
+            Side::Near => doodle_export::names::NEAR,
+            Side::Far => doodle_export::names::FAR,
         }
     }
 }
@@ -265,8 +265,8 @@ mod tests {
 
     #[test]
     fn names_follow_the_contract() {
-        assert_eq!(NodeId::limb(Part::UpperArm, Side::Near).to_string(), "upper_arm.R");
-        assert_eq!(NodeId::limb(Part::ToesEnd, Side::Far).to_string(), "toes_end.L");
+        assert_eq!(NodeId::limb(Part::UpperArm, Side::Near).to_string(), "upper_arm_R");
+        assert_eq!(NodeId::limb(Part::ToesEnd, Side::Far).to_string(), "toes_end_L");
         assert_eq!(NodeId::trunk(Part::HeadEnd).to_string(), "head_end");
     }
 

@@ -364,7 +364,7 @@ pub fn measure_glb(glb: &[u8]) -> Measures {
     let duration = read.duration;
     let frames = (f64::from(duration) * 60.0).floor() as usize + 1;
     let world_at = |t: f32| read.world_at(t);
-    let toes = ["toes.R", "toes.L", "toes_end.R", "toes_end.L"];
+    let toes = ["toes_R", "toes_L", "toes_end_R", "toes_end_L"];
     let toe_nodes: Vec<usize> = toes.iter().map(|n| named(n).expect("toe joints")).collect();
     let hips = named("hips").expect("hips");
     let joint_names = read.joints();

@@ -3,8 +3,10 @@
 // 60 fps. Checks, and prints one line per file:
 // - every bone's world transform is finite at every frame of every animation;
 // - each clip after `doodle` lasts as its extras say (end - start), and at every frame poses
-//   the skeleton as `doodle` does at the same moment (start + t), within 0.1 mm;
-// - with a `root` bone: it stays on the ground (y = 0) and `hips` stays over it.
+//   the skeleton as `doodle` does at the same moment (start + t), moved by the clip's
+//   `origin` (where it starts on the track), within 0.1 mm;
+// - with a `root` bone: it stays on the ground (y = 0) and `hips` stays over it;
+// - every node's name in the file finds its object by `getObjectByName`.
 // Exits 1 on the first file that fails.
 import { readFile } from 'node:fs/promises';
 import * as THREE from 'three';
@@ -18,16 +20,33 @@ const fail = (file, what) => {
 for (const file of process.argv.slice(2)) {
   const data = await readFile(file);
   const buffer = data.buffer.slice(data.byteOffset, data.byteOffset + data.byteLength);
-  const gltf = await new Promise((resolve, reject) => new GLTFLoader().parse(buffer, '', resolve, reject));
-  const bones = [];
-  gltf.scene.traverse((o) => {
-    if (o.isBone) bones.push(o);
-  });
+  const load = () => new Promise((resolve, reject) => new GLTFLoader().parse(buffer, '', resolve, reject));
+  const gltf = await load();
+  // The reference (`doodle`) plays on a scene of its own: a mixer writes a property only when
+  // its own value changes, so on a shared scene a clip holding still would show the
+  // reference's pose instead of its own.
+  const other = await load();
+  const bonesOf = (g) => {
+    const out = [];
+    g.scene.traverse((o) => {
+      if (o.isBone) out.push(o);
+    });
+    return out;
+  };
+  const bones = bonesOf(gltf);
+  const otherBones = bonesOf(other);
   if (bones.length === 0) fail(file, 'no bones');
-  const pose = (mixer, t) => {
+  // Names as written: three.js keeps every node's name from the file (it strips `. : / [ ]`
+  // where a name has them), and a script finds each joint by it.
+  for (const n of gltf.parser.json.nodes) {
+    if (n.name === undefined) continue;
+    const o = gltf.scene.getObjectByName(n.name);
+    if (!o) fail(file, `getObjectByName('${n.name}') finds nothing: the name did not survive`);
+  }
+  const pose = (mixer, t, g = gltf, bs = bones) => {
     mixer.setTime(t);
-    gltf.scene.updateMatrixWorld(true);
-    return bones.map((b) => new THREE.Vector3().setFromMatrixPosition(b.matrixWorld));
+    g.scene.updateMatrixWorld(true);
+    return bs.map((b) => new THREE.Vector3().setFromMatrixPosition(b.matrixWorld));
   };
   const whole = gltf.animations.find((a) => a.name === 'doodle');
   const clips = gltf.animations.filter((a) => a !== whole);
@@ -51,12 +70,13 @@ for (const file of process.argv.slice(2)) {
     if (clip !== whole && whole) {
       const length = extras.end - extras.start;
       if (!(Math.abs(clip.duration - length) < 1e-4)) fail(file, `${clip.name} lasts ${clip.duration} s, not ${length}`);
-      reference = new THREE.AnimationMixer(gltf.scene);
-      play(reference, whole);
+      reference = new THREE.AnimationMixer(other.scene);
+      play(reference, other.animations.find((a) => a.name === 'doodle'));
     }
     for (let t = 0; t <= clip.duration + 1e-9; t += 1 / 60) {
       let want = null;
-      if (reference) want = pose(reference, extras.start + t);
+      // A clip starts at the origin; `origin` is where that is in the whole animation.
+      if (reference) want = pose(reference, extras.start + t, other, otherBones).map((p) => p.sub(new THREE.Vector3(...(extras.origin ?? [0, 0, 0]))));
       const got = pose(mixer, t);
       frames += 1;
       got.forEach((p, k) => {

@@ -152,7 +152,15 @@ impl Doc {
 /// marks them to stay), so a clip plays the doodle's own keys, as measured; at an end that a
 /// channel does not key, its value is the doodle's there, interpolated between its keys (and
 /// put on the 16-bit grid where the channel is).
-pub(super) fn cut_channels(anim: &crate::Animation, channels: &[Channel], cut: &crate::Cut) -> Vec<Channel> {
+///
+/// The clip starts at the origin: the travel (the first joint's translation along Z, `hips`,
+/// or `root` with root motion) is taken from where the cut starts, so a clip looped or placed
+/// alone does not snap back down the track. Returns the channels and that start, metres.
+pub(super) fn cut_channels(
+    anim: &crate::Animation,
+    channels: &[Channel],
+    cut: &crate::Cut,
+) -> (Vec<Channel>, f32) {
     let sample =
         |t: f32| anim.times.partition_point(|&x| x < t - 1e-6).min(anim.times.len().saturating_sub(1));
     let (a, b) = (sample(cut.start), sample(cut.end));
@@ -215,7 +223,16 @@ pub(super) fn cut_channels(anim: &crate::Animation, channels: &[Channel], cut: &
         };
         out.push(Channel { joint: c.joint, times, values, quantized: c.quantized });
     }
-    out
+    let mut origin = 0.0;
+    for c in out.iter_mut().filter(|c| c.joint == 0) {
+        if let Values::Translation(vs) = &mut c.values {
+            origin = vs.first().map_or(0.0, |v| v.z);
+            for v in vs {
+                v.z -= origin;
+            }
+        }
+    }
+    (out, origin)
 }
 
 /// `inside`, after `start` and before `end` where they are given.

@@ -20,8 +20,7 @@ use animation::cut_channels;
 use doc::{Bin, Doc};
 use text::document_bytes;
 
-/// The name of the node that holds the character: the skeleton and the skinned mesh.
-pub const ARMATURE: &str = "armature";
+pub use crate::names::ARMATURE;
 
 /// The generator string written into every file.
 pub const GENERATOR: &str = concat!("motion-doodles ", env!("CARGO_PKG_VERSION"));
@@ -118,7 +117,7 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
             extras: None,
             inverse_bind_matrices: Some(ibm),
             joints: (0..n as u32).map(Index::new).collect(),
-            name: Some("armature".to_string()),
+            name: Some(ARMATURE.to_string()),
             skeleton: Some(Index::new(0)),
         });
         let mesh = doc.mesh(&body.name, &body_triangles, true, n);
@@ -147,7 +146,7 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
     }
     if let Some(c) = &scene.camera {
         let cam = doc.root.push(json::Camera {
-            name: Some("side".to_string()),
+            name: Some(crate::names::CAMERA_VIEW.to_string()),
             orthographic: Some(json::camera::Orthographic {
                 xmag: c.xmag,
                 ymag: c.ymag,
@@ -161,7 +160,7 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
             extensions: None,
             extras: None,
         });
-        let mut nd = node("camera");
+        let mut nd = node(crate::names::CAMERA);
         nd.camera = Some(cam);
         nd.translation = Some(c.translation.to_array());
         nd.rotation = Some(json::scene::UnitQuaternion(c.rotation.normalize().to_array()));
@@ -171,13 +170,19 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
         let (channels, _) = reduce_animation(scene, &body_triangles, a, a.tolerance);
         doc.animation(&a.name, &channels, &a.extras);
         for cut in &a.clips {
-            doc.animation(&cut.name, &cut_channels(a, &channels, cut), &cut.extras);
+            let (cut_channels, origin) = cut_channels(a, &channels, cut);
+            // Where the clip's origin is in the whole animation: its travel at the start.
+            let mut extras = cut.extras.clone();
+            if let Some(map) = extras.as_object_mut() {
+                map.insert("origin".into(), serde_json::json!([0.0, 0.0, origin]));
+            }
+            doc.animation(&cut.name, &cut_channels, &extras);
         }
     }
     let scene_index = doc.root.push(json::Scene {
         extensions: None,
         extras: None,
-        name: Some("scene".to_string()),
+        name: Some(crate::names::SCENE.to_string()),
         nodes: scene_nodes,
     });
     doc.root.scene = Some(scene_index);
@@ -271,7 +276,7 @@ mod tests {
             statics: Vec::new(),
             materials: vec![Material { name: "ink".into(), color: [0.1, 0.2, 0.3, 1.0] }],
             animation: Some(Animation {
-                name: "doodle".into(),
+                name: crate::names::ANIMATION.into(),
                 times: times.clone(),
                 keep: vec![false; n],
                 tolerance: Tolerance::default(),
