@@ -177,7 +177,8 @@ echo "== Khronos glTF-Validator: 0 errors and 0 warnings"
 if [ ! -d "$repo/tests/validator/node_modules/gltf-validator" ] ||
   [ ! -d "$repo/tests/validator/node_modules/@gltf-transform/functions" ] ||
   [ ! -d "$repo/tests/validator/node_modules/three" ] ||
-  [ ! -d "$repo/tests/validator/node_modules/playwright-core" ]; then
+  [ ! -d "$repo/tests/validator/node_modules/playwright-core" ] ||
+  [ ! -d "$repo/tests/validator/node_modules/@babylonjs/loaders" ]; then
   (cd "$repo/tests/validator" && npm install --no-audit --no-fund --silent)
 fi
 node "$repo/tests/validator/validate.mjs" "${files[@]}" > "$out/validator.txt" ||
@@ -212,6 +213,11 @@ echo "$(wc -l < "$out/resample.txt") files: under 0.5% of keys each beyond the 2
 # clips pose as the whole doodle does, and the root stays on the ground under the hips.
 echo "== three.js GLTFLoader plays every clip"
 node "$repo/tests/validator/three.mjs" "$out"/engine/*.glb "$out/glb/walker-json.glb"
+
+# Babylon.js's glTF loader, in node on its NullEngine: every node under its own name, every
+# animation a group of its own name, every joint finite at ten times of each.
+echo "== Babylon.js keeps every name and plays every animation"
+node "$repo/tests/validator/babylon.mjs" "$out"/engine/*.glb "$out/glb/walker-json.glb"
 
 # PyPI's Blenders live in the checkout's target folder, kept between runs.
 echo "== Blender: bones, action, frame range, posed joints within 1 mm"
