@@ -35,8 +35,9 @@ pub struct SceneOptions {
     pub keys: Keys,
     /// Also one animation per recognized segment, cut on whole frames. Default: no.
     pub clips: bool,
-    /// A `root` joint on the ground under `hips` carries the horizontal travel, for engines
-    /// that extract root motion. Default: no.
+    /// The `root` joint (there always) goes on the ground under `hips` and carries only the
+    /// horizontal travel, for engines that extract root motion; else it carries the hips'
+    /// whole translation, at the hip joint. Default: no.
     pub root_motion: bool,
 }
 
@@ -215,9 +216,9 @@ pub fn build(ch: &Character, clip: Option<&Clip>, world: &World, opts: &SceneOpt
         camera: None,
     };
     scene.camera = Some(camera(&scene, ch, clip, &frame));
-    if opts.root_motion {
-        scene.with_root_motion();
-    }
+    // A `root` joint over the skeleton, which carries the travel and the body's culling
+    // bounds with it (formats.md §6).
+    scene.with_root(opts.root_motion);
     scene
 }
 

@@ -7,6 +7,7 @@ mod measure;
 
 use doodle_export::check::{check, load_bytes};
 use doodle_export::scene::Tolerance;
+use glam::Vec3;
 use measure::Read;
 use motion_doodles::import::{from_file, Options};
 use motion_doodles::pipeline::{convert, ConvertOptions};
@@ -62,7 +63,8 @@ fn root_motion_moves_nothing_in_the_world_and_keeps_root_on_the_ground_under_hip
             for k in 0..=(a.duration * 60.0).ceil() as usize {
                 let t = (k as f32 / 60.0).min(a.duration);
                 let (wa, wb) = (a.world_at(t), b.world_at(t));
-                for (j, n) in a.joints() {
+                // `root` itself moves only with root motion.
+                for (j, n) in a.joints().into_iter().filter(|(_, n)| n != "root") {
                     let jb = b.named(&n).unwrap();
                     worst = worst.max(wa[j].w_axis.truncate().distance(wb[jb].w_axis.truncate()));
                 }
@@ -146,5 +148,84 @@ fn clips_are_cut_per_segment_on_whole_frames_and_pose_as_the_doodle_does() {
         }
         println!("{name}: {} clips, each within {:.3} mm of doodle", anims.len() - 1, worst * 1e3);
         assert!(worst < 0.0011, "{name}: a clip strays {:.3} mm from doodle", worst * 1e3);
+    }
+}
+
+/// The bounds engines cull a skinned body by cover it at every frame of every animation, with
+/// the defaults: Babylon.js's box of the vertices at rest (the armature, its parent, stands
+/// still), and three.js's sphere of the vertices skinned when first drawn (at rest or at any
+/// animation's first frame), both of which count the two vertices per primitive no triangle
+/// uses. Those two stay bound to `root`, high over the ground.
+#[test]
+fn the_bounds_engines_cull_by_cover_the_body_all_clip_long() {
+    for name in ANIMATED {
+        for root_motion in [false, true] {
+            let (bytes, _) = glb(name, true, root_motion);
+            let g = gltf::Gltf::from_slice(&bytes).unwrap();
+            let count = g.document.animations().count();
+            let reads: Vec<Read> = (0..count).map(|k| Read::animation(&bytes, k)).collect();
+            let first = &reads[0];
+            let root = first.named("root").expect("a root joint");
+            assert_eq!(
+                first.reach.len(),
+                2 * g.document.meshes().find(|m| m.name() == Some("body")).unwrap().primitives().count()
+            );
+            for (_, j, w) in &first.reach {
+                let skin_root = first.joints().iter().position(|(n, _)| *n == root).unwrap();
+                assert_eq!((j[0], w[0]), (skin_root, 1.0), "{name}: the reach is bound to root alone");
+            }
+            // Babylon: the box of every vertex at rest (the body's own reach the ground).
+            let rest: Vec<Vec3> = [first.reach.iter().map(|v| v.0).collect(), first.rest_vertices()].concat();
+            let (lo, hi) = rest
+                .iter()
+                .fold((Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)), |(a, b), p| {
+                    (a.min(*p), b.max(*p))
+                });
+            // three.js: the sphere round the box of the vertices skinned at its first frame.
+            let sphere = |points: &[Vec3]| {
+                let (a, b) = points
+                    .iter()
+                    .fold((Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)), |(a, b), p| {
+                        (a.min(*p), b.max(*p))
+                    });
+                let c = (a + b) / 2.0;
+                (c, points.iter().map(|p| p.distance(c)).fold(0.0, f32::max))
+            };
+            let mut spheres = vec![sphere(&rest)];
+            for r in &reads {
+                let w = r.world_at(0.0);
+                spheres.push(sphere(&[r.skinned(&w), r.skinned_reach(&w)].concat()));
+            }
+            let (mut worst_box, mut worst_sphere, mut frames) = (0.0f32, 0.0f32, 0);
+            for (k, r) in reads.iter().enumerate() {
+                for f in 0..=(r.duration * 60.0).ceil() as usize {
+                    let w = r.world_at((f as f32 / 60.0).min(r.duration));
+                    for p in r.skinned_reach(&w) {
+                        assert!(p.y >= 1.0, "{name}: a reach vertex near the ground, animation {k}");
+                    }
+                    for p in r.skinned(&w) {
+                        // Past the box's sides, or under its floor (the sole at rest) by more
+                        // than the 5 mm the mesh may sink.
+                        let out = (lo - p).max(p - hi).max(Vec3::ZERO);
+                        worst_box = worst_box.max(Vec3::new(out.x, (out.y - 0.005).max(0.0), out.z).length());
+                        for (c, radius) in &spheres {
+                            worst_sphere = worst_sphere.max(p.distance(*c) - radius);
+                        }
+                    }
+                    frames += 1;
+                }
+            }
+            println!(
+                "{name} (root motion {root_motion}): {count} animations, {frames} frames; the rest box misses by {:.1} mm at most, the first-frame spheres by {:.1} mm",
+                worst_box * 1e3,
+                worst_sphere.max(0.0) * 1e3
+            );
+            assert!(worst_box <= 1e-4, "{name}: the body leaves the rest box by {:.1} mm", worst_box * 1e3);
+            assert!(
+                worst_sphere <= 1e-4,
+                "{name}: the body leaves a first-frame sphere by {:.1} mm",
+                worst_sphere * 1e3
+            );
+        }
     }
 }

@@ -31,7 +31,7 @@ fn round_trip_matches_the_clip_at_every_frame() {
             let loaded = load_bytes(&glb, None).unwrap();
             let report = check(&loaded);
             assert!(report.problems.is_empty(), "{name}: {:?}", report.problems);
-            assert_eq!(report.joints, 22);
+            assert_eq!(report.joints, 23, "root and the 22 joints of the body");
             let clip = done.clip.as_ref().unwrap();
             let fps = clip.fps;
             let on_frame = |t: f64| (t * fps - (t * fps).round()).abs() < 1e-4;
@@ -66,7 +66,10 @@ fn round_trip_matches_the_clip_at_every_frame() {
                 let ours = sk.world(pose);
                 let theirs = world_matrices(&loaded.doc, &sample(&loaded, *t as f32));
                 for (i, n) in sk.nodes.iter().enumerate() {
-                    let p = frame.point(ours[i].translation, rest[i].x);
+                    // The scene's joints start with `root`, over the skeleton's.
+                    let name = n.id.to_string();
+                    let k = done.scene.joints.iter().position(|j| j.name == name).unwrap();
+                    let p = frame.point(ours[i].translation, rest[k].x);
                     let q = theirs[names[&n.id.to_string()]].transform_point3(Vec3::ZERO);
                     worst = worst.max(p.distance(q));
                 }

@@ -117,9 +117,8 @@ fn generated_sketches_keep_the_bound_for_either_kind_of_reader() {
         let sketch = scripted_sketch(&mut rng, script, slowness);
         let bytes = doodle_gen::write::to_json(&sketch);
         let sketch = from_bytes(bytes.as_bytes(), &Options::default()).unwrap();
-        let root_motion = k % 3 == 0;
         let glb = |tolerance| {
-            let scene = SceneOptions { tolerance, root_motion, ..SceneOptions::default() };
+            let scene = SceneOptions { tolerance, ..SceneOptions::default() };
             let done = convert(&sketch, &ConvertOptions { scene, ..Default::default() }).unwrap();
             doodle_export::to_glb(&done.scene)
         };
@@ -140,17 +139,13 @@ fn generated_sketches_keep_the_bound_for_either_kind_of_reader() {
     assert!(worst_vertex <= 0.000_55, "a vertex strays {:.3} mm", worst_vertex * 1e3);
 }
 
-/// With `--root-motion --clips`: each clip, played from its start, keeps every joint within
+/// With `--clips`: each clip, played from its start, keeps every joint within
 /// the bound of the unreduced motion at the same moment of `doodle`, for either kind of reader.
 #[test]
 fn clips_keep_the_bound_against_the_unreduced_motion() {
     for name in ["walker.json", "flipper.svg", "leaper.json", "stomper.json"] {
-        let glb = |tolerance| {
-            glb_with(
-                name,
-                SceneOptions { tolerance, root_motion: true, clips: true, ..SceneOptions::default() },
-            )
-        };
+        let glb =
+            |tolerance| glb_with(name, SceneOptions { tolerance, clips: true, ..SceneOptions::default() });
         let (lean, full) = (glb(Tolerance::default()), glb(UNREDUCED));
         let doc = document(&lean);
         let mut clips = 0;
@@ -313,8 +308,11 @@ fn files_are_lean_and_core_gltf_only() {
                 for i in reader.read_indices().unwrap().into_u32() {
                     used[i as usize] = true;
                 }
+                // None but the body's two that mark its reach, at the end (formats.md §6).
+                let reach = if m.name() == Some("body") && doc.animations().count() > 0 { 2 } else { 0 };
                 let unused = used.iter().filter(|u| !**u).count();
-                assert_eq!(unused, 0, "{name}: {:?} has {unused} unused vertices", m.name());
+                assert_eq!(unused, reach, "{name}: {:?} has {unused} unused vertices", m.name());
+                assert!(used[..count - reach].iter().all(|u| *u), "{name}: unused vertices before the end");
             }
         }
     }

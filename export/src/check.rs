@@ -9,7 +9,8 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The joint names of the contract and each one's parent (`docs/formats.md` §6): the skeleton's
-/// root `hips` is a child of the character's node, [`crate::write::ARMATURE`].
+/// root `root` is a child of the character's node, [`crate::write::ARMATURE`], and `hips` a
+/// child of it.
 #[must_use]
 pub fn contract_hierarchy() -> Vec<(String, Option<String>)> {
     crate::names::joints()
@@ -179,15 +180,7 @@ pub fn check(loaded: &Loaded) -> Report {
             parent_of.insert(c.index(), n.index());
         }
     }
-    // With root motion, `root` stands between the armature and `hips`.
-    let root_motion = by_name.get(crate::ROOT).is_some_and(|r| {
-        parent_of.get(&r.index()).and_then(|p| doc.nodes().nth(*p)).and_then(|p| p.name().map(str::to_string))
-            == Some(crate::write::ARMATURE.to_string())
-    });
-    for (name, mut parent) in contract_hierarchy() {
-        if root_motion && name == "hips" {
-            parent = Some(crate::ROOT.to_string());
-        }
+    for (name, parent) in contract_hierarchy() {
         match by_name.get(&name) {
             None => r.problems.push(format!("nodes: no joint named {name}")),
             Some(n) => {

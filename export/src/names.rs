@@ -10,7 +10,8 @@
 /// The node that holds the character: the skeleton's parent.
 pub const ARMATURE: &str = "armature";
 
-/// The root-motion joint (see [`crate::Scene::with_root_motion`]).
+/// The skeleton's root joint, over `hips`, carrying the travel: at the hip joint, or with root
+/// motion on the ground under it (see [`crate::Scene::with_root`]).
 pub const ROOT: &str = "root";
 
 /// The skinned mesh's node and mesh.
@@ -46,12 +47,13 @@ pub fn survives_every_reader(name: &str) -> bool {
     !name.is_empty() && name.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-')
 }
 
-/// The skeleton's joints as the contract names them, with their parents: the root `hips` is a
-/// child of [`ARMATURE`].
+/// The skeleton's joints as the contract names them, with their parents: the root [`ROOT`] is
+/// a child of [`ARMATURE`], and `hips` a child of it.
 #[must_use]
 pub fn joints() -> Vec<(String, Option<String>)> {
     let mut out: Vec<(String, Option<String>)> = vec![
-        ("hips".into(), Some(ARMATURE.into())),
+        (ROOT.into(), Some(ARMATURE.into())),
+        ("hips".into(), Some(ROOT.into())),
         ("spine".into(), Some("hips".into())),
         ("chest".into(), Some("spine".into())),
         ("neck".into(), Some("chest".into())),

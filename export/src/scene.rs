@@ -240,11 +240,15 @@ impl Scene {
         None
     }
 
-    /// Root motion for engines: a joint `root` on the ground under the skeleton's root, which
-    /// takes over its horizontal travel, the skeleton's root keeping its height (and its
-    /// depth, across) relative to it. The world motion is unchanged. Joint indices shift by
-    /// one: the new root is joint 0.
-    pub fn with_root_motion(&mut self) {
+    /// A joint `root` over the skeleton's root, as engines expect of a skeleton (Unreal's root
+    /// bone, the bone a `root_motion_track` names), carrying its travel. With `motion` it
+    /// stands on the ground under it and takes over its horizontal travel, the skeleton's root
+    /// keeping its height (and its depth, across) relative to it, for engines that extract
+    /// root motion. Without, it stands at the skeleton's root and takes over its whole
+    /// translation, the skeleton's root keeping only its turn: so nothing moves relative to
+    /// the hips but what the body does. The world motion is the same either way. Joint
+    /// indices shift by one: the new root is joint 0.
+    pub fn with_root(&mut self, motion: bool) {
         if self.joints.is_empty() {
             return;
         }
@@ -252,15 +256,19 @@ impl Scene {
         for j in &mut self.joints {
             j.parent = Some(j.parent.map_or(0, |p| p + 1));
         }
-        self.joints[0].translation = Vec3::new(hips.x, hips.y, 0.0);
+        // What the root takes of the hips' translation, and what it leaves them.
+        let split = move |v: Vec3| {
+            if motion {
+                (Vec3::new(0.0, 0.0, v.z), Vec3::new(v.x, v.y, 0.0))
+            } else {
+                (v, Vec3::ZERO)
+            }
+        };
+        let (root, left) = split(hips);
+        self.joints[0].translation = left;
         self.joints.insert(
             0,
-            Joint {
-                name: ROOT.to_string(),
-                parent: None,
-                translation: Vec3::new(0.0, 0.0, hips.z),
-                rotation: Quat::IDENTITY,
-            },
+            Joint { name: ROOT.to_string(), parent: None, translation: root, rotation: Quat::IDENTITY },
         );
         if let Some(body) = &mut self.skinned {
             for w in body.ribbons.iter_mut().flat_map(|r| &mut r.stroke.weights) {
@@ -276,8 +284,10 @@ impl Scene {
             let mut translations = Vec::new();
             for (j, vs) in std::mem::take(&mut a.translations) {
                 if j == 0 {
-                    translations.push((0, vs.iter().map(|v| Vec3::new(0.0, 0.0, v.z)).collect()));
-                    translations.push((1, vs.iter().map(|v| Vec3::new(v.x, v.y, 0.0)).collect()));
+                    translations.push((0, vs.iter().map(|&v| split(v).0).collect()));
+                    if motion {
+                        translations.push((1, vs.iter().map(|&v| split(v).1).collect()));
+                    }
                 } else {
                     translations.push((j + 1, vs));
                 }
@@ -394,7 +404,7 @@ mod tests {
             camera: None,
         };
         let before = scene.skinned.as_ref().unwrap().primitives();
-        scene.with_root_motion();
+        scene.with_root(true);
         let after = scene.skinned.as_ref().unwrap().primitives();
         assert_eq!(before[0].positions, after[0].positions);
         assert_eq!(before[0].weights, after[0].weights);

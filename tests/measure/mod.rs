@@ -161,6 +161,24 @@ fn floats(acc: &gltf::Accessor, bin: &[u8]) -> Vec<f32> {
     out
 }
 
+/// An index accessor's indices.
+fn indices(acc: &gltf::Accessor, bin: &[u8]) -> Vec<usize> {
+    let view = acc.view().unwrap();
+    let size = match acc.data_type() {
+        gltf::accessor::DataType::U8 => 1,
+        gltf::accessor::DataType::U16 => 2,
+        gltf::accessor::DataType::U32 => 4,
+        other => panic!("indices of {other:?}"),
+    };
+    let start = view.offset() + acc.offset();
+    (0..acc.count())
+        .map(|k| {
+            let b = &bin[start + k * size..start + (k + 1) * size];
+            b.iter().rev().fold(0usize, |v, &x| (v << 8) | usize::from(x))
+        })
+        .collect()
+}
+
 fn joints_u16(acc: &gltf::Accessor, bin: &[u8]) -> Vec<[usize; 4]> {
     let view = acc.view().unwrap();
     let size = match acc.data_type() {
@@ -198,6 +216,8 @@ pub struct Read {
     skin_joints: Vec<usize>,
     ibm: Vec<Mat4>,
     verts: Vec<(Vec3, [usize; 4], [f32; 4])>,
+    /// The vertices no triangle uses, with their skin joints and weights.
+    pub reach: Vec<(Vec3, [usize; 4], [f32; 4])>,
     /// Whether rotations are normalized once interpolated, as Blender's and Godot's importers
     /// do; else taken as they are (16-bit keys are a little off unit length).
     normalize: bool,
@@ -260,12 +280,20 @@ impl Read {
             .map(Mat4::from_cols_slice)
             .collect();
         let mut verts: Vec<(Vec3, [usize; 4], [f32; 4])> = Vec::new();
+        let mut reach: Vec<(Vec3, [usize; 4], [f32; 4])> = Vec::new();
         for p in body.mesh().expect("body has a mesh").primitives() {
             let pos = floats(&p.get(&gltf::Semantic::Positions).unwrap(), &bin);
             let js = joints_u16(&p.get(&gltf::Semantic::Joints(0)).unwrap(), &bin);
             let ws = floats(&p.get(&gltf::Semantic::Weights(0)).unwrap(), &bin);
+            // The body is the vertices its triangles use: the two each primitive carries that
+            // none uses mark how far it reaches, for engines' culling (formats.md §6).
+            let mut used = vec![false; js.len()];
+            for i in indices(&p.indices().expect("indexed triangles"), &bin) {
+                used[i] = true;
+            }
             for k in 0..js.len() {
-                verts.push((
+                let into = if used[k] { &mut verts } else { &mut reach };
+                into.push((
                     Vec3::new(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2]),
                     js[k],
                     [ws[4 * k], ws[4 * k + 1], ws[4 * k + 2], ws[4 * k + 3]],
@@ -281,6 +309,7 @@ impl Read {
             skin_joints,
             ibm,
             verts,
+            reach,
             normalize: false,
         }
     }
@@ -342,9 +371,23 @@ impl Read {
     /// Every vertex of the skinned body, skinned as glTF skins it, for the nodes' `world`
     /// transforms.
     pub fn skinned(&self, world: &[Mat4]) -> Vec<Vec3> {
+        self.skin(&self.verts, world)
+    }
+
+    /// The body's vertices as the file holds them (at rest).
+    pub fn rest_vertices(&self) -> Vec<Vec3> {
+        self.verts.iter().map(|v| v.0).collect()
+    }
+
+    /// The vertices no triangle uses (how far the body reaches), skinned as glTF skins them.
+    pub fn skinned_reach(&self, world: &[Mat4]) -> Vec<Vec3> {
+        self.skin(&self.reach, world)
+    }
+
+    fn skin(&self, verts: &[(Vec3, [usize; 4], [f32; 4])], world: &[Mat4]) -> Vec<Vec3> {
         let joint_m: Vec<Mat4> =
             self.skin_joints.iter().zip(&self.ibm).map(|(&j, b)| world[j] * *b).collect();
-        self.verts
+        verts
             .iter()
             .map(|(v, j, w)| {
                 let mut s = Mat4::ZERO;

@@ -5,8 +5,13 @@
 // - each clip after `doodle` lasts as its extras say (end - start), and at every frame poses
 //   the skeleton as `doodle` does at the same moment (start + t), moved by the clip's
 //   `origin` (where it starts on the track), within 0.1 mm;
-// - with a `root` bone: it stays on the ground (y = 0) and `hips` stays over it;
-// - every node's name in the file finds its object by `getObjectByName`.
+// - `hips` stays over the `root` bone, which carries the travel; with root motion (a root
+//   that rests on the ground) `root` stays on the ground (y = 0);
+// - every node's name in the file finds its object by `getObjectByName`;
+// - with three.js's own frustum culling as the renderer does it (each skinned primitive's
+//   sphere taken once, at the first frame drawn), a camera following the hips from the side
+//   at 2.5 m never culls a piece of the body that is in its view, in any animation played
+//   from a fresh load.
 // Exits 1 on the first file that fails.
 import { readFile } from 'node:fs/promises';
 import * as THREE from 'three';
@@ -54,6 +59,9 @@ for (const file of process.argv.slice(2)) {
   let worst = 0;
   const root = bones.find((b) => b.name === 'root');
   const hips = bones.find((b) => b.name === 'hips');
+  if (!root) fail(file, 'no root bone');
+  const rootNode = gltf.parser.json.nodes.find((n) => n.name === 'root');
+  const rootMoves = (rootNode.translation ?? [0, 0, 0])[1] === 0;
   for (const clip of gltf.animations) {
     // Played once and held at the end, as an engine plays a clip: a frame at the very end (by
     // rounding, a hair past it) is the last pose, not the first one of a loop.
@@ -83,14 +91,53 @@ for (const file of process.argv.slice(2)) {
         if (![p.x, p.y, p.z].every(Number.isFinite)) fail(file, `${clip.name}: ${bones[k].name} not finite at ${t}`);
         if (want) worst = Math.max(worst, p.distanceTo(want[k]));
       });
-      if (root) {
-        const r = got[bones.indexOf(root)];
-        const h = got[bones.indexOf(hips)];
-        if (Math.abs(r.y) > 1e-6) fail(file, `${clip.name}: root off the ground (${r.y}) at ${t}`);
-        if (Math.abs(h.z - r.z) > 1e-5) fail(file, `${clip.name}: hips not over root at ${t}`);
-      }
+      const r = got[bones.indexOf(root)];
+      if (rootMoves && Math.abs(r.y) > 1e-6) fail(file, `${clip.name}: root off the ground (${r.y}) at ${t}`);
+      if (Math.abs(got[bones.indexOf(hips)].z - r.z) > 1e-5) fail(file, `${clip.name}: hips not over root at ${t}`);
     }
     mixer.stopAllAction();
+  }
+  // Culling, as WebGLRenderer does it: `Frustum.intersectsObject`, which takes a skinned
+  // mesh's bounding sphere once, from its bones as they are at the first frame drawn.
+  let culled = 0;
+  for (const a of gltf.parser.json.animations ?? []) {
+    const fresh = await load();
+    const meshes = [];
+    fresh.scene.traverse((o) => {
+      if (o.isSkinnedMesh) meshes.push(o);
+    });
+    const freshHips = fresh.scene.getObjectByName('hips');
+    const clip = fresh.animations.find((c) => c.name === a.name);
+    const mixer = new THREE.AnimationMixer(fresh.scene);
+    const action = mixer.clipAction(clip);
+    action.setLoop(THREE.LoopOnce);
+    action.clampWhenFinished = true;
+    action.play();
+    const camera = new THREE.PerspectiveCamera(30, 16 / 9, 0.05, 100);
+    for (let t = 0; t <= clip.duration + 1e-9; t += 1 / 30) {
+      mixer.setTime(t);
+      fresh.scene.updateMatrixWorld(true);
+      const h = new THREE.Vector3().setFromMatrixPosition(freshHips.matrixWorld);
+      camera.position.set(h.x - 2.5, h.y, h.z);
+      camera.lookAt(h);
+      camera.updateMatrixWorld(true);
+      const frustum = new THREE.Frustum().setFromProjectionMatrix(
+        new THREE.Matrix4().multiplyMatrices(camera.projectionMatrix, camera.matrixWorldInverse),
+      );
+      for (const m of meshes) {
+        if (!m.frustumCulled || frustum.intersectsObject(m)) continue;
+        // Culled: wrongly so if any of its skinned vertices is in view.
+        const pos = m.geometry.attributes.position;
+        const v = new THREE.Vector3();
+        for (let i = 0; i < pos.count; i++) {
+          m.applyBoneTransform(i, v.fromBufferAttribute(pos, i)).applyMatrix4(m.matrixWorld);
+          if (frustum.containsPoint(v)) {
+            culled += 1;
+            fail(file, `${a.name}: three.js culls ${m.name} at ${t.toFixed(3)} s while it is in view of a camera on the hips`);
+          }
+        }
+      }
+    }
   }
   // A clip plays the doodle's own keys. What is left is three.js's own: it takes a 16-bit key
   // as it is (a little off unit length) at the key, but normalizes between two equal keys, and
@@ -98,6 +145,6 @@ for (const file of process.argv.slice(2)) {
   if (worst > 0.0001) fail(file, `a clip strays ${(worst * 1000).toFixed(3)} mm from doodle`);
   console.log(
     `${file}: three.js ${THREE.REVISION} played ${gltf.animations.length} animations (${clips.length} clips), ` +
-      `${frames} frames, ${bones.length} bones${root ? ', root motion' : ''}; clips within ${(worst * 1000).toFixed(3)} mm of doodle`,
+      `${frames} frames, ${bones.length} bones${rootMoves ? ', root motion' : ''}; clips within ${(worst * 1000).toFixed(3)} mm of doodle; the body culled at ${culled} frames`,
   );
 }

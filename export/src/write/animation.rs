@@ -153,8 +153,8 @@ impl Doc {
 /// channel does not key, its value is the doodle's there, interpolated between its keys (and
 /// put on the 16-bit grid where the channel is).
 ///
-/// The clip starts at the origin: the travel (the first joint's translation along Z, `hips`,
-/// or `root` with root motion) is taken from where the cut starts, so a clip looped or placed
+/// The clip starts at the origin: the travel (the translation along Z of the first joint that
+/// has one, `hips`, or `root` with root motion) is taken from where the cut starts, so a clip looped or placed
 /// alone does not snap back down the track. Returns the channels and that start, metres.
 pub(super) fn cut_channels(
     anim: &crate::Animation,
@@ -224,7 +224,8 @@ pub(super) fn cut_channels(
         out.push(Channel { joint: c.joint, times, values, quantized: c.quantized });
     }
     let mut origin = 0.0;
-    for c in out.iter_mut().filter(|c| c.joint == 0) {
+    let travel = out.iter().filter(|c| matches!(c.values, Values::Translation(_))).map(|c| c.joint).min();
+    for c in out.iter_mut().filter(|c| Some(c.joint) == travel) {
         if let Values::Translation(vs) = &mut c.values {
             origin = vs.first().map_or(0.0, |v| v.z);
             for v in vs {

@@ -11,13 +11,15 @@ use std::collections::BTreeMap;
 impl Doc {
     /// The mesh `name` of triangles `prims` (a mesh node's, as
     /// [`MeshNode::primitives`](crate::MeshNode::primitives) makes them), with joints and
-    /// weights if `skinned`.
+    /// weights if `skinned`. `reach` adds to each primitive, after the vertices its triangles
+    /// use, two that none uses, bound to joint 0 (see `reach`).
     pub(super) fn mesh(
         &mut self,
         name: &str,
         prims: &[Primitive],
         skinned: bool,
         joint_count: usize,
+        reach: Option<[glam::Vec3; 2]>,
     ) -> Index<json::Mesh> {
         use json::accessor::{ComponentType, Type};
         use json::buffer::Target;
@@ -38,7 +40,17 @@ impl Doc {
                     *slot
                 })
                 .collect();
-            let pos: Vec<f32> = used.iter().flat_map(|&v| p.positions[v].to_array()).collect();
+            let corners = if skinned { reach.unwrap_or_default() } else { Default::default() };
+            let extra = if skinned && reach.is_some() { 2 } else { 0 };
+            let pos: Vec<f32> = used
+                .iter()
+                .map(|&v| p.positions[v])
+                .chain(corners.into_iter().take(extra))
+                .flat_map(|v| v.to_array())
+                .collect();
+            let count = used.len() + extra;
+            let joints_of = |k: usize| used.get(k).map_or([0; 4], |&v| p.joints[v]);
+            let weights_of = |k: usize| used.get(k).map_or([1.0, 0.0, 0.0, 0.0], |&v| p.weights[v]);
             let mut attributes = BTreeMap::new();
             attributes.insert(
                 Valid(json::mesh::Semantic::Positions),
@@ -47,40 +59,37 @@ impl Doc {
             if skinned {
                 // Joint indices in bytes while the skin has at most 256 joints.
                 let (bytes, component) = if joint_count <= 256 {
-                    let b: Vec<u8> = used.iter().flat_map(|&v| p.joints[v].map(|j| j as u8)).collect();
+                    let b: Vec<u8> = (0..count).flat_map(|k| joints_of(k).map(|j| j as u8)).collect();
                     (b, ComponentType::U8)
                 } else {
-                    let b = used.iter().flat_map(|&v| p.joints[v]).flat_map(u16::to_le_bytes).collect();
+                    let b = (0..count).flat_map(joints_of).flat_map(u16::to_le_bytes).collect();
                     (b, ComponentType::U16)
                 };
-                let ja =
-                    self.accessor(&bytes, used.len(), component, Type::Vec4, Some(Target::ArrayBuffer), None);
+                let ja = self.accessor(&bytes, count, component, Type::Vec4, Some(Target::ArrayBuffer), None);
                 attributes.insert(Valid(json::mesh::Semantic::Joints(0)), ja);
                 // Weights as normalized 8-bit integers where they are on that grid (and sum to
                 // 255), else 16-bit ones that sum to exactly 65535.
-                let bytes: Option<Vec<u8>> = used
-                    .iter()
-                    .map(|&v| byte_weights(p.weights[v]))
+                let bytes: Option<Vec<u8>> = (0..count)
+                    .map(|k| byte_weights(weights_of(k)))
                     .collect::<Option<Vec<_>>>()
                     .map(|w| w.concat());
                 let (w, component) = match bytes {
                     Some(b) => (b, ComponentType::U8),
                     None => (
-                        used.iter()
-                            .flat_map(|&v| unit_weights(p.weights[v]))
+                        (0..count)
+                            .flat_map(|k| unit_weights(weights_of(k)))
                             .flat_map(u16::to_le_bytes)
                             .collect(),
                         ComponentType::U16,
                     ),
                 };
-                let wa =
-                    self.accessor(&w, used.len(), component, Type::Vec4, Some(Target::ArrayBuffer), None);
+                let wa = self.accessor(&w, count, component, Type::Vec4, Some(Target::ArrayBuffer), None);
                 self.root.accessors[wa.value()].normalized = true;
                 attributes.insert(Valid(json::mesh::Semantic::Weights(0)), wa);
             }
             // 16-bit indices where they fit: 65535 is the primitive restart value, never an
             // index.
-            let (idx, component) = if used.len() <= 65535 {
+            let (idx, component) = if count <= 65535 {
                 (
                     indices.iter().flat_map(|&i| (i as u16).to_le_bytes()).collect::<Vec<u8>>(),
                     ComponentType::U16,

@@ -14,6 +14,7 @@ use json::Index;
 mod animation;
 mod doc;
 mod mesh;
+mod reach;
 mod text;
 
 use animation::cut_channels;
@@ -96,6 +97,13 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
     let mut body_node = None;
     // The skinned mesh's triangles, made once for the mesh and the key reduction's measure.
     let body_triangles = scene.skinned.as_ref().map(MeshNode::primitives).unwrap_or_default();
+    // The animations' keys first: the body's bounds cover where every clip takes it.
+    let animations = scene.animation.as_ref().map(|a| {
+        let (channels, _) = reduce_animation(scene, &body_triangles, a, a.tolerance);
+        let clips: Vec<(Vec<crate::reduce::Channel>, f32)> =
+            a.clips.iter().map(|cut| cut_channels(a, &channels, cut)).collect();
+        (a, channels, clips)
+    });
     if let Some(body) = &scene.skinned {
         // Inverse bind matrices: the inverse of each joint's world rest transform, with the
         // fourth row written exactly 0 0 0 1.
@@ -120,7 +128,10 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
             name: Some(ARMATURE.to_string()),
             skeleton: Some(Index::new(0)),
         });
-        let mesh = doc.mesh(&body.name, &body_triangles, true, n);
+        let origins: Vec<f32> =
+            animations.as_ref().map(|(_, _, clips)| clips.iter().map(|c| c.1).collect()).unwrap_or_default();
+        let corners = reach::reach(scene, &body_triangles, &origins);
+        let mesh = doc.mesh(&body.name, &body_triangles, true, n, corners);
         let mut nd = node(&body.name);
         nd.mesh = Some(mesh);
         nd.skin = Some(skin);
@@ -139,7 +150,7 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
         if triangles.is_empty() {
             continue;
         }
-        let mesh = doc.mesh(&m.name, &triangles, false, n);
+        let mesh = doc.mesh(&m.name, &triangles, false, n, None);
         let mut nd = node(&m.name);
         nd.mesh = Some(mesh);
         scene_nodes.push(doc.root.push(nd));
@@ -166,17 +177,15 @@ pub fn to_document(scene: &Scene, uri: Option<&str>) -> (json::Root, Vec<u8>) {
         nd.rotation = Some(json::scene::UnitQuaternion(c.rotation.normalize().to_array()));
         scene_nodes.push(doc.root.push(nd));
     }
-    if let Some(a) = &scene.animation {
-        let (channels, _) = reduce_animation(scene, &body_triangles, a, a.tolerance);
-        doc.animation(&a.name, &channels, &a.extras);
-        for cut in &a.clips {
-            let (cut_channels, origin) = cut_channels(a, &channels, cut);
+    if let Some((a, channels, clips)) = &animations {
+        doc.animation(&a.name, channels, &a.extras);
+        for (cut, (cut_channels, origin)) in a.clips.iter().zip(clips) {
             // Where the clip's origin is in the whole animation: its travel at the start.
             let mut extras = cut.extras.clone();
             if let Some(map) = extras.as_object_mut() {
                 map.insert("origin".into(), serde_json::json!([0.0, 0.0, origin]));
             }
-            doc.animation(&cut.name, &cut_channels, &extras);
+            doc.animation(&cut.name, cut_channels, &extras);
         }
     }
     let scene_index = doc.root.push(json::Scene {
