@@ -239,3 +239,27 @@ fn a_paths_subpaths_are_strokes_of_their_own() {
     assert_eq!(s.strokes().len(), 1);
     assert_eq!(s.strokes()[0].subpaths().count(), 2);
 }
+
+/// A file that forgot its `xmlns` is drawn by browsers and usvg alike: it imports as the same
+/// strokes, and its shapes meet the same limits (an arc there once went past them unchecked,
+/// to usvg's arc builder, which never finished).
+#[test]
+fn an_svg_without_its_namespace_imports_the_same_and_is_checked_the_same() {
+    let with = svg(
+        r##"<g id="skeleton"><path stroke="#000" d="M0 0 L10 0 L10 20"/><circle cx="50" cy="50" r="8" stroke="#000"/></g>"##,
+    );
+    let without = with.replace(" xmlns=\"http://www.w3.org/2000/svg\"", "");
+    let (a, b) = (
+        from_bytes(with.as_bytes(), &Options::default()).unwrap(),
+        from_bytes(without.as_bytes(), &Options::default()).unwrap(),
+    );
+    assert_eq!(a.strokes().len(), 2);
+    assert_eq!(a.strokes().len(), b.strokes().len());
+    for (s, t) in a.strokes().iter().zip(b.strokes()) {
+        assert_eq!(s.layer, t.layer);
+        assert_eq!(s.points().len(), t.points().len());
+    }
+    let huge = "<svg width=\"400\" height=\"300\"><path stroke=\"#000\" d=\"M 598.83 178.53 A 5 5 0 1 1 3.4e38 176.49\"/></svg>";
+    let e = from_bytes(huge.as_bytes(), &Options::default()).unwrap_err().to_string();
+    assert!(e.contains("px in radius"), "{e}");
+}

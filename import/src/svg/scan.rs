@@ -89,7 +89,9 @@ pub fn scan<'a, 'i>(doc: &'a Document<'i>, text: &str, opts: &Options) -> Result
                 limit: u64::from(opts.max_svg_depth),
             });
         }
-        let is_svg = node.tag_name().namespace() == Some(SVG_NS);
+        // As usvg takes them: an element without a namespace is SVG too (a file that forgot
+        // its `xmlns` is still drawn, and its shapes must be checked before usvg builds them).
+        let is_svg = matches!(node.tag_name().namespace(), None | Some(SVG_NS));
         let name = node.tag_name().name();
         let mut hidden = hidden;
         let mut layer = layer;
