@@ -98,9 +98,11 @@ samples=tests/data/samples
   "$samples/figure.quickdraw.ndjson" -o "$out/glb" > /dev/null
 "$doodle" convert "$out"/batch/*.json -o "$out/glb" > /dev/null
 "$doodle" convert examples/walker.svg -o "$out/gltf/walker.gltf" > /dev/null
-# For engines: a root joint carrying the travel, and one clip per segment.
+# For engines: every animated example with one clip per segment, plain and with the root
+# on the ground carrying the travel (root motion).
 mkdir -p "$out/engine"
-for e in walker.json flipper.svg; do
+for e in walker.json leaper.json stomper.json casual.json flipper.svg; do
+  "$doodle" convert "examples/$e" --clips -o "$out/engine/${e%%.*}-clips.glb" > /dev/null
   "$doodle" convert "examples/$e" --root-motion --clips -o "$out/engine/${e%%.*}.glb" > /dev/null
 done
 # The loosest and a tight --tolerance (which falls back to the keys of a zero bound).
@@ -218,6 +220,14 @@ node "$repo/tests/validator/three.mjs" "$out"/engine/*.glb "$out/glb/walker-json
 # animation a group of its own name, every joint finite at ten times of each.
 echo "== Babylon.js keeps every name and plays every animation"
 node "$repo/tests/validator/babylon.mjs" "$out"/engine/*.glb "$out/glb/walker-json.glb"
+
+# Both engines in headless Chromium with their default settings, every animation of every
+# example, clip and root-motion file drawn at ten times by a camera on the hips: the body's
+# every pixel drawn (as many as with culling off), joints within 1 mm of a reader written
+# from the specification, names as written, no error on the page.
+echo "== three.js and Babylon.js in Chromium draw the body all clip long"
+node "$repo/tests/validator/engines.mjs" "$out"/engine/*.glb "$out"/glb/{walker,leaper,stomper,casual}-json.glb \
+  "$out/glb/flipper-svg.glb"
 
 # PyPI's Blenders live in the checkout's target folder, kept between runs.
 echo "== Blender: bones, action, frame range, posed joints within 1 mm"
