@@ -35,6 +35,10 @@ pub struct SceneOptions {
     pub keys: Keys,
     /// Also one animation per recognized segment, cut on whole frames. Default: no.
     pub clips: bool,
+    /// Also, for each run of two steps or more, one two-step walk cycle named `…-loop` that
+    /// ends exactly as it starts and loops in place (with root motion: moving on by its
+    /// stride each time round). Default: no.
+    pub loops: bool,
     /// The `root` joint (there always) goes on the ground under `hips` and carries only the
     /// horizontal travel, for engines that extract root motion; else it carries the hips'
     /// whole translation, at the hip joint. Default: no.
@@ -48,6 +52,7 @@ impl Default for SceneOptions {
             tolerance: Tolerance::default(),
             keys: Keys::default(),
             clips: false,
+            loops: false,
             root_motion: false,
         }
     }
@@ -191,8 +196,13 @@ pub fn build(ch: &Character, clip: Option<&Clip>, world: &World, opts: &SceneOpt
 
     let animation = clip.map(|c| {
         let mut a = animation(ch, &on_keys(c, opts.keys), &frame, &joints, opts.tolerance);
-        if opts.clips {
-            a.clips = cuts(c, &a);
+        if opts.clips || opts.loops {
+            if opts.clips {
+                a.clips = cuts(c, &a);
+            }
+            if opts.loops {
+                a.clips.extend(cycles(ch, c, &a, opts.root_motion));
+            }
             // Every channel keys the frames the clips are cut at: each clip then plays the
             // doodle's own keys, which the reduction measured, and nothing in between.
             // (By bisection: a long doodle has hundreds of cuts and thousands of samples.)
@@ -254,9 +264,86 @@ fn cuts(clip: &Clip, anim: &Animation) -> Vec<Cut> {
                 "end": end,
                 "fps": clip.fps,
             });
-            Cut { name, start, end, extras }
+            Cut { name, start, end, extras, cycle: None }
         })
         .collect()
+}
+
+/// How far a walk cycle's last pose may be from its first, any joint relative to the hips,
+/// as a share of the character's height: closing it spreads that over the cycle.
+const CYCLE_MISMATCH: f64 = 0.04;
+
+/// For each run of two steps or more of one style and direction, a walk cycle to loop: the
+/// two neighbouring steps of the run (one with each foot) whose last pose is nearest their
+/// first, when within [`CYCLE_MISMATCH`], closed so that the last pose is the first
+/// (`Cycle`). A run that starts from a stand has no such pair until it is walking. Named by
+/// the first step's number (`03-step-forward-loop`, Godot's loop suffix), after the
+/// segments' clips.
+fn cycles(ch: &Character, clip: &Clip, anim: &Animation, root_motion: bool) -> Vec<Cut> {
+    use crate::doodle::Kind;
+    let times = &anim.times;
+    let Some(&last) = times.last() else { return Vec::new() };
+    let segs = &clip.segments;
+    let same = |a: usize, b: usize| {
+        segs[a].kind == Kind::Step
+            && segs[b].kind == Kind::Step
+            && segs[a].style == segs[b].style
+            && segs[a].direction == segs[b].direction
+    };
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < segs.len() {
+        let mut j = i;
+        while j + 1 < segs.len() && same(j, j + 1) {
+            j += 1;
+        }
+        let best = (i..j)
+            .map(|a| (a, mismatch(ch, clip, segs[a].start, segs[a + 1].end)))
+            .min_by(|x, y| x.1.total_cmp(&y.1))
+            .filter(|&(_, m)| segs[i].kind == Kind::Step && m <= CYCLE_MISMATCH * ch.height);
+        if let Some((a, _)) = best {
+            let (s0, s1) = (&segs[a], &segs[a + 1]);
+            let k0 = times.partition_point(|&t| f64::from(t) <= s0.start + 1e-6).saturating_sub(1);
+            let k1 =
+                times.partition_point(|&t| f64::from(t) < s1.end - 1e-6).min(times.len() - 1).max(k0 + 1);
+            let (start, end) = (times[k0], times.get(k1).copied().unwrap_or(last));
+            let mut name = format!("{:02}-", a + 1);
+            if s0.style != crate::doodle::Style::Normal {
+                name += &format!("{}-", s0.style.as_str());
+            }
+            name += &format!("step-{}-loop", s0.direction.as_str().replace('_', "-"));
+            let extras = serde_json::json!({
+                "segments": [a, a + 1],
+                "kind": "step",
+                "style": s0.style.as_str(),
+                "direction": s0.direction.as_str(),
+                "loop": true,
+                "start": start,
+                "end": end,
+                "fps": clip.fps,
+            });
+            out.push(Cut {
+                name,
+                start,
+                end,
+                extras,
+                cycle: Some(doodle_export::Cycle { travel: root_motion }),
+            });
+        }
+        i = j + 1;
+    }
+    out
+}
+
+/// The farthest any joint is, relative to the hips, between the poses at `t0` and `t1` (s).
+fn mismatch(ch: &Character, clip: &Clip, t0: f64, t1: f64) -> f64 {
+    let pose = |t: f64| {
+        let k = clip.times.partition_point(|&x| x < t).min(clip.times.len().saturating_sub(1));
+        clip.poses.get(k).map(|p| ch.skeleton.world(p))
+    };
+    let (Some(a), Some(b)) = (pose(t0), pose(t1)) else { return f64::INFINITY };
+    let rel = |w: &[glam::DAffine2], i: usize| w[i].translation - w[0].translation;
+    (0..a.len().min(b.len())).map(|i| rel(&a, i).distance(rel(&b, i))).fold(0.0, f64::max)
 }
 
 /// The clip's samples where `keys` lets keys fall: for [`Keys::Frames`], those on whole frames

@@ -229,3 +229,110 @@ fn the_bounds_engines_cull_by_cover_the_body_all_clip_long() {
         }
     }
 }
+
+/// `--loops`: a run of steps that walks gives a two-step walk cycle named `…-loop` whose last
+/// pose is its first, in place (the root back where it started) or, with root motion, moved
+/// on along the track by its stride; and it poses the body as the doodle does over those
+/// steps, but for the little that closing it spreads over the cycle. Generated walks of six
+/// steps, normal, tiptoe and stomping, on random characters; the examples' runs of two steps
+/// from a stand do not cycle (their last pose is 10–29% of the height from the first) and
+/// give none.
+#[test]
+fn loops_end_as_they_start_in_place_or_moving_on_with_root_motion() {
+    use doodle_gen::doodle::{Action, StepStyle, Travel};
+    use doodle_gen::examples::{scripted_sketch, Script};
+    let mut rng = doodle_gen::Rng::new(38);
+    let mut cases = Vec::new();
+    for (k, style) in
+        [StepStyle::Normal, StepStyle::Tiptoe, StepStyle::Stomp, StepStyle::Normal].into_iter().enumerate()
+    {
+        let sketch =
+            scripted_sketch(&mut rng, Script::Actions(vec![Action::Step(style, Travel::Forward); 6]), 1.0);
+        let bytes = doodle_gen::write::to_json(&sketch);
+        cases.push((
+            format!("six {} steps, case {k}", style.as_str()),
+            motion_doodles::import::from_bytes(bytes.as_bytes(), &Options::default()).unwrap(),
+            true,
+        ));
+    }
+    let walker = from_file(
+        &PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/walker.json"),
+        &Options::default(),
+    )
+    .unwrap();
+    cases.push(("walker.json".into(), walker, false));
+    for (name, sketch, cycles) in &cases {
+        for root_motion in [false, true] {
+            let opts = ConvertOptions {
+                scene: SceneOptions { loops: true, root_motion, ..SceneOptions::default() },
+                ..Default::default()
+            };
+            let bytes = doodle_export::to_glb(&convert(sketch, &opts).unwrap().scene);
+            let report = check(&load_bytes(&bytes, None).unwrap());
+            assert!(report.problems.is_empty(), "{name}: {:?}", report.problems);
+            let g = gltf::Gltf::from_slice(&bytes).unwrap();
+            let whole = Read::new(&bytes);
+            let mut loops = 0;
+            for (k, anim) in g.document.animations().enumerate().skip(1) {
+                let extras: serde_json::Value =
+                    serde_json::from_str(anim.extras().as_ref().unwrap().get()).unwrap();
+                let clip_name = anim.name().unwrap().to_string();
+                assert_eq!(extras["loop"], true, "{name}: {clip_name} is not a loop");
+                assert!(clip_name.ends_with("-loop"), "{name}: {clip_name}");
+                loops += 1;
+                let clip = Read::animation(&bytes, k);
+                let (root, hips) = (clip.named("root").unwrap(), clip.named("hips").unwrap());
+                let (w0, w1) = (clip.world_at(0.0), clip.world_at(clip.duration));
+                let at = |w: &[glam::Mat4], j: usize| w[j].w_axis.truncate();
+                let mut worst_close = 0.0f32;
+                for (j, _) in clip.joints() {
+                    let (a, b) = (at(&w0, j) - at(&w0, root), at(&w1, j) - at(&w1, root));
+                    worst_close = worst_close.max(a.distance(b));
+                }
+                let moved = at(&w1, root) - at(&w0, root);
+                if root_motion {
+                    assert!(
+                        moved.z > 0.2 && moved.x.abs() < 1e-6 && moved.y.abs() < 1e-6,
+                        "{name}: {clip_name} moves the root {moved}"
+                    );
+                } else {
+                    assert!(
+                        moved.length() < 1e-5,
+                        "{name}: {clip_name} does not loop in place: the root moves {moved}"
+                    );
+                }
+                // Against the doodle over the same steps, both relative to the hips.
+                let start = extras["start"].as_f64().unwrap() as f32;
+                let mut worst_pose = 0.0f32;
+                for f in 0..=(clip.duration * 60.0).round() as usize {
+                    let t = (f as f32 / 60.0).min(clip.duration);
+                    let (a, b) = (clip.world_at(t), whole.world_at(start + t));
+                    for (j, n) in clip.joints() {
+                        let jb = whole.named(&n).unwrap();
+                        let d = (at(&a, j) - at(&a, hips))
+                            .distance(at(&b, jb) - at(&b, whole.named("hips").unwrap()));
+                        worst_pose = worst_pose.max(d);
+                    }
+                }
+                println!(
+                    "{name} (root motion {root_motion}): {clip_name}, {:.2} s: ends {:.4} mm from its start, within {:.1} mm of the doodle; the root moves {:.3} m",
+                    clip.duration,
+                    worst_close * 1e3,
+                    worst_pose * 1e3,
+                    moved.length()
+                );
+                assert!(
+                    worst_close < 1e-5,
+                    "{name}: {clip_name} ends {:.3} mm from its first pose",
+                    worst_close * 1e3
+                );
+                assert!(
+                    worst_pose < 0.05,
+                    "{name}: {clip_name} strays {:.1} mm from the doodle",
+                    worst_pose * 1e3
+                );
+            }
+            assert_eq!(loops >= 1, *cycles, "{name}: {loops} walk cycles");
+        }
+    }
+}

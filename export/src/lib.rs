@@ -20,5 +20,7 @@ pub mod write;
 
 pub use error::Error;
 pub use files::{same_file, write_atomic, write_gltf};
-pub use scene::{Animation, Cut, Joint, Material, MeshNode, OrthoCamera, Primitive, Ribbon, Scene, ROOT};
+pub use scene::{
+    Animation, Cut, Cycle, Joint, Material, MeshNode, OrthoCamera, Primitive, Ribbon, Scene, ROOT,
+};
 pub use write::{to_glb, to_gltf};

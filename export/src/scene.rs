@@ -159,6 +159,17 @@ pub struct Cut {
     pub end: f32,
     /// `extras` of the clip's animation.
     pub extras: serde_json::Value,
+    /// A clip made to cycle: its last pose made its first (see [`Cycle`]).
+    pub cycle: Option<Cycle>,
+}
+
+/// How a cycling clip is closed: every channel bent, a little more at each key, so that the
+/// clip ends exactly as it starts and loops without a jump.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Cycle {
+    /// The root keeps its travel along the track (root motion: an engine moves the character
+    /// on by it each time round); else the clip also loops in place.
+    pub travel: bool,
 }
 
 /// An orthographic camera node.

@@ -75,7 +75,8 @@ for (const file of process.argv.slice(2)) {
     play(mixer, clip);
     const extras = gltf.parser.json.animations.find((a) => a.name === clip.name).extras ?? {};
     let reference = null;
-    if (clip !== whole && whole) {
+    // A walk cycle (`extras.loop`) is bent to close: it poses near the doodle, not on it.
+    if (clip !== whole && whole && !extras.loop) {
       const length = extras.end - extras.start;
       if (!(Math.abs(clip.duration - length) < 1e-4)) fail(file, `${clip.name} lasts ${clip.duration} s, not ${length}`);
       reference = new THREE.AnimationMixer(other.scene);

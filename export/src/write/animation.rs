@@ -4,6 +4,7 @@
 use super::doc::{f32_bytes, min_max, Doc};
 use super::text::shortest_floats;
 use crate::reduce::{Channel, Values};
+use glam::Quat;
 use gltf_json as json;
 use json::validation::{Checked::Valid, USize64};
 use json::Index;
@@ -233,7 +234,65 @@ pub(super) fn cut_channels(
             }
         }
     }
+    if let Some(cycle) = cut.cycle {
+        for c in &mut out {
+            close_cycle(c, cycle.travel && Some(c.joint) == travel);
+        }
+    }
     (out, origin)
+}
+
+/// Bends a channel so that it ends as it starts: each key moved by its share of the way
+/// through the clip of what separates the last key from the first (a translation by that
+/// share of the difference, a rotation by that share of the turn), the last key made the
+/// first exactly. With `keep_travel` the translation along Z (the root's travel) is left as
+/// it is, for an engine to carry on by each time round.
+fn close_cycle(c: &mut Channel, keep_travel: bool) {
+    let (Some(&t0), Some(&t1)) = (c.times.first(), c.times.last()) else { return };
+    let span = t1 - t0;
+    if span <= 0.0 {
+        return;
+    }
+    let share: Vec<f32> = c.times.iter().map(|t| (t - t0) / span).collect();
+    match &mut c.values {
+        Values::Translation(vs) => {
+            let (Some(&first), Some(&last)) = (vs.first(), vs.last()) else { return };
+            let mut gap = first - last;
+            if keep_travel {
+                gap.z = 0.0;
+            }
+            for (v, u) in vs.iter_mut().zip(&share) {
+                *v += gap * *u;
+            }
+            if let Some(v) = vs.last_mut() {
+                *v = if keep_travel { glam::Vec3::new(first.x, first.y, v.z) } else { first };
+            }
+        }
+        Values::Rotation(qs) => {
+            let (Some(&first), Some(&last)) = (qs.first(), qs.last()) else { return };
+            let (first, last) = (first.normalize(), last.normalize());
+            // The shorter way round.
+            let mut turn = (first * last.inverse()).normalize();
+            if turn.w < 0.0 {
+                turn = -turn;
+            }
+            let n = qs.len();
+            for (k, (q, u)) in qs.iter_mut().zip(&share).enumerate() {
+                let bent = if k + 1 == n {
+                    first
+                } else {
+                    (Quat::IDENTITY.slerp(turn, *u) * q.normalize()).normalize()
+                };
+                *q = if c.quantized { crate::reduce::snap(bent) } else { bent };
+            }
+            // Neighbours in one hemisphere, the first as it was.
+            for k in 1..n {
+                if qs[k].dot(qs[k - 1]) < 0.0 {
+                    qs[k] = -qs[k];
+                }
+            }
+        }
+    }
 }
 
 /// `inside`, after `start` and before `end` where they are given.

@@ -265,6 +265,7 @@ mod tests {
             start,
             end,
             extras: serde_json::json!({ "start": start, "end": end, "fps": 60.0, "third": 1.0 / 3.0 }),
+            cycle: None,
         };
         Scene {
             joints: vec![

@@ -41,6 +41,10 @@ pub(super) struct ConvertSettings {
     /// frames, beside the whole `doodle`.
     #[arg(long)]
     pub(super) clips: bool,
+    /// Also one walk cycle per run of steps (`03-step-forward-loop`): two steps that end
+    /// exactly as they start, to loop in place (with `--root-motion`, moving on each time).
+    #[arg(long)]
+    pub(super) loops: bool,
     /// A `root` joint on the ground under `hips` carries the horizontal travel, for
     /// engines that extract root motion.
     #[arg(long)]
@@ -134,6 +138,7 @@ pub(super) fn convert_command(
             height: s.height,
             keys: s.keys.into(),
             clips: s.clips,
+            loops: s.loops,
             root_motion: s.root_motion,
             tolerance: doodle_export::scene::Tolerance {
                 distance: (s.tolerance / 1000.0) as f32,
