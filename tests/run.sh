@@ -226,8 +226,7 @@ node "$repo/tests/validator/babylon.mjs" "$out"/engine/*.glb "$out/glb/walker-js
 # every pixel drawn (as many as with culling off), joints within 1 mm of a reader written
 # from the specification, names as written, no error on the page.
 echo "== three.js and Babylon.js in Chromium draw the body all clip long"
-node "$repo/tests/validator/engines.mjs" "$out"/engine/*.glb "$out"/glb/{walker,leaper,stomper,casual}-json.glb \
-  "$out/glb/flipper-svg.glb"
+node "$repo/tests/validator/engines.mjs" "$out"/engine/*.glb "$out"/glb/{walker-json,leaper-json,stomper,casual,flipper}.glb
 
 # PyPI's Blenders live in the checkout's target folder, kept between runs.
 echo "== Blender: bones, action, frame range, posed joints within 1 mm"
