@@ -269,10 +269,10 @@ for b in "${blenders[@]}"; do
       { cat "$out/blend.txt"; exit 1; }
   fi
   [ -s "$out/readme/walker.blend" ] || { cat "$out/blend.txt"; echo "no walker.blend from $path" >&2; exit 1; }
-  # What an animator opens: the armature with its 22 bones and the action.
+  # What an animator opens: the armature with its 23 bones (root and the body's 22) and the action.
   if [ "$kind" = python ]; then run=("$path" -c); else run=("$path" -b --python-expr); fi
   (cd "$out/readme" && "${run[@]}" "$blend_has" > "$out/blend.txt" 2>&1) || { cat "$out/blend.txt"; exit 1; }
-  grep -q -x 'BLEND 22 bones, 1 actions' "$out/blend.txt" ||
+  grep -q -x 'BLEND 23 bones, 1 actions' "$out/blend.txt" ||
     { cat "$out/blend.txt"; echo "walker.blend from $path lacks the armature or its action" >&2; exit 1; }
   checked=$((checked + 1))
 done
