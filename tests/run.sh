@@ -246,7 +246,7 @@ for b in "${blenders[@]}"; do
   version=$(sed -n '1s/^  blender \(.*\): [0-9]* bones.*/\1/p' "$out/seen.txt")
   versions+=("$version")
   worst=$(awk '{ for (i = 1; i < NF; i++) if ($i == "within" && $(i + 1) > m) m = $(i + 1) } END { print m }' "$out/seen.txt")
-  echo "Blender $version ($path): ${#files[@]} files, 22 bones (23 with root motion) and the action each, posed joints within $worst mm"
+  echo "Blender $version ($path): ${#files[@]} files, 23 bones and the action each, posed joints within $worst mm"
 done
 
 # The README's Blender line imports walker.glb and saves walker.blend; it is run as written
