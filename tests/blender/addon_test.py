@@ -98,7 +98,7 @@ def check_scene(where, sketch, name):
     if len(arms) != 1:
         return problem(where, f"{len(arms)} armatures")
     arm = arms[0]
-    if len(arm.data.bones) != 22:
+    if len(arm.data.bones) != 23:
         problem(where, f"{len(arm.data.bones)} bones")
     for o in bpy.data.objects:
         if o.type in {"CAMERA"} or o.name in {"background", "foreground", "water"}:
