@@ -237,14 +237,14 @@ pub fn build(ch: &Character, clip: Option<&Clip>, world: &World, opts: &SceneOpt
 /// first at or after its end: with keys on frames, whole frames.
 fn cuts(clip: &Clip, anim: &Animation) -> Vec<Cut> {
     let times = &anim.times;
-    let Some(&last) = times.last() else { return Vec::new() };
+    if times.is_empty() {
+        return Vec::new();
+    }
     clip.segments
         .iter()
         .enumerate()
         .map(|(i, s)| {
-            let a = times.partition_point(|&t| f64::from(t) <= s.start + 1e-6).saturating_sub(1);
-            let b = times.partition_point(|&t| f64::from(t) < s.end - 1e-6).min(times.len() - 1).max(a + 1);
-            let (start, end) = (times[a], times.get(b).copied().unwrap_or(last));
+            let (start, end) = samples_around(times, s.start, s.end);
             let kind = s.kind.as_str().replace('_', "-");
             let mut name = format!("{:02}-", i + 1);
             if s.kind == crate::doodle::Kind::Step && s.style != crate::doodle::Style::Normal {
@@ -282,7 +282,9 @@ const CYCLE_MISMATCH: f64 = 0.04;
 fn cycles(ch: &Character, clip: &Clip, anim: &Animation, root_motion: bool) -> Vec<Cut> {
     use crate::doodle::Kind;
     let times = &anim.times;
-    let Some(&last) = times.last() else { return Vec::new() };
+    if times.is_empty() {
+        return Vec::new();
+    }
     let segs = &clip.segments;
     let same = |a: usize, b: usize| {
         segs[a].kind == Kind::Step
@@ -303,10 +305,7 @@ fn cycles(ch: &Character, clip: &Clip, anim: &Animation, root_motion: bool) -> V
             .filter(|&(_, m)| segs[i].kind == Kind::Step && m <= CYCLE_MISMATCH * ch.height);
         if let Some((a, _)) = best {
             let (s0, s1) = (&segs[a], &segs[a + 1]);
-            let k0 = times.partition_point(|&t| f64::from(t) <= s0.start + 1e-6).saturating_sub(1);
-            let k1 =
-                times.partition_point(|&t| f64::from(t) < s1.end - 1e-6).min(times.len() - 1).max(k0 + 1);
-            let (start, end) = (times[k0], times.get(k1).copied().unwrap_or(last));
+            let (start, end) = samples_around(times, s0.start, s1.end);
             let mut name = format!("{:02}-", a + 1);
             if s0.style != crate::doodle::Style::Normal {
                 name += &format!("{}-", s0.style.as_str());
@@ -333,6 +332,14 @@ fn cycles(ch: &Character, clip: &Clip, anim: &Animation, root_motion: bool) -> V
         i = j + 1;
     }
     out
+}
+
+/// The last sample at or before `start` (s) and the first at or after `end`, at least one
+/// sample later: a clip's ends (with keys on frames, whole frames). `times` is not empty.
+fn samples_around(times: &[f32], start: f64, end: f64) -> (f32, f32) {
+    let a = times.partition_point(|&t| f64::from(t) <= start + 1e-6).saturating_sub(1);
+    let b = times.partition_point(|&t| f64::from(t) < end - 1e-6).min(times.len() - 1).max(a + 1);
+    (times[a], times.get(b).copied().unwrap_or(times[times.len() - 1]))
 }
 
 /// The farthest any joint is, relative to the hips, between the poses at `t0` and `t1` (s).

@@ -29,7 +29,7 @@ mod budget;
 mod channel;
 mod keys;
 mod measure;
-mod probes;
+pub(crate) mod probes;
 mod snap;
 
 pub use crate::scene::Tolerance;

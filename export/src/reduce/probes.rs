@@ -109,7 +109,7 @@ impl Still {
 }
 
 /// Where each joint's probes start among a sample's (one more entry: where they end).
-pub(super) fn probe_origins(probes: &[Vec<Vec3>]) -> Vec<usize> {
+pub(crate) fn probe_origins(probes: &[Vec<Vec3>]) -> Vec<usize> {
     let mut origin = vec![0; probes.len() + 1];
     for (i, p) in probes.iter().enumerate() {
         origin[i + 1] = origin[i] + p.len();
@@ -120,7 +120,7 @@ pub(super) fn probe_origins(probes: &[Vec<Vec3>]) -> Vec<usize> {
 /// Local transforms of every joint at each of the animation's sample times (those of `only`,
 /// if given), by `sample`, folded into world positions of the probes and handed to `visit`
 /// sample by sample.
-pub(super) fn world_probes(
+pub(crate) fn world_probes(
     scene: &Scene,
     probes: &[Vec<Vec3>],
     n: usize,

@@ -11,6 +11,7 @@
 //! to `root` alone. `root` never turns: it carries the travel, so these vertices ride along
 //! high over the body, and they never come near the ground.
 
+use crate::reduce::probes::{probe_origins, world_probes};
 use crate::scene::{Primitive, Scene};
 use glam::{Mat4, Vec3};
 
@@ -56,38 +57,44 @@ pub(super) fn reach(scene: &Scene, prims: &[Primitive], origins: &[f32]) -> Opti
             (j, c, local[j].iter().map(|q| q.distance(c)).fold(0.0, f32::max))
         })
         .collect();
-    // Each sample's span along the track, and the highest any sphere reaches.
+    // Each sample's span along the track, and the highest any sphere reaches: the spheres'
+    // centres (and the root itself) carried through every sample as the key reduction
+    // carries its probes.
+    let mut centres: Vec<Vec<Vec3>> = vec![Vec::new(); n];
+    centres[0].push(Vec3::ZERO);
+    for &(j, c, _) in &spheres {
+        centres[j].push(c);
+    }
+    let origin = probe_origins(&centres);
+    let mut rot_of: Vec<Option<&Vec<glam::Quat>>> = vec![None; n];
+    let mut tr_of: Vec<Option<&Vec<Vec3>>> = vec![None; n];
+    for (j, qs) in a.rotations.iter().filter(|(j, _)| *j < n) {
+        rot_of[*j] = Some(qs);
+    }
+    for (j, vs) in a.translations.iter().filter(|(j, _)| *j < n) {
+        tr_of[*j] = Some(vs);
+    }
     let mut top = rest_hi.y;
     let mut spans = Vec::with_capacity(a.times.len());
     let mut root = Vec::with_capacity(a.times.len());
-    let mut world = vec![Mat4::IDENTITY; n];
-    for i in 0..a.times.len() {
-        let mut t: Vec<Vec3> = scene.joints.iter().map(|j| j.translation).collect();
-        let mut r: Vec<glam::Quat> = scene.joints.iter().map(|j| j.rotation).collect();
-        for (j, vs) in &a.translations {
-            if let (Some(v), true) = (vs.get(i), *j < n) {
-                t[*j] = *v;
+    world_probes(
+        scene,
+        &centres,
+        a.times.len(),
+        None,
+        |i, k| (tr_of[i].and_then(|v| v.get(k).copied()), rot_of[i].and_then(|q| q.get(k).copied())),
+        |_, points| {
+            let (mut z0, mut z1) = (f32::INFINITY, f32::NEG_INFINITY);
+            for &(j, _, radius) in &spheres {
+                let p = points[origin[j + 1] - 1];
+                z0 = z0.min(p.z - radius);
+                z1 = z1.max(p.z + radius);
+                top = top.max(p.y + radius);
             }
-        }
-        for (j, qs) in &a.rotations {
-            if let (Some(q), true) = (qs.get(i), *j < n) {
-                r[*j] = q.normalize();
-            }
-        }
-        for (j, joint) in scene.joints.iter().enumerate() {
-            let m = Mat4::from_rotation_translation(r[j], t[j]);
-            world[j] = joint.parent.filter(|&p| p < j).map_or(m, |p| world[p] * m);
-        }
-        let (mut z0, mut z1) = (f32::INFINITY, f32::NEG_INFINITY);
-        for &(j, c, radius) in &spheres {
-            let p = world[j].transform_point3(c);
-            z0 = z0.min(p.z - radius);
-            z1 = z1.max(p.z + radius);
-            top = top.max(p.y + radius);
-        }
-        spans.push((z0, z1));
-        root.push(t[0]);
-    }
+            spans.push((z0, z1));
+            root.push(points[origin[0]]);
+        },
+    );
     let span = |from: usize, to: usize| {
         spans[from..=to].iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), s| (a.min(s.0), b.max(s.1)))
     };
